@@ -1,0 +1,13 @@
+<!-- The biped of paper 004 on a flat floor. Nothing else: props belong in other scene files. -->
+<mujoco model="biped_force_distribution_scene">
+  <include file="robot.xml"/>
+
+  <visual>
+    <global offwidth="640" offheight="480"/>
+  </visual>
+
+  <worldbody>
+    <light name="sun" pos="0 0 3" dir="0 0 -1" directional="true" castshadow="false"/>
+    <geom name="floor" type="plane" size="0 0 0.05" rgba="0.8 0.8 0.8 1"/>
+  </worldbody>
+</mujoco>
