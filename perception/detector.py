@@ -1,0 +1,337 @@
+"""Moving-ball detector: MOG2 background subtraction + colour filter + image moments.
+
+Paper 003 section III-A: a Gaussian-mixture background model [18] with 3 mixtures on the
+RGB image, then erosion, dilation and blurring against noise, then a colour filter that
+removes the shadow and small colour variations; the centroid of the moving object is
+C = (M10 / M00, M01 / M00), eq. 11, the image moments of its foreground pixels.
+
+Choices this module makes (docs/perception.md):
+
+- The background is learned by ``learn_background`` from frames taken before the ball
+  moves, because MOG2 marks the whole first frame as foreground.
+- Shadows (MOG2 value 127) are dropped; the foreground is AND-ed with an HSV colour mask;
+  the largest blob of at least ``min_area_px`` (cv2.findContours) is the ball, and its
+  centroid is eq. 11 over the blob's pixels (cv2.moments on the filled blob).
+- Region of interest: given a predicted pixel position (from the tracker), the detector
+  works inside a window around it only. There the foreground is the difference to the MOG2
+  background image (its per-pixel dominant mode, read once after learning) instead of a
+  full-frame MOG2 update, which is what makes a tracked frame cheap.
+- Ego-motion: the background model only holds for the camera pose it was learned at. When
+  the frame's pose moves away from it (rotation > ``max_rotation_rad`` or translation >
+  ``max_translation_m``), or when the full-frame foreground fraction exceeds
+  ``flood_fraction`` (a shaken camera, a light switched), the detector falls back to
+  colour-only detection (in the ROI when tracking, else full frame) and relearns a fresh
+  MOG2 from the next ``relearn_frames`` frames taken at a steady pose; the relearned
+  model is then used at that pose.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from enum import Enum
+
+import cv2
+import numpy as np
+from numpy.typing import NDArray
+
+from perception.frame import Frame
+
+__all__ = ["BallDetector", "Detection", "DetectorConfig", "DetectorMode", "rgb_to_hsv_cv"]
+
+
+def rgb_to_hsv_cv(rgb: tuple[int, int, int]) -> tuple[int, int, int]:
+    """OpenCV HSV (H in [0, 180), S, V in [0, 255]) of an RGB colour."""
+    px = np.array([[rgb]], dtype=np.uint8)
+    h, s, v = cv2.cvtColor(px, cv2.COLOR_RGB2HSV)[0, 0]
+    return int(h), int(s), int(v)
+
+
+@dataclass(frozen=True)
+class DetectorConfig:
+    """Detector tuning. Defaults match paper 003 (3 mixtures, shadows) and the orange ball.
+
+    hsv_lower / hsv_upper: OpenCV HSV bounds of the ball colour (H in [0, 180)).
+    history, var_threshold, nmixtures, detect_shadows: MOG2 parameters.
+    kernel_px, erode_iterations, dilate_iterations, blur_ksize_px: noise clean-up.
+    min_area_px: smallest blob accepted [px]. roi_margin: ROI half size in multiples of the
+    expected ball radius in pixels (plus roi_min_half_px). diff_threshold: background
+    difference (max over channels, levels) that counts as foreground inside the ROI.
+    flood_fraction: full-frame foreground fraction above which the model is declared
+    invalid. max_rotation_rad / max_translation_m: pose change from the learned pose that
+    invalidates the model. relearn_frames: steady frames to relearn from.
+    """
+
+    hsv_lower: tuple[int, int, int] = (0, 120, 60)
+    hsv_upper: tuple[int, int, int] = (22, 255, 255)
+    history: int = 500
+    var_threshold: float = 16.0
+    nmixtures: int = 3
+    detect_shadows: bool = True
+    learning_rate: float = -1.0
+    kernel_px: int = 3
+    erode_iterations: int = 1
+    dilate_iterations: int = 2
+    blur_ksize_px: int = 5
+    min_area_px: int = 30
+    roi_margin: float = 1.4
+    roi_min_half_px: int = 16
+    diff_threshold: int = 30
+    flood_fraction: float = 0.25
+    max_rotation_rad: float = math.radians(0.3)
+    max_translation_m: float = 0.003
+    relearn_frames: int = 5
+
+    def __post_init__(self) -> None:
+        for name in ("hsv_lower", "hsv_upper"):
+            value = getattr(self, name)
+            if len(value) != 3 or not (0 <= value[0] <= 180) or not all(
+                0 <= c <= 255 for c in value[1:]
+            ):
+                raise ValueError(f"{name}={value}: allowed range is H in [0, 180], S, V in "
+                                 "[0, 255]")
+        if any(lo > hi for lo, hi in zip(self.hsv_lower, self.hsv_upper, strict=True)):
+            raise ValueError(f"hsv_lower={self.hsv_lower}: must be <= hsv_upper={self.hsv_upper}")
+        checks: list[tuple[str, bool, str]] = [
+            ("history", self.history >= 1, ">= 1"),
+            ("var_threshold", self.var_threshold > 0.0, "> 0"),
+            ("nmixtures", 1 <= self.nmixtures <= 10, "[1, 10]"),
+            ("learning_rate", self.learning_rate == -1.0 or 0.0 <= self.learning_rate <= 1.0,
+             "-1 (automatic) or [0, 1]"),
+            ("kernel_px", self.kernel_px >= 1 and self.kernel_px % 2 == 1, "odd and >= 1"),
+            ("erode_iterations", self.erode_iterations >= 0, ">= 0"),
+            ("dilate_iterations", self.dilate_iterations >= 0, ">= 0"),
+            ("blur_ksize_px", self.blur_ksize_px >= 1 and self.blur_ksize_px % 2 == 1,
+             "odd and >= 1"),
+            ("min_area_px", self.min_area_px >= 1, ">= 1"),
+            ("roi_margin", self.roi_margin >= 1.0, ">= 1"),
+            ("roi_min_half_px", self.roi_min_half_px >= 4, ">= 4"),
+            ("diff_threshold", 1 <= self.diff_threshold <= 255, "[1, 255]"),
+            ("flood_fraction", 0.0 < self.flood_fraction <= 1.0, "(0, 1]"),
+            ("max_rotation_rad", self.max_rotation_rad > 0.0, "> 0"),
+            ("max_translation_m", self.max_translation_m > 0.0, "> 0"),
+            ("relearn_frames", self.relearn_frames >= 1, ">= 1"),
+        ]
+        for name, ok, allowed in checks:
+            if not ok:
+                raise ValueError(f"{name}={getattr(self, name)!r}: allowed range is {allowed}")
+
+
+class DetectorMode(Enum):
+    """What the foreground is computed from."""
+
+    UNTRAINED = "untrained"  # no background learned yet: colour only
+    MOG2 = "mog2"  # background model valid at the current pose
+    COLOUR_ONLY = "colour-only"  # camera moved or scene flooded: colour only, relearning
+
+
+@dataclass(frozen=True, eq=False)
+class Detection:
+    """A detected blob.
+
+    centroid_px: (2,) continuous pixel coordinates (pixel centres at +0.5) of eq. 11;
+    area_px: blob pixels (M00); mask: (H, W) uint8 full-frame blob mask (255 = ball);
+    bbox: (x, y, w, h) of the blob; roi: (x0, y0, x1, y1) searched; mode: foreground source.
+    """
+
+    centroid_px: NDArray[np.float64]
+    area_px: int
+    mask: NDArray[np.uint8]
+    bbox: tuple[int, int, int, int]
+    roi: tuple[int, int, int, int]
+    mode: DetectorMode
+    foreground_fraction: float
+
+
+def _pose_change(a: NDArray[np.float64], b: NDArray[np.float64]) -> tuple[float, float]:
+    """Rotation angle [rad] and translation [m] between two poses."""
+    rel = a[:3, :3].T @ b[:3, :3]
+    cos = max(-1.0, min(1.0, 0.5 * (float(np.trace(rel)) - 1.0)))
+    return math.acos(cos), float(np.linalg.norm(a[:3, 3] - b[:3, 3]))
+
+
+class BallDetector:
+    """Detects the ball in frames; stateful (background model, ego-motion handling)."""
+
+    def __init__(self, config: DetectorConfig = DetectorConfig()) -> None:
+        self.config = config
+        self._kernel = cv2.getStructuringElement(
+            cv2.MORPH_ELLIPSE, (config.kernel_px, config.kernel_px)
+        )
+        self._lower = np.array(config.hsv_lower, dtype=np.uint8)
+        self._upper = np.array(config.hsv_upper, dtype=np.uint8)
+        self.reset()
+
+    def _new_model(self) -> cv2.BackgroundSubtractorMOG2:
+        c = self.config
+        model = cv2.createBackgroundSubtractorMOG2(
+            history=c.history, varThreshold=c.var_threshold, detectShadows=c.detect_shadows
+        )
+        model.setNMixtures(c.nmixtures)
+        return model
+
+    def reset(self) -> None:
+        """Forget the background model."""
+        self._model: cv2.BackgroundSubtractorMOG2 | None = None
+        self._background: NDArray[np.uint8] | None = None
+        self._background_pose: NDArray[np.float64] | None = None
+        self._relearn_model: cv2.BackgroundSubtractorMOG2 | None = None
+        self._relearn_count = 0
+        self._last_pose: NDArray[np.float64] | None = None
+        self.mode = DetectorMode.UNTRAINED
+        self.last_foreground_fraction = 0.0
+        self.relearn_events = 0
+
+    # ---------------------------------------------------------------- background
+    def learn_background(self, frames: Iterable[Frame]) -> int:
+        """Learn the background from frames taken before the ball moves; returns how many."""
+        model = self._new_model()
+        n = 0
+        last: Frame | None = None
+        for frame in frames:
+            model.apply(frame.rgb, learningRate=-1.0)
+            last = frame
+            n += 1
+        if last is None:
+            raise ValueError("learn_background: got no frames")
+        self._install(model, last.camera_to_world)
+        return n
+
+    def _install(self, model: cv2.BackgroundSubtractorMOG2, pose: NDArray[np.float64]) -> None:
+        self._model = model
+        self._background = model.getBackgroundImage()
+        self._background_pose = pose.copy()
+        self._relearn_model = None
+        self._relearn_count = 0
+        self.mode = DetectorMode.MOG2
+
+    def _invalidate(self) -> None:
+        self.mode = DetectorMode.COLOUR_ONLY
+        self._relearn_model = None
+        self._relearn_count = 0
+        self.relearn_events += 1
+
+    def _update_pose_state(self, frame: Frame) -> bool:
+        """Switch to colour-only on a pose change; relearn once the pose is steady.
+
+        Returns True when this frame was consumed by the relearning model (detect it
+        colour-only).
+        """
+        c = self.config
+        pose = frame.camera_to_world
+        steady = True
+        if self._last_pose is not None:
+            rot, trans = _pose_change(self._last_pose, pose)
+            steady = rot <= c.max_rotation_rad and trans <= c.max_translation_m
+        self._last_pose = pose
+        if self.mode is DetectorMode.MOG2 and self._background_pose is not None:
+            rot, trans = _pose_change(self._background_pose, pose)
+            if rot > c.max_rotation_rad or trans > c.max_translation_m:
+                self._invalidate()
+        if self.mode is not DetectorMode.COLOUR_ONLY:
+            return False
+        if not steady:
+            self._relearn_model, self._relearn_count = None, 0
+            return True
+        if self._relearn_model is None:
+            self._relearn_model = self._new_model()
+        self._relearn_model.apply(frame.rgb, learningRate=-1.0)
+        self._relearn_count += 1
+        if self._relearn_count >= c.relearn_frames:
+            self._install(self._relearn_model, pose)
+        return True
+
+    # ---------------------------------------------------------------- detection
+    def _clean(self, fg: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        c = self.config
+        fg = np.where(fg == 255, np.uint8(255), np.uint8(0)) if c.detect_shadows else fg
+        if c.erode_iterations:
+            fg = cv2.erode(fg, self._kernel, iterations=c.erode_iterations)
+        if c.dilate_iterations:
+            fg = cv2.dilate(fg, self._kernel, iterations=c.dilate_iterations)
+        if c.blur_ksize_px > 1:
+            fg = cv2.GaussianBlur(fg, (c.blur_ksize_px, c.blur_ksize_px), 0)
+        _, fg = cv2.threshold(fg, 64, 255, cv2.THRESH_BINARY)
+        return fg
+
+    def _colour(self, rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
+        return cv2.inRange(hsv, self._lower, self._upper)
+
+    def detect(
+        self,
+        frame: Frame,
+        predicted_px: NDArray[np.float64] | None = None,
+        expected_radius_px: float | None = None,
+    ) -> Detection | None:
+        """Detect the ball; with predicted_px (and expected_radius_px) only inside an ROI."""
+        c = self.config
+        h, w = frame.rgb.shape[:2]
+        consumed = self._update_pose_state(frame)
+        use_roi = predicted_px is not None and bool(np.all(np.isfinite(predicted_px)))
+        if use_roi:
+            assert predicted_px is not None
+            radius = expected_radius_px if expected_radius_px and expected_radius_px > 0 else 10.0
+            half = int(max(c.roi_margin * radius, c.roi_min_half_px))
+            cu, cv_ = int(predicted_px[0]), int(predicted_px[1])
+            x0, x1 = max(cu - half, 0), min(cu + half + 1, w)
+            y0, y1 = max(cv_ - half, 0), min(cv_ + half + 1, h)
+            if x0 >= x1 or y0 >= y1:
+                use_roi = False
+        if not use_roi:
+            x0, y0, x1, y1 = 0, 0, w, h
+        roi_rgb = frame.rgb[y0:y1, x0:x1]
+        colour = self._colour(roi_rgb)
+        mode = self.mode
+        if mode is DetectorMode.MOG2 and not consumed:
+            assert self._model is not None and self._background is not None
+            if use_roi:
+                diff = cv2.absdiff(roi_rgb, self._background[y0:y1, x0:x1])
+                fg = np.where(diff.max(axis=2) > c.diff_threshold, np.uint8(255), np.uint8(0))
+            else:
+                fg = self._model.apply(frame.rgb, learningRate=c.learning_rate)
+            fg = self._clean(fg)
+            fraction = float(np.count_nonzero(fg)) / fg.size
+            self.last_foreground_fraction = fraction
+            if not use_roi and fraction > c.flood_fraction:
+                self._invalidate()
+                mode = DetectorMode.COLOUR_ONLY
+                mask = colour
+            else:
+                mask = cv2.bitwise_and(fg, colour)
+        else:
+            mode = DetectorMode.UNTRAINED if mode is DetectorMode.UNTRAINED else (
+                DetectorMode.COLOUR_ONLY)
+            self.last_foreground_fraction = float("nan")
+            mask = colour
+            fraction = float("nan")
+        return self._largest_blob(mask, (x0, y0, x1, y1), (h, w), mode, fraction)
+
+    def _largest_blob(
+        self, mask: NDArray[np.uint8], roi: tuple[int, int, int, int], shape: tuple[int, int],
+        mode: DetectorMode, fraction: float,
+    ) -> Detection | None:
+        contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+        if not contours:
+            return None
+        best = max(contours, key=cv2.contourArea)
+        bx, by, bw, bh = cv2.boundingRect(best)
+        blob = np.zeros((bh, bw), dtype=np.uint8)
+        cv2.drawContours(blob, [best], -1, 255, thickness=cv2.FILLED, offset=(-bx, -by))
+        blob = cv2.bitwise_and(blob, mask[by : by + bh, bx : bx + bw])
+        m = cv2.moments(blob, binaryImage=True)
+        area = int(round(m["m00"]))
+        if area < self.config.min_area_px:
+            return None
+        x0, y0 = roi[0], roi[1]
+        # eq. 11 over pixel indices, + 0.5 to continuous coordinates (pixel centres)
+        centroid = np.array(
+            [x0 + bx + m["m10"] / m["m00"] + 0.5, y0 + by + m["m01"] / m["m00"] + 0.5]
+        )
+        full = np.zeros(shape, dtype=np.uint8)
+        full[y0 + by : y0 + by + bh, x0 + bx : x0 + bx + bw] = blob
+        return Detection(
+            centroid_px=centroid, area_px=area, mask=full, bbox=(x0 + bx, y0 + by, bw, bh),
+            roi=roi, mode=mode, foreground_fraction=fraction,
+        )

@@ -1,0 +1,257 @@
+"""Pixel <-> camera <-> world geometry and the ball's 3D measurement.
+
+Paper 003 section III-A: "We then calculate the 3D position P of the object using a small
+neighborhood of the corresponding C pixel [eq. 11] in the depth image". Readings taken here:
+the neighbourhood statistic is the median of the valid depth pixels (0 and non-finite
+ignored) inside the blob mask when given, in a window that grows until enough are valid;
+the depth lies on the ball's surface, so the centre is one radius further along the ray;
+the centroid of the projected disc is corrected for perspective (the image of a sphere is
+an ellipse whose centre lies farther from the principal point than the centre's projection).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from perception.frame import Frame, Intrinsics, depth_sigma_m
+
+__all__ = [
+    "DepthWindowConfig",
+    "Measurement",
+    "MeasurementConfig",
+    "backproject",
+    "ball_measurement",
+    "camera_points_to_pixels",
+    "pixel_rays",
+    "project_world_points",
+    "robust_depth",
+    "sphere_centre_direction",
+    "transform_points",
+    "world_to_camera",
+]
+
+
+def transform_points(transform: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray:
+    """Apply a 4x4 transform to (N, 3) or (3,) points."""
+    pts = np.asarray(points, dtype=np.float64)
+    return pts @ transform[:3, :3].T + transform[:3, 3]
+
+
+def world_to_camera(camera_to_world: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Inverse of a rigid camera_to_world transform."""
+    inv = np.eye(4)
+    rot = camera_to_world[:3, :3]
+    inv[:3, :3] = rot.T
+    inv[:3, 3] = -rot.T @ camera_to_world[:3, 3]
+    return inv
+
+
+def pixel_rays(intrinsics: Intrinsics, uv: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Rays (x, y, 1) in the optical frame through continuous pixel coordinates (N, 2) or (2,)."""
+    uv = np.asarray(uv, dtype=np.float64)
+    x = (uv[..., 0] - intrinsics.cx) / intrinsics.fx
+    y = (uv[..., 1] - intrinsics.cy) / intrinsics.fy
+    return np.stack([x, y, np.ones_like(x)], axis=-1)
+
+
+def backproject(intrinsics: Intrinsics, uv: NDArray[np.float64], z_m: NDArray | float) -> NDArray:
+    """Camera-frame points at depth z_m [m] (optical z) seen at pixel coordinates uv."""
+    return pixel_rays(intrinsics, uv) * np.asarray(z_m, dtype=np.float64)[..., None]
+
+
+def camera_points_to_pixels(
+    intrinsics: Intrinsics, points_cam: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Continuous pixel coordinates (N, 2) and depths z (N,) of camera-frame points."""
+    p = np.asarray(points_cam, dtype=np.float64)
+    z = p[..., 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = intrinsics.fx * p[..., 0] / z + intrinsics.cx
+        v = intrinsics.fy * p[..., 1] / z + intrinsics.cy
+    return np.stack([u, v], axis=-1), z
+
+
+def project_world_points(
+    intrinsics: Intrinsics, camera_to_world: NDArray[np.float64], points_world: NDArray
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Pixel coordinates and optical depth of world points (z <= 0: behind the camera)."""
+    return camera_points_to_pixels(
+        intrinsics, transform_points(world_to_camera(camera_to_world), points_world)
+    )
+
+
+@dataclass(frozen=True)
+class DepthWindowConfig:
+    """Median depth over a window around the centroid.
+
+    half_window_px: initial half size (window 2 h + 1); max_half_window_px: largest one tried;
+    min_valid: fewest valid pixels accepted.
+    """
+
+    half_window_px: int = 2
+    max_half_window_px: int = 8
+    min_valid: int = 5
+
+    def __post_init__(self) -> None:
+        if self.half_window_px < 0:
+            raise ValueError(f"half_window_px={self.half_window_px}: allowed range is >= 0")
+        if self.max_half_window_px < self.half_window_px:
+            raise ValueError(
+                f"max_half_window_px={self.max_half_window_px}: allowed range is "
+                f">= half_window_px ({self.half_window_px})"
+            )
+        if self.min_valid < 1:
+            raise ValueError(f"min_valid={self.min_valid}: allowed range is >= 1")
+
+
+def robust_depth(
+    depth: NDArray[np.float32],
+    uv: NDArray[np.float64],
+    config: DepthWindowConfig = DepthWindowConfig(),
+    mask: NDArray[np.uint8] | None = None,
+) -> tuple[float, int] | None:
+    """Median of valid depth [m] around continuous pixel uv, and how many pixels it used.
+
+    Valid: finite and > 0 (and inside ``mask`` where given). The window doubles from
+    half_window_px up to max_half_window_px until min_valid pixels are valid; None if never.
+    """
+    h, w = depth.shape
+    col = int(math.floor(uv[0]))
+    row = int(math.floor(uv[1]))
+    half = config.half_window_px
+    while True:
+        r0, r1 = max(row - half, 0), min(row + half + 1, h)
+        c0, c1 = max(col - half, 0), min(col + half + 1, w)
+        if r0 < r1 and c0 < c1:
+            patch = depth[r0:r1, c0:c1]
+            valid = np.isfinite(patch) & (patch > 0.0)
+            if mask is not None:
+                valid &= mask[r0:r1, c0:c1] > 0
+            n = int(np.count_nonzero(valid))
+            if n >= config.min_valid:
+                return float(np.median(patch[valid])), n
+        if half >= config.max_half_window_px:
+            return None
+        half = min(max(2 * half, half + 1), config.max_half_window_px)
+
+
+def sphere_centre_direction(
+    intrinsics: Intrinsics, centroid_uv: NDArray[np.float64], centre_range_m: float,
+    radius_m: float, iterations: int = 3,
+) -> NDArray[np.float64]:
+    """Unit ray (optical frame) to a sphere's centre from the centroid of its image.
+
+    A sphere at angle theta off the optical axis with angular radius alpha
+    (sin alpha = r / D) images to an ellipse spanning tan(theta -+ alpha) along the radial
+    direction, so its centroid sits at (tan(theta + alpha) + tan(theta - alpha)) / 2
+    (normalised image coordinates), not at tan(theta). Solved for theta by Newton steps.
+    """
+    ray = pixel_rays(intrinsics, centroid_uv)
+    rho_c = math.hypot(ray[0], ray[1])
+    if rho_c < 1e-12 or centre_range_m <= radius_m:
+        return ray / np.linalg.norm(ray)
+    alpha = math.asin(radius_m / centre_range_m)
+    theta = math.atan(rho_c)
+    for _ in range(iterations):
+        g = 0.5 * (math.tan(theta + alpha) + math.tan(theta - alpha)) - rho_c
+        dg = 0.5 / math.cos(theta + alpha) ** 2 + 0.5 / math.cos(theta - alpha) ** 2
+        theta -= g / dg
+    rho = math.tan(theta)
+    centre_ray = np.array([ray[0] * rho / rho_c, ray[1] * rho / rho_c, 1.0])
+    return centre_ray / np.linalg.norm(centre_ray)
+
+
+@dataclass(frozen=True)
+class MeasurementConfig:
+    """How a detection becomes a 3D measurement.
+
+    ball_radius_m: ball radius [m]; pixel_sigma_px: centroid noise [px]; depth_sigma_floor_m:
+    smallest range sigma used [m] (quantisation, surface curvature inside the window);
+    perspective_correction: correct the centroid for the sphere's perspective ellipse.
+    """
+
+    ball_radius_m: float = 0.1
+    pixel_sigma_px: float = 0.5
+    depth_sigma_floor_m: float = 0.0005
+    perspective_correction: bool = True
+    window: DepthWindowConfig = DepthWindowConfig()
+
+    def __post_init__(self) -> None:
+        if not (0.0 < self.ball_radius_m < 2.0):
+            raise ValueError(f"ball_radius_m={self.ball_radius_m}: allowed range is (0, 2) m")
+        if not (0.0 < self.pixel_sigma_px < 100.0):
+            raise ValueError(f"pixel_sigma_px={self.pixel_sigma_px}: allowed range is (0, 100)")
+        if not (0.0 <= self.depth_sigma_floor_m < 1.0):
+            raise ValueError(
+                f"depth_sigma_floor_m={self.depth_sigma_floor_m}: allowed range is [0, 1) m"
+            )
+
+
+@dataclass(frozen=True, eq=False)
+class Measurement:
+    """A 3D ball-centre measurement in the world frame.
+
+    position_world: (3,) [m]; covariance_world: (3, 3) [m^2], long along the viewing ray;
+    surface_depth_m: median depth used [m]; n_depth_pixels: pixels in the median;
+    stamp_s: frame stamp [s].
+    """
+
+    position_world: NDArray[np.float64]
+    covariance_world: NDArray[np.float64]
+    surface_depth_m: float
+    n_depth_pixels: int
+    stamp_s: float
+
+
+def ball_measurement(
+    frame: Frame,
+    centroid_uv: NDArray[np.float64],
+    config: MeasurementConfig = MeasurementConfig(),
+    mask: NDArray[np.uint8] | None = None,
+) -> Measurement | None:
+    """Ball centre in the world from a centroid (eq. 11) and the depth around it; None if no
+    valid depth (e.g. inside the sensor's minimum range)."""
+    found = robust_depth(frame.depth, centroid_uv, config.window, mask)
+    if found is None:
+        # The blob mask can miss the depth pixels near the rim: retry without it.
+        if mask is None:
+            return None
+        found = robust_depth(frame.depth, centroid_uv, config.window, None)
+        if found is None:
+            return None
+    z, n = found
+    intr = frame.intrinsics
+    ray = pixel_rays(intr, centroid_uv)
+    surface_range = z * float(np.linalg.norm(ray))
+    centre_range = surface_range + config.ball_radius_m
+    if config.perspective_correction:
+        direction = sphere_centre_direction(intr, centroid_uv, centre_range, config.ball_radius_m)
+    else:
+        direction = ray / np.linalg.norm(ray)
+    centre_cam = direction * centre_range
+    # Covariance: range noise from the depth model (median of n samples: 1.2533 sigma/sqrt n),
+    # lateral noise from the centroid's pixel noise.
+    sigma_range = max(
+        float(depth_sigma_m(z)) * 1.2533 / math.sqrt(n) * float(np.linalg.norm(ray)),
+        config.depth_sigma_floor_m,
+    )
+    sigma_lat = centre_range * config.pixel_sigma_px / math.sqrt(intr.fx * intr.fy)
+    e3 = direction
+    helper = np.array([1.0, 0.0, 0.0]) if abs(e3[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    e1 = np.cross(e3, helper)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(e3, e1)
+    basis = np.column_stack([e1, e2, e3])  # (3, 3)
+    cov_cam = basis @ np.diag([sigma_lat**2, sigma_lat**2, sigma_range**2]) @ basis.T
+    rot = frame.camera_to_world[:3, :3]
+    return Measurement(
+        position_world=transform_points(frame.camera_to_world, centre_cam),
+        covariance_world=rot @ cov_cam @ rot.T,
+        surface_depth_m=z,
+        n_depth_pixels=n,
+        stamp_s=frame.stamp_s,
+    )

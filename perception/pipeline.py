@@ -1,0 +1,139 @@
+"""The per-frame perception chain: detect (eq. 11) -> 3D measurement -> estimator.
+
+One call per frame: ``PerceptionPipeline.process(frame)``. Once a track exists the
+detector searches only a region of interest around the predicted ball (projected with the
+frame's own pose, so the ROI follows ego-motion).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from perception.detector import BallDetector, Detection, DetectorConfig
+from perception.frame import Frame
+from perception.geometry import (
+    Measurement,
+    MeasurementConfig,
+    ball_measurement,
+    project_world_points,
+)
+from perception.tracker import (
+    BallEstimate,
+    FiniteDifferenceConfig,
+    TrackerConfig,
+    make_estimator,
+)
+
+__all__ = ["PerceptionPipeline", "PerceptionResult", "PipelineConfig"]
+
+
+@dataclass(frozen=True)
+class PipelineConfig:
+    """Whole perception chain. estimator: "kf" or "finite-diff"; use_roi: search only around
+    the prediction once tracking; roi_sigma_gain: the ROI half size also grows by this many
+    predicted position sigmas (projected to pixels); min_completeness / max_completeness:
+    a blob whose area is outside these fractions of the disc expected at its measured range
+    (partly hidden, out of view, merged) gives no measurement."""
+
+    detector: DetectorConfig = field(default_factory=DetectorConfig)
+    measurement: MeasurementConfig = field(default_factory=MeasurementConfig)
+    estimator: Literal["kf", "finite-diff"] = "kf"
+    tracker: TrackerConfig = field(default_factory=TrackerConfig)
+    finite_difference: FiniteDifferenceConfig = field(default_factory=FiniteDifferenceConfig)
+    use_roi: bool = True
+    roi_sigma_gain: float = 3.0
+    min_completeness: float = 0.6
+    max_completeness: float = 1.6
+
+    def __post_init__(self) -> None:
+        if not (0.0 <= self.min_completeness < 1.0):
+            raise ValueError(f"min_completeness={self.min_completeness}: allowed range is [0, 1)")
+        if not (self.max_completeness > 1.0):
+            raise ValueError(f"max_completeness={self.max_completeness}: allowed range is > 1")
+        if self.estimator not in ("kf", "finite-diff"):
+            raise ValueError(f"estimator={self.estimator!r}: allowed values are 'kf', "
+                             "'finite-diff'")
+        if self.roi_sigma_gain < 0.0:
+            raise ValueError(f"roi_sigma_gain={self.roi_sigma_gain}: allowed range is >= 0")
+
+
+@dataclass(frozen=True, eq=False)
+class PerceptionResult:
+    """What one frame produced (each may be None)."""
+
+    stamp_s: float
+    detection: Detection | None
+    measurement: Measurement | None
+    estimate: BallEstimate | None
+
+
+class PerceptionPipeline:
+    """Detector + geometry + estimator, stateful across frames."""
+
+    def __init__(self, config: PipelineConfig = PipelineConfig()) -> None:
+        self.config = config
+        self.detector = BallDetector(config.detector)
+        est_cfg = config.tracker if config.estimator == "kf" else config.finite_difference
+        self.estimator = make_estimator(config.estimator, est_cfg)
+
+    def learn_background(self, frames: Iterable[Frame]) -> int:
+        """Learn the detector's background from frames before the ball moves."""
+        return self.detector.learn_background(frames)
+
+    def reset(self) -> None:
+        self.detector.reset()
+        self.estimator.reset()
+
+    def completeness(self, frame: Frame, detection: Detection, measurement: Measurement) -> float:
+        """Blob area over the area of the sphere's image at the measured position."""
+        r = self.config.measurement.ball_radius_m
+        c2w = frame.camera_to_world
+        centre_cam = (measurement.position_world - c2w[:3, 3]) @ c2w[:3, :3]
+        d = float(np.linalg.norm(centre_cam))
+        if d <= r:
+            return 0.0
+        f = math.sqrt(frame.intrinsics.fx * frame.intrinsics.fy)
+        cos_theta = centre_cam[2] / d
+        # image of a sphere: ellipse with semi-axes f tan(alpha)/cos(theta)... (small-angle
+        # form: area = pi (f r / sqrt(d^2 - r^2))^2 / cos^3 theta)
+        radius_px = f * r / math.sqrt(d * d - r * r)
+        expected = math.pi * radius_px**2 / max(cos_theta, 1e-3) ** 3
+        return detection.area_px / expected
+
+    def _roi(self, frame: Frame) -> tuple[np.ndarray | None, float | None]:
+        if not (self.config.use_roi and self.estimator.is_tracking):
+            return None, None
+        pred = self.estimator.predict(frame.stamp_s)
+        if pred is None:
+            return None, None
+        uv, z = project_world_points(frame.intrinsics, frame.camera_to_world, pred.position[None])
+        r = self.config.measurement.ball_radius_m
+        if not (z[0] > r) or not np.all(np.isfinite(uv)):
+            return None, None
+        f = math.sqrt(frame.intrinsics.fx * frame.intrinsics.fy)
+        sigma_m = math.sqrt(float(np.max(np.linalg.eigvalsh(pred.covariance[:3, :3]))))
+        radius_px = f * r / float(z[0])
+        margin_px = f * self.config.roi_sigma_gain * sigma_m / float(z[0])
+        return uv[0], radius_px + margin_px / self.config.detector.roi_margin
+
+    def process(self, frame: Frame) -> PerceptionResult:
+        centre, radius_px = self._roi(frame)
+        detection = self.detector.detect(frame, centre, radius_px)
+        if detection is None and centre is not None:
+            detection = self.detector.detect(frame)  # lost in the ROI: search the full frame
+        measurement = None
+        if detection is not None:
+            measurement = ball_measurement(
+                frame, detection.centroid_px, self.config.measurement, detection.mask
+            )
+            if measurement is not None:
+                ratio = self.completeness(frame, detection, measurement)
+                if not (self.config.min_completeness <= ratio <= self.config.max_completeness):
+                    measurement = None
+        estimate = self.estimator.update(frame.stamp_s, measurement)
+        return PerceptionResult(frame.stamp_s, detection, measurement, estimate)
