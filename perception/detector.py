@@ -245,7 +245,8 @@ class BallDetector:
     # ---------------------------------------------------------------- detection
     def _clean(self, fg: NDArray[np.uint8]) -> NDArray[np.uint8]:
         c = self.config
-        fg = np.where(fg == 255, np.uint8(255), np.uint8(0)) if c.detect_shadows else fg
+        if c.detect_shadows:  # MOG2 marks shadows 127: drop them
+            _, fg = cv2.threshold(fg, 200, 255, cv2.THRESH_BINARY)
         if c.erode_iterations:
             fg = cv2.erode(fg, self._kernel, iterations=c.erode_iterations)
         if c.dilate_iterations:
@@ -287,8 +288,9 @@ class BallDetector:
         if mode is DetectorMode.MOG2 and not consumed:
             assert self._model is not None and self._background is not None
             if use_roi:
-                diff = cv2.absdiff(roi_rgb, self._background[y0:y1, x0:x1])
-                fg = np.where(diff.max(axis=2) > c.diff_threshold, np.uint8(255), np.uint8(0))
+                d0, d1, d2 = cv2.split(cv2.absdiff(roi_rgb, self._background[y0:y1, x0:x1]))
+                diff = cv2.max(cv2.max(d0, d1), d2)
+                _, fg = cv2.threshold(diff, c.diff_threshold, 255, cv2.THRESH_BINARY)
             else:
                 fg = self._model.apply(frame.rgb, learningRate=c.learning_rate)
             fg = self._clean(fg)
