@@ -6,6 +6,18 @@ Modules: :mod:`~optobal.balance.lyapunov` (eq. 4, 6-9, 18, 26-27),
 Readings of the ambiguous equations are in ``docs/balance.md``.
 """
 
+from optobal.balance.impact import (
+    STANDARD_GRAVITY,
+    CoMTarget,
+    ImpactPrediction,
+    com_acceleration,
+    com_target,
+    com_velocity_after_impact,
+    compression,
+    contact_time,
+    impact_point_stiffness,
+    predict_impact,
+)
 from optobal.balance.impedance import (
     DEFAULT_MIN_WEIGHT,
     ImpedanceGains,
@@ -42,9 +54,20 @@ from optobal.balance.lyapunov import (
     operating_range_samples,
     t_d_matrix,
 )
+from optobal.balance.trigger import (
+    first_arrival_time,
+    reaches_in_time,
+    time_to_impact,
+    time_to_impact_from_trajectory,
+    trigger_condition,
+    validate_gamma_m,
+)
 
 __all__ = [
     "DEFAULT_MIN_WEIGHT",
+    "STANDARD_GRAVITY",
+    "CoMTarget",
+    "ImpactPrediction",
     "ImpedanceGains",
     "KpMax",
     "KpMin",
@@ -53,15 +76,22 @@ __all__ = [
     "StiffnessStep",
     "block_inertia",
     "closed_loop_stiffness",
+    "com_acceleration",
+    "com_target",
+    "com_velocity_after_impact",
+    "compression",
+    "contact_time",
     "convergent_gains",
     "damping_weights",
     "divergent_gains",
     "double_support_selection",
     "energy_sign",
+    "first_arrival_time",
     "gravity_jacobian_fd",
     "gravity_stiffness_bound",
     "gravity_stiffness_bound_from_fn",
     "h_matrix",
+    "impact_point_stiffness",
     "k_d_max",
     "k_d_min",
     "k_p_max_from_saturation",
@@ -71,9 +101,15 @@ __all__ = [
     "lyapunov_energy",
     "min_eigenvalue",
     "operating_range_samples",
+    "predict_impact",
     "rate_limited_stiffness",
+    "reaches_in_time",
     "stiffness_band",
     "stiffness_may_rise",
     "stiffness_weights",
     "t_d_matrix",
+    "time_to_impact",
+    "time_to_impact_from_trajectory",
+    "trigger_condition",
+    "validate_gamma_m",
 ]
