@@ -1,0 +1,179 @@
+"""Parameters and names of the paper-002 quadruped (Khorram & Moosavian 2015, Table 1).
+
+One place for the robot's facts: geometry, masses, gait and optimiser settings, and
+the MJCF element names the controller reads or drives.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+# Standard gravity [m/s^2].
+GRAVITY_M_S2 = 9.81
+
+# Paper leg numbering 1..4 (Fig. 6 colours: left front, left hind, right hind, right
+# front), so that the trot diagonals are legs 1-3 (LF-RH) and 2-4 (LH-RF). Index i here
+# is paper leg i + 1.
+LEG_NAMES: tuple[str, str, str, str] = ("lf", "lh", "rh", "rf")
+DIAGONAL_13: tuple[int, int] = (0, 2)
+DIAGONAL_24: tuple[int, int] = (1, 3)
+DIAGONALS: tuple[tuple[int, int], tuple[int, int]] = (DIAGONAL_13, DIAGONAL_24)
+
+# MJCF names (the robot file uses exactly these; tests check that they exist).
+BASE_BODY = "base"
+ROOT_JOINT = "root"
+HOME_KEY = "home"
+TERRAIN_HFIELD = "terrain"
+JOINT_ROLES: tuple[str, str, str] = ("hip_pitch", "hip_roll", "knee")
+
+
+def joint_name(leg: int, role: str) -> str:
+    """MJCF name of one leg joint (and of its actuator), e.g. ``lf_hip_pitch``."""
+    return f"{LEG_NAMES[leg]}_{role}"
+
+
+def foot_site_name(leg: int) -> str:
+    """MJCF name of the site at the centre of the foot sphere of ``leg``."""
+    return f"{LEG_NAMES[leg]}_foot"
+
+
+def thigh_body_name(leg: int) -> str:
+    return f"{LEG_NAMES[leg]}_thigh"
+
+
+def shank_body_name(leg: int) -> str:
+    return f"{LEG_NAMES[leg]}_shank"
+
+
+JOINT_NAMES: tuple[str, ...] = tuple(joint_name(leg, r) for leg in range(4) for r in JOINT_ROLES)
+
+
+def _positive(name: str, value: float) -> None:
+    if not (math.isfinite(value) and value > 0.0):
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class RobotGeometry:
+    """Geometry and masses of the Table 1 quadruped (values from Table 1 unless noted).
+
+    Body frame: origin at the body's centre (= its CoM), x forward, z up. Hips sit at
+    the body's four corners at mid-height (paper Fig. 5 shows the legs at the corners;
+    the height of the hip axes inside the body is not given: mid-height is our choice).
+    """
+
+    body_mass_kg: float = 10.0
+    body_length_m: float = 0.8
+    body_width_m: float = 0.3
+    body_height_m: float = 0.15
+    thigh_length_m: float = 0.4
+    thigh_mass_kg: float = 0.1
+    thigh_com_m: float = 0.2
+    shank_length_m: float = 0.6
+    shank_mass_kg: float = 0.1
+    shank_com_m: float = 0.3
+    # Not in the paper: a 2 cm foot sphere, small beside the 1 m leg; the shank length
+    # runs from the knee axis to the sphere's centre.
+    foot_radius_m: float = 0.02
+
+    def __post_init__(self) -> None:
+        for name in (
+            "body_mass_kg",
+            "body_length_m",
+            "body_width_m",
+            "body_height_m",
+            "thigh_length_m",
+            "thigh_mass_kg",
+            "shank_length_m",
+            "shank_mass_kg",
+            "foot_radius_m",
+        ):
+            _positive(name, getattr(self, name))
+        if not 0.0 <= self.thigh_com_m <= self.thigh_length_m:
+            raise ValueError(
+                f"thigh_com_m must lie in [0, thigh_length_m={self.thigh_length_m}], "
+                f"got {self.thigh_com_m}"
+            )
+        if not 0.0 <= self.shank_com_m <= self.shank_length_m:
+            raise ValueError(
+                f"shank_com_m must lie in [0, shank_length_m={self.shank_length_m}], "
+                f"got {self.shank_com_m}"
+            )
+
+    @property
+    def leg_length_m(self) -> float:
+        """Hip-to-foot-centre length with the knee straight [m]."""
+        return self.thigh_length_m + self.shank_length_m
+
+    @property
+    def total_mass_kg(self) -> float:
+        return self.body_mass_kg + 4.0 * (self.thigh_mass_kg + self.shank_mass_kg)
+
+    def hip_offsets_m(self) -> np.ndarray:
+        """Hip positions in the body frame, (4, 3), legs in paper order LF, LH, RH, RF."""
+        hx = 0.5 * self.body_length_m
+        hy = 0.5 * self.body_width_m
+        return np.array([[hx, hy, 0.0], [-hx, hy, 0.0], [-hx, -hy, 0.0], [hx, -hy, 0.0]])
+
+
+@dataclass(frozen=True)
+class GaitParams:
+    """Trot and CoG-optimiser settings.
+
+    Table 1 gives q_weight, r_weight and swing_height_m; the paper text gives the
+    0.4 s step; cog_height_m = 0.7 m reproduces omega = 0.0714 s^2 of eq. 36
+    (omega = h / g with zero initial CoG acceleration). The other values are ours:
+    sample_time_s (the paper's simulation value is not given; its experiment used
+    33 ms), dwell_s (the four-support phases at start and end, length not given),
+    stride_m (Fig. 8: about 0.2 m/s, i.e. 0.08 m of body travel per 0.4 s step, so a
+    0.16 m swing) and min_clearance_m.
+    """
+
+    step_time_s: float = 0.4
+    swing_height_m: float = 0.1
+    stride_m: float = 0.16
+    n_steps: int = 8
+    dwell_s: float = 1.0
+    sample_time_s: float = 0.01
+    q_weight: float = 1.0
+    r_weight: float = 1e-6
+    cog_height_m: float = 0.7
+    min_clearance_m: float = 0.02
+    gravity_m_s2: float = GRAVITY_M_S2
+
+    def __post_init__(self) -> None:
+        for name in (
+            "step_time_s",
+            "swing_height_m",
+            "dwell_s",
+            "sample_time_s",
+            "q_weight",
+            "r_weight",
+            "cog_height_m",
+            "gravity_m_s2",
+        ):
+            _positive(name, getattr(self, name))
+        if not (math.isfinite(self.stride_m) and self.stride_m >= 0.0):
+            raise ValueError(f"stride_m must be a finite number >= 0, got {self.stride_m!r}")
+        if not (math.isfinite(self.min_clearance_m) and self.min_clearance_m >= 0.0):
+            raise ValueError(
+                f"min_clearance_m must be a finite number >= 0, got {self.min_clearance_m!r}"
+            )
+        if not (isinstance(self.n_steps, int) and self.n_steps >= 2):
+            raise ValueError(f"n_steps must be an integer >= 2, got {self.n_steps!r}")
+        ratio = self.step_time_s / self.sample_time_s
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 4:
+            raise ValueError(
+                f"step_time_s / sample_time_s must be an integer >= 4, got {ratio:.6g}"
+            )
+        ratio = self.dwell_s / self.sample_time_s
+        if abs(ratio - round(ratio)) > 1e-9:
+            raise ValueError(f"dwell_s / sample_time_s must be an integer, got {ratio:.6g}")
+
+    @property
+    def omega_s2(self) -> float:
+        """omega of eq. 10 for a CoG cog_height_m above the ZMP at rest [s^2] (eq. 36)."""
+        return self.cog_height_m / self.gravity_m_s2

@@ -1,0 +1,135 @@
+"""Swing-foot paths of paper 002 (eq. 29-34): clamped cubic splines through waypoints.
+
+A swing from P_i to P_f passes through three waypoints (eq. 29): the apex P_mid,
+swing_height_m above the chord's midpoint along the chord's normal in the vertical
+plane (eq. 30-31), and the midpoints P_midi, P_midf between it and the ends (eq. 32).
+Four cubics, one per quarter of the swing time, continuous in position, velocity and
+acceleration at the waypoints and at rest at both ends (eq. 33-34): exactly a clamped
+cubic spline.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from .terrain import Terrain
+
+# Largest number of times the apex is raised to clear the terrain before giving up,
+# and the least raise per try [m] (so 100 tries span the 1 m apex limit).
+MAX_LIFT_ITERATIONS = 100
+LIFT_STEP_M = 0.01
+# Samples per swing used to check clearance (1 mm of travel per sample for a 0.16 m
+# swing; features finer than this are below the height field's 1 cm grid anyway).
+CLEARANCE_SAMPLES = 200
+
+
+def clamped_spline(times_s: np.ndarray, waypoints_m: np.ndarray) -> CubicSpline:
+    """Piecewise cubic through ``waypoints_m`` (K, d) at ``times_s`` (K,), C2 at the
+    interior waypoints, zero velocity at both ends (eq. 33-34)."""
+    return CubicSpline(
+        np.asarray(times_s, float), np.asarray(waypoints_m, float), axis=0, bc_type="clamped"
+    )
+
+
+def swing_waypoints(p_start: np.ndarray, p_end: np.ndarray, height_m: float) -> np.ndarray:
+    """The five waypoints [P_i, P_midi, P_mid, P_midf, P_f] (5, 3) of eq. 29-32.
+
+    P_mid = (P_i + P_f) / 2 + h n, n the unit normal of the chord in the vertical plane
+    containing it (eq. 30: n = (-sin theta_i, cos theta_i) in x-z, theta_i the chord's
+    angle of eq. 31); n = z for a vertical-plane-free (purely vertical) chord.
+    """
+    p0 = np.asarray(p_start, dtype=float)
+    p1 = np.asarray(p_end, dtype=float)
+    chord = p1 - p0
+    ez = np.array([0.0, 0.0, 1.0])
+    length = float(np.linalg.norm(chord))
+    if length < 1e-12:
+        normal = ez
+    else:
+        u = chord / length
+        normal = ez - (ez @ u) * u
+        nn = float(np.linalg.norm(normal))
+        normal = ez if nn < 1e-9 else normal / nn
+    mid = 0.5 * (p0 + p1) + height_m * normal
+    return np.array([p0, 0.5 * (p0 + mid), mid, 0.5 * (mid + p1), p1])
+
+
+@dataclass(frozen=True)
+class SwingPath:
+    """One foot's swing: spline of the foot contact point over [t_start_s, t_end_s]."""
+
+    t_start_s: float
+    t_end_s: float
+    waypoints_m: np.ndarray
+    height_m: float
+    spline: CubicSpline
+
+    @property
+    def waypoint_times_s(self) -> np.ndarray:
+        return np.linspace(self.t_start_s, self.t_end_s, 5)
+
+    def __call__(self, t: float | np.ndarray, nu: int = 0) -> np.ndarray:
+        """Position (nu=0), velocity (1) or acceleration (2) at t, clipped to the swing."""
+        return self.spline(np.clip(t, self.t_start_s, self.t_end_s), nu)
+
+
+def plan_swing(
+    p_start: np.ndarray,
+    p_end: np.ndarray,
+    t_start_s: float,
+    t_end_s: float,
+    terrain: Terrain,
+    swing_height_m: float = 0.1,
+    clearance_m: float = 0.02,
+) -> SwingPath:
+    """Swing path from p_start to p_end (contact points on the terrain) over
+    [t_start_s, t_end_s], clearing the terrain.
+
+    Starts with swing_height_m (Table 1: h = 0.1 m). The path must stay above the
+    terrain by clearance_m x min(1, (phase / 0.25)^2), phase being the time from the
+    nearer end as a fraction of the swing: full clearance between the quarter
+    waypoints, shrinking quadratically (as the path does, leaving and meeting the
+    ground at rest) to zero at the ends. Where it does not, the apex is raised by
+    twice the worst deficit (at least 1 cm) and the spline recomputed (the paper picks
+    waypoints "based on the terrain equation" without a rule: this rule is ours).
+    Raises ValueError if no apex up to 1 m above the chord clears.
+    """
+    if not t_end_s > t_start_s:
+        raise ValueError(f"t_end_s must exceed t_start_s, got {t_start_s}, {t_end_s}")
+    times = np.linspace(t_start_s, t_end_s, 5)
+    ts = np.linspace(t_start_s, t_end_s, CLEARANCE_SAMPLES)[1:-1]
+    required = required_clearance_m(ts, t_start_s, t_end_s, clearance_m)
+    h = swing_height_m
+    for _ in range(MAX_LIFT_ITERATIONS):
+        wps = swing_waypoints(p_start, p_end, h)
+        spline = clamped_spline(times, wps)
+        path = spline(ts)
+        gap = path[:, 2] - terrain.height(path[:, 0], path[:, 1])
+        deficit = float(np.max(required - gap))
+        if deficit <= 0.0:
+            return SwingPath(t_start_s, t_end_s, wps, h, spline)
+        h += max(2.0 * deficit, LIFT_STEP_M)
+        if h > 1.0:
+            break
+    raise ValueError(
+        f"no swing path from {np.round(p_start, 3)} to {np.round(p_end, 3)} clears the "
+        f"terrain by {clearance_m} m with an apex below 1 m"
+    )
+
+
+def required_clearance_m(
+    t: np.ndarray, t_start_s: float, t_end_s: float, clearance_m: float
+) -> np.ndarray:
+    """Clearance demanded of a swing path at times t [m] (see ``plan_swing``)."""
+    phase = np.minimum(t - t_start_s, t_end_s - t) / (t_end_s - t_start_s)
+    return clearance_m * np.minimum(1.0, (np.clip(phase, 0.0, None) / 0.25) ** 2)
+
+
+def swing_clearance_m(path: SwingPath, terrain: Terrain, n: int = CLEARANCE_SAMPLES) -> np.ndarray:
+    """Height of the path above the terrain at n evenly spaced times [m]."""
+    ts = np.linspace(path.t_start_s, path.t_end_s, n)
+    p = path(ts)
+    return p[:, 2] - terrain.height(p[:, 0], p[:, 1])
