@@ -1,0 +1,468 @@
+"""Paper 002 (3D-ZMP trot): planner properties and the MuJoCo scene."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from optobal.controllers.quadruped_zmp3d import (
+    TERRAINS,
+    FootstepPlan,
+    GaitParams,
+    RobotGeometry,
+    Timeline,
+    cart_table_matrices,
+    clamped_spline,
+    leg_forward_kinematics,
+    leg_inverse_kinematics,
+    make_terrain,
+    max_step_length_m,
+    optimal_zmp_tracking,
+    plan_cog,
+    plan_swing,
+    plan_trot,
+    plan_trot_footholds,
+    point_mass_tumbling_moment,
+    stance_pair,
+    swing_waypoints,
+    switching_point,
+    zmp_from_cog,
+    zmp_reference,
+)
+from optobal.controllers.quadruped_zmp3d.params import (
+    BASE_BODY,
+    HOME_KEY,
+    JOINT_NAMES,
+    foot_site_name,
+    shank_body_name,
+    thigh_body_name,
+)
+from optobal.controllers.quadruped_zmp3d.scene import (
+    SCENE_FLAT_XML,
+    build_terrain_spec,
+    load_model,
+    ray_height,
+)
+from optobal.controllers.quadruped_zmp3d.swing import required_clearance_m, swing_clearance_m
+from optobal.controllers.quadruped_zmp3d.zmp import condensed_prediction, tracking_cost
+
+OMEGA = GaitParams().omega_s2
+GEOMETRY = RobotGeometry()
+
+
+# --- eq. 14-15: ZMP relation and the discrete cart-table model ---------------------
+
+
+def test_discrete_cart_table_reproduces_the_triple_integrator_under_piecewise_constant_jerk():
+    t_s = 0.02
+    a_d, b_d, c_d = cart_table_matrices(t_s, OMEGA)
+    rng = np.random.default_rng(1)
+    jerk = rng.normal(0.0, 5.0, 25)
+    x = np.array([0.3, -0.2, 0.5])
+    for u in jerk:
+        cont = solve_ivp(
+            lambda _t, s, u=u: [s[1], s[2], u], (0.0, t_s), x, rtol=1e-12, atol=1e-12
+        ).y[:, -1]
+        x = a_d @ x + b_d * u
+        np.testing.assert_allclose(x, cont, atol=1e-10)
+    # Output row is the cart-table ZMP p = P - omega P'' (eq. 14).
+    assert c_d @ x == pytest.approx(x[0] - OMEGA * x[2])
+
+
+def test_zmp_of_eq14_is_a_point_about_which_gravity_and_inertia_have_no_moment():
+    rng = np.random.default_rng(2)
+    g = 9.81
+    for _ in range(20):
+        cog = rng.uniform([-1, -1, 0.5], [1, 1, 1.0])
+        acc = rng.normal(0.0, 2.0, 3)
+        zmp = zmp_from_cog(cog, acc, OMEGA, g)
+        force = acc + np.array([0.0, 0.0, g])  # eq. 6: m (P'' + g)
+        np.testing.assert_allclose(np.cross(cog - zmp, force), 0.0, atol=1e-12)
+        assert zmp[2] == pytest.approx(cog[2] - OMEGA * (g + acc[2]))  # eq. 11
+
+
+# --- eq. 25-28: optimal tracking -----------------------------------------------------
+
+
+def _step_reference(n: int = 300) -> np.ndarray:
+    return np.where(np.arange(n) > 120, 0.12, 0.0)
+
+
+def test_optimal_tracking_meets_its_initial_state_and_terminal_zmp_exactly():
+    a_d, b_d, c_d = cart_table_matrices(0.01, OMEGA)
+    x0 = np.array([0.05, 0.1, -0.3])
+    y_final = 0.2  # deliberately off the reference's last value (0.12)
+    sol = optimal_zmp_tracking(x0, _step_reference(), y_final, a_d, b_d, c_d, 1.0, 1e-6)
+    np.testing.assert_allclose(sol.states[0], x0, atol=1e-12)
+    assert sol.output[-1] == pytest.approx(y_final, abs=1e-9)
+    # States obey eq. 15 step by step.
+    pred = sol.states[:-1] @ a_d.T + sol.jerk[:-1, None] * b_d[None, :]
+    np.testing.assert_allclose(sol.states[1:], pred, atol=1e-9)
+
+
+def test_optimal_tracking_is_the_minimum_among_all_inputs_meeting_the_terminal_condition():
+    n = 200
+    a_d, b_d, c_d = cart_table_matrices(0.01, OMEGA)
+    ref = _step_reference(n)
+    x0 = np.zeros(3)
+    sol = optimal_zmp_tracking(x0, ref, 0.12, a_d, b_d, c_d, 1.0, 1e-6)
+    phi, gamma = condensed_prediction(a_d, b_d, c_d, n)
+    u = sol.jerk[:-1]
+    np.testing.assert_allclose(phi @ x0 + gamma @ u, sol.output, atol=1e-10)
+    # Perturb within the terminal constraint's null space: cost never decreases.
+    c_last = gamma[-1] / np.linalg.norm(gamma[-1])
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        du = rng.normal(0.0, 1.0, n - 1)
+        du -= (du @ c_last) * c_last
+        for scale in (1e-3, 1.0):
+            u2 = u + scale * du
+            y2 = phi @ x0 + gamma @ u2
+            assert y2[-1] == pytest.approx(0.12, abs=1e-9)
+            assert tracking_cost(y2, ref, u2, 1.0, 1e-6) > sol.cost
+
+
+# --- footholds, switching points, ZMP reference, CoG path ---------------------------
+
+
+def test_switching_point_of_a_flat_rectangle_is_its_centre_and_not_skew():
+    lf, lh, rh, rf = np.array(
+        [[0.4, 0.15, 0], [-0.4, 0.15, 0], [-0.4, -0.15, 0], [0.4, -0.15, 0]], float
+    )
+    sw = switching_point(lf, rh, lh, rf)
+    np.testing.assert_allclose(sw.xy, [0.0, 0.0], atol=1e-12)
+    assert not sw.skew and sw.z_a == pytest.approx(0.0)
+
+
+def test_switching_point_of_staggered_flat_footholds_is_the_diagonals_intersection():
+    # Legs 2 and 4 stepped 0.08 m ahead: diagonal 1-3 y = (0.15/0.4) x meets diagonal
+    # 2-4 y = -(0.15/0.4) (x - 0.08) at x = 0.04, y = 0.015.
+    lf, rh = np.array([0.4, 0.15, 0.0]), np.array([-0.4, -0.15, 0.0])
+    lh, rf = np.array([-0.32, 0.15, 0.0]), np.array([0.48, -0.15, 0.0])
+    sw = switching_point(lf, rh, lh, rf)
+    np.testing.assert_allclose(sw.xy, [0.04, 0.015], atol=1e-12)
+
+
+def test_switching_point_of_intersecting_3d_diagonals_is_their_common_point():
+    common = np.array([0.1, 0.02, 0.3])
+    d1, d2 = np.array([0.8, 0.3, 0.2]), np.array([-0.8, 0.3, 0.05])
+    sw = switching_point(common + 0.5 * d1, common - 0.5 * d1, common - 0.4 * d2, common + 0.6 * d2)
+    np.testing.assert_allclose(sw.point_a, common, atol=1e-12)
+    np.testing.assert_allclose(sw.point_b, common, atol=1e-12)
+    assert not sw.skew
+
+
+def test_switching_point_of_skew_diagonals_has_one_xy_and_two_heights():
+    # Diagonal 1-3 rises from 0 to 0.2 m (0.1 m above the crossing); diagonal 2-4 is
+    # level at 0.15 m: same x-y crossing, two heights.
+    lf, rh = np.array([0.4, 0.15, 0.0]), np.array([-0.4, -0.15, 0.2])
+    lh, rf = np.array([-0.4, 0.15, 0.15]), np.array([0.4, -0.15, 0.15])
+    sw = switching_point(lf, rh, lh, rf)
+    np.testing.assert_allclose(sw.xy, [0.0, 0.0], atol=1e-12)
+    assert sw.skew
+    assert sw.z_a == pytest.approx(0.1)
+    assert sw.z_b == pytest.approx(0.15)
+    # Lowering 2-4 to 0.1 m makes the lines meet: no longer skew.
+    assert not switching_point(lf, rh, lh - [0, 0, 0.05], rf - [0, 0, 0.05]).skew
+
+
+def test_parallel_diagonals_have_no_switching_point():
+    with pytest.raises(ValueError, match="parallel"):
+        switching_point([0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0])
+
+
+def _distance_to_line(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    e = (b - a) / np.linalg.norm(b - a)
+    d = p - a
+    return float(np.linalg.norm(d - (d @ e) * e))
+
+
+@pytest.mark.parametrize("terrain_name", ["flat", "step", "rough"])
+def test_zmp_reference_lies_on_the_supporting_diagonal_during_every_step(terrain_name):
+    gait = GaitParams()
+    plan = plan_trot_footholds(make_terrain(terrain_name), GEOMETRY, gait)
+    tl = Timeline(gait.dwell_s, gait.step_time_s, plan.n_steps)
+    ref = zmp_reference(plan, tl)
+    for k in range(1, plan.n_steps + 1):
+        a, b = stance_pair(plan.swing_pairs[k - 1])
+        t0 = tl.step_start_s(k)
+        ts = np.linspace(t0 + 1e-6, t0 + gait.step_time_s - 1e-6, 15)
+        for p in ref.sample(ts):
+            assert _distance_to_line(p, plan.footholds[k, a], plan.footholds[k, b]) < 1e-9
+
+
+def test_zmp_reference_is_continuous_in_x_y_and_jumps_in_z_only_for_skew_diagonals():
+    gait = GaitParams()
+    plan = plan_trot_footholds(make_terrain("step"), GEOMETRY, gait)
+    ref = zmp_reference(plan, Timeline(gait.dwell_s, gait.step_time_s, plan.n_steps))
+    kt, kp = ref.knot_times_s, ref.knot_points
+    jumps = np.flatnonzero(np.diff(kt) == 0.0)
+    np.testing.assert_allclose(kp[jumps, :2], kp[jumps + 1, :2], atol=1e-12)
+    dz = np.abs(kp[jumps, 2] - kp[jumps + 1, 2])
+    assert dz.max() > 0.01  # one foot on the step, one below: skew diagonals
+    flat = plan_trot_footholds(make_terrain("flat"), GEOMETRY, gait)
+    fref = zmp_reference(flat, Timeline(gait.dwell_s, gait.step_time_s, flat.n_steps))
+    assert np.all(fref.knot_points[:, 2] == 0.0)
+
+
+@pytest.mark.parametrize("terrain_name", ["flat", "step", "rough"])
+def test_point_mass_tumbling_moment_about_the_supporting_diagonal_is_zero_along_the_plan(
+    terrain_name,
+):
+    # Massless legs: the robot is its 10 kg body at the CoG. Bound: 1 % of m g times
+    # the half width, i.e. the planned ZMP within 1.5 mm of the diagonal.
+    gait = GaitParams()
+    terrain = make_terrain(terrain_name)
+    plan = plan_trot_footholds(terrain, GEOMETRY, gait)
+    cog = plan_cog(plan, gait)
+    tl = Timeline(gait.dwell_s, gait.step_time_s, plan.n_steps)
+    mg_half_width = GEOMETRY.body_mass_kg * 9.81 * 0.5 * GEOMETRY.body_width_m
+    worst = 0.0
+    for i, t in enumerate(cog.t_s):
+        k = tl.step_index(t)
+        if k == 0:
+            continue
+        a, b = stance_pair(plan.swing_pairs[k - 1])
+        m = point_mass_tumbling_moment(
+            cog.position_m[i],
+            cog.acceleration_m_s2[i],
+            GEOMETRY.body_mass_kg,
+            plan.footholds[k, a],
+            plan.footholds[k, b],
+        )
+        worst = max(worst, abs(float(m)))
+    assert worst < 0.01 * mg_half_width
+    # The same CoG held still over the footholds' centroid would tumble.
+    k = 3
+    a, b = stance_pair(plan.swing_pairs[k - 1])
+    still = plan.footholds[k].mean(axis=0) + [0, 0, 0.7]
+    m_still = point_mass_tumbling_moment(
+        still, np.zeros(3), GEOMETRY.body_mass_kg, plan.footholds[k, a], plan.footholds[k, b]
+    )
+    assert abs(float(m_still)) > 10 * worst
+
+
+def test_cog_height_follows_the_terrain_at_omega_g_above_the_zmp():
+    gait = GaitParams()
+    plan = plan_trot_footholds(make_terrain("step"), GEOMETRY, gait)
+    cog = plan_cog(plan, gait)
+    assert cog.position_m[0, 2] == pytest.approx(0.7)
+    end_zmp = cog.zmp_reference_m[-1, 2]
+    assert cog.position_m[-1, 2] == pytest.approx(end_zmp + gait.omega_s2 * 9.81, abs=1e-3)
+    assert end_zmp > 0.03  # front feet on the 0.1 m step at the end
+
+
+def test_cog_state_between_samples_continues_the_constant_jerk_exactly():
+    gait = GaitParams()
+    cog = plan_cog(plan_trot_footholds(make_terrain("flat"), GEOMETRY, gait), gait)
+    i = 150
+    p, v, a = cog.state_at(cog.t_s[i + 1] - 1e-12)
+    np.testing.assert_allclose(p, cog.position_m[i + 1], atol=1e-9)
+    np.testing.assert_allclose(v, cog.velocity_m_s[i + 1], atol=1e-7)
+    np.testing.assert_allclose(a, cog.acceleration_m_s2[i + 1], atol=1e-6)
+
+
+# --- swing splines (eq. 29-34) -----------------------------------------------------
+
+
+def test_clamped_spline_passes_its_waypoints_with_continuous_position_velocity_acceleration():
+    times = np.linspace(1.0, 1.4, 5)
+    wps = swing_waypoints(np.array([0.2, 0.1, 0.0]), np.array([0.36, 0.1, 0.15]), 0.1)
+    s = clamped_spline(times, wps)
+    np.testing.assert_allclose(s(times), wps, atol=1e-12)
+    eps = 1e-9
+    for t in times[1:-1]:
+        for nu in (0, 1, 2):
+            np.testing.assert_allclose(s(t - eps, nu), s(t + eps, nu), atol=1e-5)
+    np.testing.assert_allclose(s(times[0], 1), 0.0, atol=1e-12)
+    np.testing.assert_allclose(s(times[-1], 1), 0.0, atol=1e-12)
+    # Jerk differs across the waypoints: genuinely piecewise cubic.
+    assert not np.allclose(s(times[1] - 1e-3, 3), s(times[1] + 1e-3, 3))
+
+
+def test_swing_apex_is_the_swing_height_above_the_chord_midpoint_along_its_normal():
+    p0, p1 = np.array([0.0, 0.0, 0.0]), np.array([0.3, 0.0, 0.3])
+    wps = swing_waypoints(p0, p1, 0.1)
+    theta = np.pi / 4  # eq. 31
+    np.testing.assert_allclose(
+        wps[2], [0.15 - 0.1 * np.sin(theta), 0.0, 0.15 + 0.1 * np.cos(theta)], atol=1e-12
+    )
+    np.testing.assert_allclose(wps[1], 0.5 * (p0 + wps[2]))  # eq. 32
+    np.testing.assert_allclose(wps[3], 0.5 * (wps[2] + p1))
+
+
+@pytest.mark.parametrize(
+    ("terrain_name", "x0", "x1"),
+    [
+        ("eq35", 1.0, 1.16),
+        ("eq35", 1.9, 2.06),
+        ("step", 0.42, 0.58),
+        ("rough", 1.2, 1.36),
+        ("flat", 0.0, 0.16),
+    ],
+)
+def test_swing_paths_clear_the_terrain(terrain_name, x0, x1):
+    terrain = make_terrain(terrain_name)
+    y = 0.15
+    p0 = np.array([x0, y, float(terrain.height(x0, y))])
+    p1 = np.array([x1, y, float(terrain.height(x1, y))])
+    path = plan_swing(p0, p1, 2.0, 2.4, terrain, swing_height_m=0.1, clearance_m=0.02)
+    ts = np.linspace(2.0, 2.4, 400)[1:-1]
+    gap = swing_clearance_m(path, terrain, 400)[1:-1]
+    assert np.all(gap >= required_clearance_m(ts, 2.0, 2.4, 0.02) - 1e-9)
+    assert np.all(gap > 0.0)
+    middle = (ts > 2.1) & (ts < 2.3)
+    assert gap[middle].min() >= 0.02 - 1e-9
+    np.testing.assert_allclose(path(2.0), p0, atol=1e-12)
+    np.testing.assert_allclose(path(2.4), p1, atol=1e-12)
+    assert path.height_m >= 0.1
+
+
+def test_swing_over_a_bump_raises_its_apex_above_the_table_height():
+    # eq. 35 from 1.3 to 1.6 m: the rising flank at lift-off pokes through a 0.1 m apex.
+    terrain = make_terrain("eq35")
+    p0 = np.array([1.3, 0.0, float(terrain.height(1.3, 0.0))])
+    p1 = np.array([1.6, 0.0, float(terrain.height(1.6, 0.0))])
+    ts = np.linspace(0.0, 0.4, 200)[1:-1]
+    required = required_clearance_m(ts, 0.0, 0.4, 0.02)
+    default = clamped_spline(np.linspace(0.0, 0.4, 5), swing_waypoints(p0, p1, 0.1))(ts)
+    assert np.any(default[:, 2] - terrain.height(default[:, 0], default[:, 1]) < required)
+    path = plan_swing(p0, p1, 0.0, 0.4, terrain, swing_height_m=0.1, clearance_m=0.02)
+    assert path.height_m > 0.1
+    p = path(ts)
+    assert np.all(p[:, 2] - terrain.height(p[:, 0], p[:, 1]) >= required - 1e-9)
+
+
+# --- inverse kinematics -----------------------------------------------------------
+
+
+def test_leg_inverse_kinematics_inverts_forward_kinematics_with_the_knee_bent_back():
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        q = np.array([rng.uniform(-1.4, 2.4), rng.uniform(-0.7, 0.7), rng.uniform(-2.2, -0.05)])
+        np.testing.assert_allclose(
+            leg_inverse_kinematics(leg_forward_kinematics(q, GEOMETRY), GEOMETRY), q, atol=1e-9
+        )
+
+
+def test_leg_kinematics_agrees_with_the_mujoco_foot_sites():
+    model = mujoco.MjModel.from_xml_path(str(SCENE_FLAT_XML))
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(5)
+    hips = GEOMETRY.hip_offsets_m()
+    for _ in range(5):
+        q = rng.uniform([-1.0, -0.5, -2.0], [2.0, 0.5, -0.2], (4, 3))
+        for leg in range(4):
+            for role, value in zip(("hip_pitch", "hip_roll", "knee"), q[leg], strict=True):
+                data.joint(f"{JOINT_NAMES[3 * leg][:2]}_{role}").qpos = value
+        mujoco.mj_kinematics(model, data)
+        rot = data.body(BASE_BODY).xmat.reshape(3, 3)
+        for leg in range(4):
+            local = rot.T @ (data.site(foot_site_name(leg)).xpos - data.body(BASE_BODY).xpos)
+            np.testing.assert_allclose(
+                local - hips[leg], leg_forward_kinematics(q[leg], GEOMETRY), atol=1e-9
+            )
+
+
+def test_leg_inverse_kinematics_rejects_a_foot_out_of_reach():
+    with pytest.raises(ValueError, match="out of reach"):
+        leg_inverse_kinematics(np.array([0.0, 0.0, -1.05]), GEOMETRY)
+
+
+# --- validation -----------------------------------------------------------------
+
+
+def test_unknown_terrain_name_raises_and_lists_the_valid_names():
+    with pytest.raises(ValueError) as err:
+        make_terrain("lunar")
+    for name in TERRAINS:
+        assert name in str(err.value)
+
+
+def test_a_step_longer_than_the_leg_reach_is_an_infeasible_plan():
+    gait = GaitParams(stride_m=2.0 * max_step_length_m(GEOMETRY, GaitParams()) + 0.1)
+    with pytest.raises(ValueError, match="infeasible footstep plan"):
+        plan_trot_footholds(make_terrain("flat"), GEOMETRY, gait)
+
+
+def test_footholds_the_legs_cannot_reach_along_the_plan_are_an_infeasible_plan():
+    gait = GaitParams(n_steps=2)
+    good = plan_trot_footholds(make_terrain("flat"), GEOMETRY, gait)
+    far = np.array(good.footholds)
+    far[1:, 1, 1] += 0.8  # left hind foot lands 0.8 m to the side
+    with pytest.raises(ValueError, match="infeasible footstep plan"):
+        plan_trot(make_terrain("flat"), GEOMETRY, gait, FootstepPlan(far, good.swing_pairs))
+
+
+def test_a_footstep_plan_that_moves_a_stance_foot_is_rejected():
+    good = plan_trot_footholds(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=2))
+    bad = np.array(good.footholds)
+    bad[1, 0, 0] += 0.05  # leg 1 is in stance during step 1
+    with pytest.raises(ValueError, match="stance feet"):
+        FootstepPlan(bad, good.swing_pairs)
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("step_time_s", 0.0), ("n_steps", 1), ("r_weight", -1.0), ("sample_time_s", 0.03)],
+)
+def test_bad_gait_parameters_name_the_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        GaitParams(**{field: value})
+
+
+def test_bad_geometry_names_the_field():
+    with pytest.raises(ValueError, match="thigh_com_m"):
+        RobotGeometry(thigh_com_m=0.5)
+
+
+# --- the MuJoCo scene ------------------------------------------------------------
+
+
+def _step_without_warnings(model: mujoco.MjModel, seconds: float) -> mujoco.MjData:
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(HOME_KEY).id)
+    for _ in range(int(seconds / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+    assert [w.number for w in data.warning] == [0] * len(data.warning)
+    assert np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
+    return data
+
+
+def test_flat_scene_has_table1_masses_named_elements_and_stands_without_warnings():
+    model = mujoco.MjModel.from_xml_path(str(SCENE_FLAT_XML))
+    assert model.nq == 19 and model.nv == 18 and model.nu == 12
+    assert model.body(BASE_BODY).mass[0] == pytest.approx(10.0)
+    for leg in range(4):
+        assert model.body(thigh_body_name(leg)).mass[0] == pytest.approx(0.1)
+        assert model.body(shank_body_name(leg)).mass[0] == pytest.approx(0.1)
+        assert model.body(thigh_body_name(leg)).ipos[2] == pytest.approx(-0.2)
+        assert model.body(shank_body_name(leg)).ipos[2] == pytest.approx(-0.3)
+        assert model.site(foot_site_name(leg)).id >= 0
+    assert float(np.sum(model.body_mass)) == pytest.approx(10.8, abs=0.01)
+    for name in JOINT_NAMES:
+        assert model.actuator(name).trnid[0] == model.joint(name).id
+        assert model.dof_armature[model.joint(name).dofadr[0]] > 0.0
+    data = _step_without_warnings(model, 2.0)
+    assert data.body(BASE_BODY).xpos[2] == pytest.approx(0.7, abs=0.03)
+
+
+@pytest.mark.parametrize("terrain_name", ["eq35", "rough", "step"])
+def test_terrain_scene_compiles_steps_and_its_height_field_matches_the_terrain(terrain_name):
+    terrain = make_terrain(terrain_name)
+    model = load_model(terrain)
+    data = _step_without_warnings(model, 0.2)
+    rng = np.random.default_rng(6)
+    pts = rng.uniform([-1.0, -1.0], [5.0, 1.0], (50, 2))
+    if terrain_name == "step":  # the edge is a one-cell ramp in the height field
+        pts = pts[np.abs(pts[:, 0] - 0.5) > 0.02]
+    for x, y in pts:
+        assert ray_height(model, data, x, y) == pytest.approx(float(terrain.height(x, y)), abs=2e-3)
+
+
+def test_build_terrain_spec_accepts_names_and_rejects_unknown_ones():
+    assert build_terrain_spec("step").compile().nhfield == 1
+    with pytest.raises(ValueError, match="valid names"):
+        build_terrain_spec("moon")
