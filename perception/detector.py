@@ -9,7 +9,9 @@ Choices this module makes (docs/perception.md):
 
 - The background is learned by ``learn_background`` from frames taken before the ball
   moves, because MOG2 marks the whole first frame as foreground.
-- Shadows (MOG2 value 127) are dropped; the foreground is AND-ed with an HSV colour mask;
+- MOG2's shadow label (127) is not trusted (its shadow test also fires on the saturated
+  ball over a bright grey wall): foreground and shadow pixels are AND-ed with an HSV
+  colour mask, which removes the real shadows, as the paper does;
   the largest blob of at least ``min_area_px`` (cv2.findContours) is the ball, and its
   centroid is eq. 11 over the blob's pixels (cv2.moments on the filled blob).
 - Region of interest: given a predicted pixel position (from the tracker), the detector
@@ -22,7 +24,10 @@ Choices this module makes (docs/perception.md):
   ``flood_fraction`` (a shaken camera, a light switched), the detector falls back to
   colour-only detection (in the ROI when tracking, else full frame) and relearns a fresh
   MOG2 from the next ``relearn_frames`` frames taken at a steady pose; the relearned
-  model is then used at that pose.
+  model is then used at that pose. While colour-only, the detector only continues an
+  existing track inside its ROI and returns nothing for a full-frame search, so a moving
+  camera (or a switched light) cannot start a track on a static ball-coloured object.
+- Before any background is learned (UNTRAINED) a full-frame search is colour-only.
 """
 
 from __future__ import annotations
@@ -53,7 +58,9 @@ class DetectorConfig:
     """Detector tuning. Defaults match paper 003 (3 mixtures, shadows) and the orange ball.
 
     hsv_lower / hsv_upper: OpenCV HSV bounds of the ball colour (H in [0, 180)).
-    history, var_threshold, nmixtures, detect_shadows: MOG2 parameters.
+    history, var_threshold, nmixtures, detect_shadows: MOG2 parameters; keep_shadow_pixels:
+    pass MOG2's shadow-labelled pixels on to the colour filter (which removes shadows)
+    instead of dropping them.
     kernel_px, erode_iterations, dilate_iterations, blur_ksize_px: noise clean-up.
     min_area_px: smallest blob accepted [px]. roi_margin: ROI half size in multiples of the
     expected ball radius in pixels (plus roi_min_half_px). diff_threshold: background
@@ -69,6 +76,7 @@ class DetectorConfig:
     var_threshold: float = 16.0
     nmixtures: int = 3
     detect_shadows: bool = True
+    keep_shadow_pixels: bool = True
     learning_rate: float = -1.0
     kernel_px: int = 3
     erode_iterations: int = 1
@@ -179,6 +187,8 @@ class BallDetector:
         self._relearn_model: cv2.BackgroundSubtractorMOG2 | None = None
         self._relearn_count = 0
         self._last_pose: NDArray[np.float64] | None = None
+        self._last_stamp: float | None = None
+        self._last_consumed = False
         self.mode = DetectorMode.UNTRAINED
         self.last_foreground_fraction = 0.0
         self.relearn_events = 0
@@ -245,8 +255,11 @@ class BallDetector:
     # ---------------------------------------------------------------- detection
     def _clean(self, fg: NDArray[np.uint8]) -> NDArray[np.uint8]:
         c = self.config
-        if c.detect_shadows:  # MOG2 marks shadows 127: drop them
-            _, fg = cv2.threshold(fg, 200, 255, cv2.THRESH_BINARY)
+        # MOG2 marks shadows 127. Its shadow test also fires on a saturated colour over a
+        # brighter grey background, so shadow pixels stay candidates by default and the
+        # colour filter removes the real shadows, as in paper 003.
+        level = 100 if c.keep_shadow_pixels else 200
+        _, fg = cv2.threshold(fg, level, 255, cv2.THRESH_BINARY)
         if c.erode_iterations:
             fg = cv2.erode(fg, self._kernel, iterations=c.erode_iterations)
         if c.dilate_iterations:
@@ -269,7 +282,10 @@ class BallDetector:
         """Detect the ball; with predicted_px (and expected_radius_px) only inside an ROI."""
         c = self.config
         h, w = frame.rgb.shape[:2]
-        consumed = self._update_pose_state(frame)
+        if frame.stamp_s != self._last_stamp:  # a second search of the same frame: no update
+            self._last_consumed = self._update_pose_state(frame)
+            self._last_stamp = frame.stamp_s
+        consumed = self._last_consumed
         use_roi = predicted_px is not None and bool(np.all(np.isfinite(predicted_px)))
         if use_roi:
             assert predicted_px is not None
@@ -303,11 +319,15 @@ class BallDetector:
             else:
                 mask = cv2.bitwise_and(fg, colour)
         else:
-            mode = DetectorMode.UNTRAINED if mode is DetectorMode.UNTRAINED else (
-                DetectorMode.COLOUR_ONLY)
             self.last_foreground_fraction = float("nan")
-            mask = colour
             fraction = float("nan")
+            if mode is DetectorMode.MOG2:  # this frame went to the relearning model
+                mode = DetectorMode.COLOUR_ONLY
+            if mode is DetectorMode.COLOUR_ONLY and not use_roi:
+                return None  # no background: continue a track in its ROI, start none
+            mask = colour
+        if mode is DetectorMode.COLOUR_ONLY and not use_roi:
+            return None
         return self._largest_blob(mask, (x0, y0, x1, y1), (h, w), mode, fraction)
 
     def _largest_blob(
