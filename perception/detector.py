@@ -60,7 +60,9 @@ class DetectorConfig:
     hsv_lower / hsv_upper: OpenCV HSV bounds of the ball colour (H in [0, 180)).
     history, var_threshold, nmixtures, detect_shadows: MOG2 parameters; keep_shadow_pixels:
     pass MOG2's shadow-labelled pixels on to the colour filter (which removes shadows)
-    instead of dropping them.
+    instead of dropping them. learning_rate: MOG2 learning rate while detecting (small and
+    fixed: with OpenCV's automatic 1/n a slowly moving ball is absorbed into the
+    background within a few frames of learning).
     kernel_px, erode_iterations, dilate_iterations, blur_ksize_px: noise clean-up.
     min_area_px: smallest blob accepted [px]. roi_margin: ROI half size in multiples of the
     expected ball radius in pixels (plus roi_min_half_px). diff_threshold: background
@@ -77,7 +79,7 @@ class DetectorConfig:
     nmixtures: int = 3
     detect_shadows: bool = True
     keep_shadow_pixels: bool = True
-    learning_rate: float = -1.0
+    learning_rate: float = 0.001
     kernel_px: int = 3
     erode_iterations: int = 1
     dilate_iterations: int = 2
