@@ -1,0 +1,17 @@
+"""One exception root for optobal; narrow errors say what was expected."""
+
+
+class OptobalError(Exception):
+    """Base class of every error optobal raises on purpose."""
+
+
+class ConfigError(OptobalError, ValueError):
+    """A parameter is out of its allowed range; the message names it and the range."""
+
+
+class SceneError(OptobalError):
+    """A scene or robot file is missing, unreadable or does not compile."""
+
+
+class RenderBackendError(OptobalError, RuntimeError):
+    """No headless OpenGL backend works; the message says what to install."""

@@ -1,0 +1,1 @@
+"""Scenarios, the runner, outcome detection, metrics and results."""

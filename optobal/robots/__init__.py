@@ -1,0 +1,1 @@
+"""Per-robot constants: file paths, element names, physical parameters, gains."""

@@ -1,0 +1,345 @@
+"""The MuJoCo world: load a scene, reset to `home`, step at 1 kHz, read a typed state.
+
+The World owns one `MjModel`/`MjData` pair and the index maps between the robot's
+named elements (`optobal.robots.coman`) and MuJoCo's arrays; controllers never touch
+MuJoCo directly. The CoP comes from the ankle force/torque sensors, as on the real
+robot, corrected for the weight of the foot below the sensor.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from numpy.typing import NDArray
+
+from optobal.errors import ConfigError
+from optobal.robots import coman
+from optobal.sim import scene as pendulum_scene
+from optobal.sim.state import BallState, FootWrench, RobotState, frozen
+
+GRAVITY = 9.81  # [m/s^2], as MuJoCo's default <option gravity>
+#: A foot carries load when its vertical ground reaction exceeds this [N]: 1.6 % of the
+#: robot's weight, above the sensors' noise floor on the real robot (a few N).
+CONTACT_FORCE_N = 5.0
+
+
+def convex_hull(points: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Counter-clockwise convex hull (k, 2) of 2D points (Andrew's monotone chain)."""
+    pts = sorted(map(tuple, np.asarray(points, dtype=np.float64)))
+    if len(pts) <= 2:
+        return np.array(pts)
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def cop_on_plane(force: NDArray, moment: NDArray, point: NDArray, plane_z: float) -> NDArray:
+    """Centre of pressure on the plane z = plane_z of the wrench (force, moment about point).
+
+    A force f applied at p on the plane has moment (p - a) x f about a; solving for p with
+    h = a_z - plane_z: p_x = a_x + (-n_y - h f_x) / f_z, p_y = a_y + (n_x - h f_y) / f_z.
+    """
+    fz = force[2]
+    if abs(fz) < 1e-9:
+        return np.full(3, np.nan)
+    h = point[2] - plane_z
+    return np.array(
+        [
+            point[0] + (-moment[1] - h * force[0]) / fz,
+            point[1] + (moment[0] - h * force[1]) / fz,
+            plane_z,
+        ]
+    )
+
+
+@dataclass(frozen=True)
+class _Index:
+    link_qpos: NDArray[np.int64]
+    link_dof: NDArray[np.int64]
+    rotor_qpos: NDArray[np.int64]
+    rotor_dof: NDArray[np.int64]
+    sea_actuators: NDArray[np.int64]
+    servo_actuators: NDArray[np.int64]
+    stiffness: NDArray[np.float64]
+
+
+def _index(model: mujoco.MjModel) -> _Index:
+    def joint(name: str) -> mujoco._structs._MjModelJointViews:
+        try:
+            return model.joint(name)
+        except KeyError as err:
+            raise ConfigError(f"the model has no joint {name!r}") from err
+
+    def actuator(name: str) -> int:
+        try:
+            return model.actuator(name).id
+        except KeyError as err:
+            raise ConfigError(f"the model has no actuator {name!r}") from err
+
+    links = [joint(n) for n in coman.LINK_JOINTS]
+    rotors = [joint(coman.motor_joint(n)) for n in coman.SEA_JOINTS]
+    stiffness = np.array(
+        [model.tendon_stiffness[model.tendon(coman.spring_tendon(n)).id][0]
+         if model.tendon_stiffness.ndim == 2
+         else model.tendon_stiffness[model.tendon(coman.spring_tendon(n)).id]
+         for n in coman.SEA_JOINTS]
+    )
+    return _Index(
+        link_qpos=np.array([j.qposadr[0] for j in links]),
+        link_dof=np.array([j.dofadr[0] for j in links]),
+        rotor_qpos=np.array([j.qposadr[0] for j in rotors]),
+        rotor_dof=np.array([j.dofadr[0] for j in rotors]),
+        sea_actuators=np.array([actuator(n) for n in coman.SEA_JOINTS]),
+        servo_actuators=np.array([actuator(n) for n in coman.SERVO_JOINTS]),
+        stiffness=stiffness.astype(np.float64),
+    )
+
+
+class World:
+    """One pendulum-impact world (or the robot alone when `pendulum` is None)."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        pendulum: pendulum_scene.PendulumGeometry | None = None,
+    ) -> None:
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.pendulum = pendulum
+        self.dt = float(model.opt.timestep)
+        self._ix = _index(model)
+        self._base = model.body(coman.BASE_BODY).id
+        self._torso = model.body(coman.TORSO_BODY).id
+        self._base_joint_qpos = model.jnt_qposadr[model.body_jntadr[self._base]]
+        self._base_joint_dof = model.jnt_dofadr[model.body_jntadr[self._base]]
+        self._feet = {}
+        for side in coman.SIDES:
+            body = model.body(coman.FOOT_BODY[side]).id
+            self._feet[side] = dict(
+                body=body,
+                mass=float(model.body_mass[body]),
+                site=model.site(coman.ANKLE_FT_SITE[side]).id,
+                force_adr=model.sensor_adr[model.sensor(coman.ANKLE_FORCE_SENSOR[side]).id],
+                torque_adr=model.sensor_adr[model.sensor(coman.ANKLE_TORQUE_SENSOR[side]).id],
+                sole=model.geom(coman.SOLE_GEOM[side]).id,
+            )
+        self._robot_geoms = {
+            g for g in range(model.ngeom) if self._is_robot_body(int(model.geom_bodyid[g]))
+        }
+        self.servo_home = np.zeros(len(coman.SERVO_JOINTS))
+        self._hinge_qpos = self._hinge_dof = None
+        self._ball_geom = self._ball_site = -1
+        if pendulum is not None:
+            hinge = model.joint(pendulum_scene.PENDULUM_HINGE)
+            self._hinge_qpos, self._hinge_dof = hinge.qposadr[0], hinge.dofadr[0]
+            self._ball_geom = model.geom(pendulum_scene.BALL_GEOM).id
+            self._ball_site = model.site(pendulum_scene.BALL_SITE).id
+        self.ball_held = False
+        self.reset()
+
+    @classmethod
+    def pendulum_impact(
+        cls, config: pendulum_scene.PendulumConfig, scene_xml=coman.SCENE_PENDULUM_XML
+    ) -> World:
+        model, geometry = pendulum_scene.build_pendulum_model(config, scene_xml)
+        return cls(model, geometry)
+
+    def _is_robot_body(self, body: int) -> bool:
+        while body > 0:
+            if body == self._base:
+                return True
+            body = int(self.model.body_parentid[body])
+        return False
+
+    # --- lifecycle -------------------------------------------------------------------
+    def reset(self, spring_preload: NDArray[np.float64] | None = None) -> None:
+        """Reset to the `home` keyframe; the ball held at its release angle.
+
+        spring_preload: (12,) link torques [N m] the SEA springs should carry at rest;
+        rotors start at theta = q + tau / K so the robot does not sag at t = 0.
+        """
+        key = self.model.key(coman.HOME_KEY).id
+        mujoco.mj_resetDataKeyframe(self.model, self.data, key)
+        q = self.data.qpos[self._ix.link_qpos[: len(coman.SEA_JOINTS)]]
+        theta = q.copy()
+        if spring_preload is not None:
+            preload = np.asarray(spring_preload, dtype=np.float64)
+            if preload.shape != (len(coman.SEA_JOINTS),) or not np.all(np.isfinite(preload)):
+                raise ConfigError(f"spring_preload must be 12 finite torques, got {preload!r}")
+            theta = q + preload / self._ix.stiffness
+        self.data.qpos[self._ix.rotor_qpos] = theta
+        self.servo_home = self.data.qpos[self._ix.link_qpos[len(coman.SEA_JOINTS):]].copy()
+        self.data.ctrl[self._ix.servo_actuators] = self.servo_home
+        if self.pendulum is not None:
+            self.ball_held = True
+            self._hold_ball()
+        mujoco.mj_forward(self.model, self.data)
+
+    def _hold_ball(self) -> None:
+        self.data.qpos[self._hinge_qpos] = self.pendulum.release_angle_rad
+        self.data.qvel[self._hinge_dof] = 0.0
+
+    def release_ball(self) -> None:
+        self.ball_held = False
+
+    # --- stepping --------------------------------------------------------------------
+    def step(
+        self,
+        motor_torque: NDArray[np.float64],
+        servo_target: NDArray[np.float64] | None = None,
+    ) -> None:
+        """Advance one physics step (1 ms) with SEA motor torques (12,) [N m] and servo
+        position targets (13,) [rad] (default: the home posture)."""
+        self.data.ctrl[self._ix.sea_actuators] = motor_torque
+        if servo_target is not None:
+            self.data.ctrl[self._ix.servo_actuators] = servo_target
+        if self.ball_held:
+            self._hold_ball()
+        mujoco.mj_step(self.model, self.data)
+
+    @property
+    def time_s(self) -> float:
+        return float(self.data.time)
+
+    def warnings(self) -> dict[str, int]:
+        """MuJoCo warnings raised so far, by name (empty when none)."""
+        out = {}
+        for i, w in enumerate(self.data.warning):
+            if w.number > 0:
+                out[mujoco.mjtWarning(i).name] = int(w.number)
+        return out
+
+    def is_finite(self) -> bool:
+        return bool(np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel)))
+
+    # --- reading ---------------------------------------------------------------------
+    def _foot_wrench(self, side: str) -> FootWrench:
+        f = self._feet[side]
+        d = self.data
+        rot = d.site_xmat[f["site"]].reshape(3, 3)
+        ankle = d.site_xpos[f["site"]].copy()
+        # MuJoCo's force/torque sensors report the wrench the child (foot) exerts on its
+        # parent, in the site frame; the parent's wrench on the foot is its negative.
+        f_parent = rot @ d.sensordata[f["force_adr"]: f["force_adr"] + 3]
+        n_parent = rot @ d.sensordata[f["torque_adr"]: f["torque_adr"] + 3]
+        weight = np.array([0.0, 0.0, -GRAVITY * f["mass"]])
+        lever = d.xipos[f["body"]] - ankle
+        # Static balance of the foot: ground + parent + weight = 0 (foot accelerations are
+        # negligible while it stands).
+        force = -f_parent - weight
+        moment = -n_parent - np.cross(lever, weight)
+        sole_z = self._sole_plane_z(side)
+        in_contact = bool(force[2] > CONTACT_FORCE_N)
+        cop = cop_on_plane(force, moment, ankle, sole_z) if in_contact else np.full(3, np.nan)
+        return FootWrench(
+            force=frozen(force),
+            moment_about_ankle=frozen(moment),
+            ankle=frozen(ankle),
+            cop=frozen(cop),
+            in_contact=in_contact,
+        )
+
+    def _sole_corners(self, side: str) -> NDArray[np.float64]:
+        g = self._feet[side]["sole"]
+        size = self.model.geom_size[g]
+        rot = self.data.geom_xmat[g].reshape(3, 3)
+        corners = [
+            self.data.geom_xpos[g] + rot @ np.array([sx * size[0], sy * size[1], -size[2]])
+            for sx in (-1, 1)
+            for sy in (-1, 1)
+        ]
+        return np.array(corners)
+
+    def _sole_plane_z(self, side: str) -> float:
+        return float(self._sole_corners(side)[:, 2].min())
+
+    def sole_tilt(self, side: str) -> float:
+        rot = self.data.geom_xmat[self._feet[side]["sole"]].reshape(3, 3)
+        return float(np.arccos(np.clip(rot[2, 2], -1.0, 1.0)))
+
+    def state(self) -> RobotState:
+        d = self.data
+        ix = self._ix
+        n_sea = len(coman.SEA_JOINTS)
+        q = d.qpos[ix.link_qpos]
+        theta = d.qpos[ix.rotor_qpos]
+        feet = {s: self._foot_wrench(s) for s in coman.SIDES}
+        total_f = np.zeros(3)
+        total_n = np.zeros(3)
+        for fw in feet.values():
+            total_f += fw.force
+            total_n += fw.moment_about_ankle + np.cross(fw.ankle, fw.force)
+        loaded = [s for s in coman.SIDES if feet[s].in_contact]
+        ground_z = min(self._sole_plane_z(s) for s in coman.SIDES)
+        cop = (
+            cop_on_plane(total_f, total_n, np.zeros(3), ground_z)
+            if total_f[2] > CONTACT_FORCE_N
+            else np.full(3, np.nan)
+        )
+        corners = [self._sole_corners(s)[:, :2] for s in loaded]
+        polygon = convex_hull(np.vstack(corners)) if corners else np.zeros((0, 2))
+        torso_rot = d.xmat[self._torso].reshape(3, 3)
+        com_vel = d.subtree_linvel[self._base] if hasattr(d, "subtree_linvel") else np.zeros(3)
+        bq, bd = self._base_joint_qpos, self._base_joint_dof
+        return RobotState(
+            time_s=float(d.time),
+            q=frozen(q),
+            dq=frozen(d.qvel[ix.link_dof]),
+            theta=frozen(theta),
+            dtheta=frozen(d.qvel[ix.rotor_dof]),
+            spring_torque=frozen(ix.stiffness * (theta - q[:n_sea])),
+            base_position=frozen(d.qpos[bq: bq + 3]),
+            base_quat_wxyz=frozen(d.qpos[bq + 3: bq + 7]),
+            base_linear_velocity=frozen(d.qvel[bd: bd + 3]),
+            base_angular_velocity=frozen(d.qvel[bd + 3: bd + 6]),
+            qpos=frozen(d.qpos[: self._robot_nq()]),
+            com=frozen(d.subtree_com[self._base]),
+            com_velocity=frozen(com_vel),
+            feet=feet,
+            cop=frozen(cop),
+            support_polygon=frozen(polygon),
+            torso_tilt_rad=float(np.arccos(np.clip(torso_rot[2, 2], -1.0, 1.0))),
+            foot_tilt_rad={s: self.sole_tilt(s) for s in coman.SIDES},
+        )
+
+    def _robot_nq(self) -> int:
+        return int(self._hinge_qpos) if self._hinge_qpos is not None else self.model.nq
+
+    def ball(self) -> BallState:
+        if self.pendulum is None:
+            raise ConfigError("this world has no pendulum ball")
+        res = np.zeros(6)
+        mujoco.mj_objectVelocity(
+            self.model, self.data, mujoco.mjtObj.mjOBJ_SITE, self._ball_site, res, 0
+        )
+        return BallState(
+            time_s=float(self.data.time),
+            position=frozen(self.data.site_xpos[self._ball_site]),
+            velocity=frozen(res[3:]),
+            in_contact_with_robot=self.ball_touches_robot(),
+        )
+
+    def ball_touches_robot(self) -> bool:
+        d = self.data
+        for i in range(d.ncon):
+            c = d.contact[i]
+            g1, g2 = int(c.geom[0]), int(c.geom[1])
+            if (g1 == self._ball_geom and g2 in self._robot_geoms) or (
+                g2 == self._ball_geom and g1 in self._robot_geoms
+            ):
+                return True
+        return False
