@@ -121,7 +121,7 @@ class TrackerConfig:
     from the newest one (the filter, not the ball, is wrong then).
     """
 
-    jerk_psd: float = 400.0
+    jerk_psd: float = 10.0
     init_velocity_sigma_mps: float = 3.0
     init_acceleration_sigma_mps2: float = 15.0
     gate_chi2: float = 16.27
@@ -167,6 +167,7 @@ class KalmanBallTracker:
 
     def __init__(self, config: TrackerConfig = TrackerConfig()) -> None:
         self.config = config
+        self._clock: float | None = None  # last stamp seen, kept across resets
         self.reset()
 
     def reset(self) -> None:
@@ -220,7 +221,8 @@ class KalmanBallTracker:
 
     def update(self, stamp_s: float, measurement: Measurement | None) -> BallEstimate | None:
         c = self.config
-        _check_stamp(self._stamp, stamp_s)
+        _check_stamp(self._clock, stamp_s)
+        self._clock = stamp_s
         if self._kf is not None and self._stamp is not None:
             if stamp_s - self._stamp > c.max_gap_s:
                 self.reset()
