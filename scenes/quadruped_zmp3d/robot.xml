@@ -1,6 +1,8 @@
 <!-- The 18-DoF quadruped of Khorram & Moosavian 2015 (paper 002), Table 1.
      Sources of every number: README.md beside this file. Generated once by hand-run
-     script and then kept as the source; legs in paper order LF, LH, RH, RF. -->
+     script and then kept as the source; legs in paper order LF, LH, RH, RF.
+     Joint chain per leg: hip pitch (y) -> hip roll (x) -> knee pitch (y), one hinge
+     per body; zero angles = leg straight down; knee bends with negative angles. -->
 <mujoco model="quadruped_zmp3d">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="implicitfast"/>
@@ -8,7 +10,7 @@
   <default>
     <default class="quadruped">
       <joint armature="0.01" damping="0.1"/>
-      <position kp="600" dampratio="1" forcerange="-80 80"/>
+      <position kp="3000" dampratio="1" forcerange="-80 80"/>
       <default class="visual">
         <geom group="2" contype="0" conaffinity="0" density="0" rgba="0.6 0.6 0.65 1"/>
       </default>
