@@ -466,3 +466,19 @@ def test_build_terrain_spec_accepts_names_and_rejects_unknown_ones():
     assert build_terrain_spec("step").compile().nhfield == 1
     with pytest.raises(ValueError, match="valid names"):
         build_terrain_spec("moon")
+
+
+# --- feed-forward trot in MuJoCo ---------------------------------------------------
+
+
+def test_feed_forward_trot_on_flat_ground_walks_one_metre_without_falling():
+    from optobal.controllers.quadruped_zmp3d.simulate import run_trot
+
+    plan = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=16))
+    run = run_trot(plan, extra_time_s=0.3, record_every=20)
+    assert not run.fell, run.reason
+    assert run.warnings == 0
+    travelled = run.base_pos_m[-1, 0] - run.base_pos_m[0, 0]
+    assert travelled >= 1.0
+    assert abs(run.base_pos_m[-1, 1]) < 0.05
+    assert run.tilt_rad.max() < 0.1

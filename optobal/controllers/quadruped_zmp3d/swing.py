@@ -84,6 +84,7 @@ def plan_swing(
     terrain: Terrain,
     swing_height_m: float = 0.1,
     clearance_m: float = 0.02,
+    foot_radius_m: float = 0.0,
 ) -> SwingPath:
     """Swing path from p_start to p_end (contact points on the terrain) over
     [t_start_s, t_end_s], clearing the terrain.
@@ -95,7 +96,10 @@ def plan_swing(
     ground at rest) to zero at the ends. Where it does not, the apex is raised by
     twice the worst deficit (at least 1 cm) and the spline recomputed (the paper picks
     waypoints "based on the terrain equation" without a rule: this rule is ours).
-    Raises ValueError if no apex up to 1 m above the chord clears.
+    Heights are those of the terrain dilated by foot_radius_m (its highest point
+    within that horizontal distance), so that a foot sphere travelling past a step
+    edge does not catch it. Raises ValueError if no apex up to 1 m above the chord
+    clears.
     """
     if not t_end_s > t_start_s:
         raise ValueError(f"t_end_s must exceed t_start_s, got {t_start_s}, {t_end_s}")
@@ -107,7 +111,7 @@ def plan_swing(
         wps = swing_waypoints(p_start, p_end, h)
         spline = clamped_spline(times, wps)
         path = spline(ts)
-        gap = path[:, 2] - terrain.height(path[:, 0], path[:, 1])
+        gap = path[:, 2] - dilated_height_m(terrain, path[:, 0], path[:, 1], foot_radius_m)
         deficit = float(np.max(required - gap))
         if deficit <= 0.0:
             return SwingPath(t_start_s, t_end_s, wps, h, spline)
@@ -118,6 +122,17 @@ def plan_swing(
         f"no swing path from {np.round(p_start, 3)} to {np.round(p_end, 3)} clears the "
         f"terrain by {clearance_m} m with an apex below 1 m"
     )
+
+
+def dilated_height_m(terrain: Terrain, x: np.ndarray, y: np.ndarray, radius_m: float) -> np.ndarray:
+    """Highest terrain point within radius_m of (x, y) [m], sampled on a 9-point
+    stencil (centre, 4 axis and 4 diagonal points at radius_m)."""
+    z = terrain.height(x, y)
+    if radius_m <= 0.0:
+        return z
+    for ang in np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False):
+        z = np.maximum(z, terrain.height(x + radius_m * np.cos(ang), y + radius_m * np.sin(ang)))
+    return z
 
 
 def required_clearance_m(
