@@ -36,6 +36,7 @@ from optobal.controllers.quadruped_zmp3d.params import (
     HOME_KEY,
     JOINT_NAMES,
     foot_site_name,
+    joint_name,
     shank_body_name,
     thigh_body_name,
 )
@@ -356,7 +357,7 @@ def test_leg_kinematics_agrees_with_the_mujoco_foot_sites():
         q = rng.uniform([-1.0, -0.5, -2.0], [2.0, 0.5, -0.2], (4, 3))
         for leg in range(4):
             for role, value in zip(("hip_pitch", "hip_roll", "knee"), q[leg], strict=True):
-                data.joint(f"{JOINT_NAMES[3 * leg][:2]}_{role}").qpos = value
+                data.joint(joint_name(leg, role)).qpos = value
         mujoco.mj_kinematics(model, data)
         rot = data.body(BASE_BODY).xmat.reshape(3, 3)
         for leg in range(4):
