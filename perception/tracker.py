@@ -111,9 +111,11 @@ def _extrapolate(est: BallEstimate, stamp_s: float, q: NDArray | None) -> BallEs
 class TrackerConfig:
     """Kalman tracker tuning.
 
-    jerk_psd: white-jerk spectral density [m^2/s^5]; init_velocity_sigma_mps and
-    init_acceleration_sigma_mps2: prior sigmas at track start; gate_chi2: Mahalanobis gate
-    on the 3-D innovation (11.34 = 99 % for 3 dof); confirm_hits: consistent detections to
+    jerk_psd: white-jerk spectral density [m^2/s^5] (400: tuned on the 1 m pendulum of
+    benchmarks/perception_accuracy.py, whose acceleration changes fast over ~12 frames);
+    init_velocity_sigma_mps and init_acceleration_sigma_mps2: prior sigmas at track start;
+    gate_chi2: Mahalanobis gate on the 3-D innovation (16.27 = 99.9 % for 3 dof);
+    confirm_hits: consistent detections to
     start a track; max_misses: missed frames in a row before the track is lost;
     max_position_sigma_m: the track is lost when the largest position sigma grows beyond it;
     max_gap_s: a gap between stamps longer than this restarts the track;
@@ -121,7 +123,7 @@ class TrackerConfig:
     from the newest one (the filter, not the ball, is wrong then).
     """
 
-    jerk_psd: float = 10.0
+    jerk_psd: float = 400.0
     init_velocity_sigma_mps: float = 3.0
     init_acceleration_sigma_mps2: float = 15.0
     gate_chi2: float = 16.27

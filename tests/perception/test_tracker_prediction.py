@@ -16,6 +16,8 @@ from perception.tracker import (
 )
 
 EYE = np.array([0.0, 0.0, 0.9])
+SMOOTH = TrackerConfig(jerk_psd=10.0)
+"""Tuned for slow, smooth motion (the default, 400, is tuned for the 1 m pendulum swing)."""
 
 
 def noisy_measurement(p, t, rng, pixel_sigma_m=0.0015):
@@ -47,7 +49,8 @@ def test_kalman_filter_beats_five_frame_differences_on_velocity_under_the_noise_
     stamps = np.arange(0.0, pend.bottom_time_s - 0.1, 0.04)
     kf, fd = [], []
     for seed in range(5):
-        kf.append(velocity_rmse(make_estimator("kf"), pend, stamps, np.random.default_rng(seed)))
+        kf.append(velocity_rmse(make_estimator("kf", SMOOTH), pend, stamps,
+                                np.random.default_rng(seed)))
         fd.append(velocity_rmse(make_estimator("finite-diff"), pend, stamps,
                                 np.random.default_rng(seed)))
     assert np.mean(kf) < 0.5 * np.mean(fd)
@@ -56,7 +59,7 @@ def test_kalman_filter_beats_five_frame_differences_on_velocity_under_the_noise_
 
 def test_kalman_filter_converges_on_a_constant_velocity_ball():
     rng = np.random.default_rng(1)
-    kf = KalmanBallTracker()
+    kf = KalmanBallTracker(SMOOTH)
     v = np.array([-1.5, 0.1, 0.0])
     est = None
     for k in range(40):
@@ -77,7 +80,7 @@ def test_track_starts_after_the_configured_consistent_detections():
 
 def test_outlier_outside_the_gate_is_rejected_and_the_track_predicts_through_it():
     rng = np.random.default_rng(3)
-    kf = KalmanBallTracker()
+    kf = KalmanBallTracker(SMOOTH)
     for k in range(10):
         kf.update(0.04 * k, noisy_measurement(np.array([2.0, 0.0, 0.7]), 0.04 * k, rng))
     bad = noisy_measurement(np.array([2.0, 0.5, 0.7]), 0.4, rng)
