@@ -74,9 +74,7 @@ def _polygon_extent(polygon: NDArray, direction: NDArray) -> tuple[NDArray, floa
     return center, float((hi - lo) / 2)
 
 
-def run_impact(
-    scenario: Scenario, progress: Callable[[float], None] | None = None
-) -> RunResult:
+def run_impact(scenario: Scenario, progress: Callable[[float], None] | None = None) -> RunResult:
     """Simulate `scenario` to its end (or shortly after a fall); deterministic per seed."""
     wall0 = time.perf_counter()
     rng = np.random.default_rng(scenario.seed)
@@ -85,7 +83,7 @@ def run_impact(
     release_time = scenario.hold_s + float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
     pendulum = dataclasses.replace(scenario.pendulum, drop_height_m=drop)
     assert isinstance(pendulum, PendulumConfig)
-    world = World.pendulum_impact(pendulum)
+    world = World.pendulum_impact(pendulum, scenario.scene_path)
     model = robot_model(scenario.robot)
     controller = make_controller(scenario.controller)
     preload = controller.reset(world.state(), model)
@@ -147,9 +145,15 @@ def run_impact(
     if detector is None:  # the run ended before the release
         detector = OutcomeDetector(float(world.state().base_position[2]))
     trace = Trace(
-        time_s=rows_t[:n], cop=rows_cop[:n], com=rows_com[:n], ball=rows_ball[:n],
-        ball_speed=rows_speed[:n], ball_contact=rows_contact[:n], motor_torque=rows_tau[:n],
-        saturated=rows_sat[:n], k_p_mean=rows_kp[:n],
+        time_s=rows_t[:n],
+        cop=rows_cop[:n],
+        com=rows_com[:n],
+        ball=rows_ball[:n],
+        ball_speed=rows_speed[:n],
+        ball_contact=rows_contact[:n],
+        motor_torque=rows_tau[:n],
+        saturated=rows_sat[:n],
+        k_p_mean=rows_kp[:n],
     )
     if polygon.size == 0:
         polygon = np.array(world.state().support_polygon)

@@ -6,8 +6,10 @@ import hashlib
 import json
 import math
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 from optobal.errors import ConfigError
+from optobal.robots import coman
 from optobal.sim.scene import PendulumConfig
 
 #: Paper 003 section V: releases at 73, 77, 81, 85, 89 cm for an impact at ~68 cm,
@@ -56,6 +58,7 @@ class Scenario:
     hold_s: float = 0.5
     duration_s: float = 3.5
     level: str | None = field(default=None)
+    scene: str | None = None  # pendulum scene file; None = the robot's scene_pendulum.xml
 
     def __post_init__(self) -> None:
         if self.robot not in ROBOTS:
@@ -74,8 +77,13 @@ class Scenario:
 
     @classmethod
     def at_level(cls, controller: str, level: str, **kwargs) -> Scenario:
-        return cls(controller=controller, drop_height_m=level_drop_height(level), level=level,
-                   **kwargs)
+        return cls(
+            controller=controller, drop_height_m=level_drop_height(level), level=level, **kwargs
+        )
+
+    @property
+    def scene_path(self) -> Path:
+        return Path(self.scene) if self.scene else coman.SCENE_PENDULUM_XML
 
     @property
     def pendulum(self) -> PendulumConfig:

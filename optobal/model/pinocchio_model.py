@@ -34,9 +34,7 @@ class RobotModel:
             full = pin.buildModelFromMJCF(str(path))
         except Exception as err:
             raise SceneError(f"Pinocchio cannot read robot file {path}: {err}") from err
-        rotors = [
-            full.getJointId(n) for n in full.names if n.endswith(coman.MOTOR_SUFFIX)
-        ]
+        rotors = [full.getJointId(n) for n in full.names if n.endswith(coman.MOTOR_SUFFIX)]
         self.model = pin.buildReducedModel(full, rotors, pin.neutral(full))
         self.data = self.model.createData()
         self.nv = self.model.nv
@@ -46,9 +44,7 @@ class RobotModel:
         joints = [self.model.joints[self.model.getJointId(n)] for n in coman.LINK_JOINTS]
         self.link_q_index = np.array([j.idx_q for j in joints])  # (25,)
         self.link_v_index = np.array([j.idx_v for j in joints])  # (25,)
-        self.sole_frames = {
-            s: self.model.getFrameId(coman.SOLE_SITE[s]) for s in coman.SIDES
-        }
+        self.sole_frames = {s: self.model.getFrameId(coman.SOLE_SITE[s]) for s in coman.SIDES}
         self.total_mass = float(sum(i.mass for i in self.model.inertias))
 
     # --- configurations ------------------------------------------------------------

@@ -114,8 +114,13 @@ class RGBDCamera:
     def _draw(self, data: mujoco.MjData) -> None:
         self._ctx.make_current()
         mujoco.mjv_updateScene(
-            self._model, data, self._option, None, self._mjcam,
-            mujoco.mjtCatBit.mjCAT_ALL, self._scene,
+            self._model,
+            data,
+            self._option,
+            None,
+            self._mjcam,
+            mujoco.mjtCatBit.mjCAT_ALL,
+            self._scene,
         )
         mujoco.mjr_render(self._rect, self._scene, self._context)
 

@@ -93,10 +93,12 @@ def _index(model: mujoco.MjModel) -> _Index:
     links = [joint(n) for n in coman.LINK_JOINTS]
     rotors = [joint(coman.motor_joint(n)) for n in coman.SEA_JOINTS]
     stiffness = np.array(
-        [model.tendon_stiffness[model.tendon(coman.spring_tendon(n)).id][0]
-         if model.tendon_stiffness.ndim == 2
-         else model.tendon_stiffness[model.tendon(coman.spring_tendon(n)).id]
-         for n in coman.SEA_JOINTS]
+        [
+            model.tendon_stiffness[model.tendon(coman.spring_tendon(n)).id][0]
+            if model.tendon_stiffness.ndim == 2
+            else model.tendon_stiffness[model.tendon(coman.spring_tendon(n)).id]
+            for n in coman.SEA_JOINTS
+        ]
     )
     return _Index(
         link_qpos=np.array([j.qposadr[0] for j in links]),
@@ -182,7 +184,7 @@ class World:
                 raise ConfigError(f"spring_preload must be 12 finite torques, got {preload!r}")
             theta = q + preload / self._ix.stiffness
         self.data.qpos[self._ix.rotor_qpos] = theta
-        self.servo_home = self.data.qpos[self._ix.link_qpos[len(coman.SEA_JOINTS):]].copy()
+        self.servo_home = self.data.qpos[self._ix.link_qpos[len(coman.SEA_JOINTS) :]].copy()
         self.data.ctrl[self._ix.servo_actuators] = self.servo_home
         if self.pendulum is not None:
             self.ball_held = True
@@ -234,8 +236,8 @@ class World:
         ankle = d.site_xpos[f["site"]].copy()
         # MuJoCo's force/torque sensors report the wrench the child (foot) exerts on its
         # parent, in the site frame; the parent's wrench on the foot is its negative.
-        f_parent = rot @ d.sensordata[f["force_adr"]: f["force_adr"] + 3]
-        n_parent = rot @ d.sensordata[f["torque_adr"]: f["torque_adr"] + 3]
+        f_parent = rot @ d.sensordata[f["force_adr"] : f["force_adr"] + 3]
+        n_parent = rot @ d.sensordata[f["torque_adr"] : f["torque_adr"] + 3]
         weight = np.array([0.0, 0.0, -GRAVITY * f["mass"]])
         lever = d.xipos[f["body"]] - ankle
         # Static balance of the foot: ground + parent + weight = 0 (foot accelerations are
@@ -302,10 +304,10 @@ class World:
             theta=frozen(theta),
             dtheta=frozen(d.qvel[ix.rotor_dof]),
             spring_torque=frozen(ix.stiffness * (theta - q[:n_sea])),
-            base_position=frozen(d.qpos[bq: bq + 3]),
-            base_quat_wxyz=frozen(d.qpos[bq + 3: bq + 7]),
-            base_linear_velocity=frozen(d.qvel[bd: bd + 3]),
-            base_angular_velocity=frozen(d.qvel[bd + 3: bd + 6]),
+            base_position=frozen(d.qpos[bq : bq + 3]),
+            base_quat_wxyz=frozen(d.qpos[bq + 3 : bq + 7]),
+            base_linear_velocity=frozen(d.qvel[bd : bd + 3]),
+            base_angular_velocity=frozen(d.qvel[bd + 3 : bd + 6]),
             qpos=frozen(d.qpos[: self._robot_nq()]),
             com=frozen(d.subtree_com[self._base]),
             com_velocity=frozen(com_vel),

@@ -1,0 +1,138 @@
+"""The `run_experiment` command line: parses, validates, then calls optobal.experiments."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+
+from optobal.errors import OptobalError
+from optobal.experiments.controllers import CONTROLLERS
+from optobal.experiments.scenario import LEVELS, Scenario, level_drop_height
+
+DEFAULT_LEVEL = "moderate"
+
+
+def _positive(name: str):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a number, got {text!r}") from None
+        if not value > 0:
+            raise argparse.ArgumentTypeError(f"{name} must be > 0, got {value:g}")
+        return value
+
+    return parse
+
+
+def _add_scenario_args(p: argparse.ArgumentParser) -> None:
+    lv = p.add_mutually_exclusive_group()
+    lv.add_argument("--level", choices=list(LEVELS), help=f"impact level (default {DEFAULT_LEVEL})")
+    lv.add_argument(
+        "--drop-height",
+        type=_positive("--drop-height"),
+        metavar="M",
+        help="release height of the ball above its lowest point [m]",
+    )
+    p.add_argument(
+        "--ball-mass",
+        type=_positive("--ball-mass"),
+        default=6.0,
+        metavar="KG",
+        help="ball mass [kg] (default 6; the Dysturbance impactor is 3.5)",
+    )
+    p.add_argument("--ball-radius", type=_positive("--ball-radius"), default=0.1, metavar="M")
+    p.add_argument("--rod-length", type=_positive("--rod-length"), default=1.0, metavar="M")
+    p.add_argument(
+        "--azimuth",
+        type=float,
+        default=0.0,
+        metavar="DEG",
+        help="direction the ball comes from, 0 = front (+x), 90 = left",
+    )
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--scene",
+        type=str,
+        default=None,
+        metavar="XML",
+        help="pendulum scene file (default scenes/coman/scene_pendulum.xml)",
+    )
+    p.add_argument(
+        "--duration",
+        type=_positive("--duration"),
+        default=3.5,
+        metavar="S",
+        help="simulated time including the 0.5 s hold before release [s]",
+    )
+
+
+def scenario_from_args(args: argparse.Namespace) -> Scenario:
+    common = dict(
+        ball_mass_kg=args.ball_mass,
+        ball_radius_m=args.ball_radius,
+        rod_length_m=args.rod_length,
+        azimuth_deg=args.azimuth,
+        seed=args.seed,
+        duration_s=args.duration,
+        scene=args.scene,
+    )
+    if args.drop_height is not None:
+        return Scenario(controller=args.controller, drop_height_m=args.drop_height, **common)
+    level = args.level or DEFAULT_LEVEL
+    return Scenario(
+        controller=args.controller, drop_height_m=level_drop_height(level), level=level, **common
+    )
+
+
+def cmd_impact(args: argparse.Namespace) -> int:
+    from optobal.experiments.impact import run_and_write
+
+    scenario = scenario_from_args(args)
+    out = args.out or Path("runs") / (
+        f"impact-{scenario.controller}-{scenario.level or f'{scenario.drop_height_m:g}m'}"
+        f"-seed{scenario.seed}"
+    )
+    line = run_and_write(scenario, Path(out), force=args.force)
+    print(line)
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="run_experiment",
+        description="Perception-triggered impedance balancing experiments (optobal).",
+    )
+    parser.add_argument("-v", "--verbose", action="store_true", help="log progress details")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("impact", help="one pendulum impact against the humanoid")
+    p.add_argument("--controller", choices=list(CONTROLLERS), default="fixed-high")
+    _add_scenario_args(p)
+    p.add_argument("--out", type=Path, help="output folder (default runs/impact-...)")
+    p.add_argument("--force", action="store_true", help="overwrite results already in --out")
+    p.set_defaults(func=cmd_impact)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(
+        level=logging.INFO if args.verbose else logging.WARNING,
+        format="%(levelname)s %(name)s: %(message)s",
+    )
+    try:
+        return args.func(args)
+    except OptobalError as err:
+        print(f"run_experiment {args.command}: error: {err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"run_experiment {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
