@@ -25,6 +25,16 @@ GRAVITY = 9.81  # [m/s^2], as MuJoCo's default <option gravity>
 CONTACT_FORCE_N = 5.0
 
 
+def cross3(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+    """a x b for 3-vectors (np.cross costs ~10x more for single vectors)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
+_CORNER_SIGNS = np.array([[sx, sy, -1.0] for sx in (-1.0, 1.0) for sy in (-1.0, 1.0)])  # (4, 3)
+
+
 def convex_hull(points: NDArray[np.float64]) -> NDArray[np.float64]:
     """Counter-clockwise convex hull (k, 2) of 2D points (Andrew's monotone chain)."""
     pts = sorted(map(tuple, np.asarray(points, dtype=np.float64)))
@@ -229,7 +239,7 @@ class World:
         return bool(np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel)))
 
     # --- reading ---------------------------------------------------------------------
-    def _foot_wrench(self, side: str) -> FootWrench:
+    def _foot_wrench(self, side: str, corners: NDArray[np.float64]) -> FootWrench:
         f = self._feet[side]
         d = self.data
         rot = d.site_xmat[f["site"]].reshape(3, 3)
@@ -243,8 +253,8 @@ class World:
         # Static balance of the foot: ground + parent + weight = 0 (foot accelerations are
         # negligible while it stands).
         force = -f_parent - weight
-        moment = -n_parent - np.cross(lever, weight)
-        sole_z = self._sole_plane_z(side)
+        moment = -n_parent - cross3(lever, weight)
+        sole_z = float(corners[:, 2].min())
         in_contact = bool(force[2] > CONTACT_FORCE_N)
         cop = cop_on_plane(force, moment, ankle, sole_z) if in_contact else np.full(3, np.nan)
         return FootWrench(
@@ -257,17 +267,8 @@ class World:
 
     def _sole_corners(self, side: str) -> NDArray[np.float64]:
         g = self._feet[side]["sole"]
-        size = self.model.geom_size[g]
         rot = self.data.geom_xmat[g].reshape(3, 3)
-        corners = [
-            self.data.geom_xpos[g] + rot @ np.array([sx * size[0], sy * size[1], -size[2]])
-            for sx in (-1, 1)
-            for sy in (-1, 1)
-        ]
-        return np.array(corners)
-
-    def _sole_plane_z(self, side: str) -> float:
-        return float(self._sole_corners(side)[:, 2].min())
+        return self.data.geom_xpos[g] + (_CORNER_SIGNS * self.model.geom_size[g]) @ rot.T
 
     def sole_tilt(self, side: str) -> float:
         rot = self.data.geom_xmat[self._feet[side]["sole"]].reshape(3, 3)
@@ -279,21 +280,22 @@ class World:
         n_sea = len(coman.SEA_JOINTS)
         q = d.qpos[ix.link_qpos]
         theta = d.qpos[ix.rotor_qpos]
-        feet = {s: self._foot_wrench(s) for s in coman.SIDES}
+        corners = {s: self._sole_corners(s) for s in coman.SIDES}
+        feet = {s: self._foot_wrench(s, corners[s]) for s in coman.SIDES}
         total_f = np.zeros(3)
         total_n = np.zeros(3)
         for fw in feet.values():
             total_f += fw.force
-            total_n += fw.moment_about_ankle + np.cross(fw.ankle, fw.force)
+            total_n += fw.moment_about_ankle + cross3(fw.ankle, fw.force)
         loaded = [s for s in coman.SIDES if feet[s].in_contact]
-        ground_z = min(self._sole_plane_z(s) for s in coman.SIDES)
+        ground_z = min(float(c[:, 2].min()) for c in corners.values())
         cop = (
             cop_on_plane(total_f, total_n, np.zeros(3), ground_z)
             if total_f[2] > CONTACT_FORCE_N
             else np.full(3, np.nan)
         )
-        corners = [self._sole_corners(s)[:, :2] for s in loaded]
-        polygon = convex_hull(np.vstack(corners)) if corners else np.zeros((0, 2))
+        loaded_corners = [corners[s][:, :2] for s in loaded]
+        polygon = convex_hull(np.vstack(loaded_corners)) if loaded else np.zeros((0, 2))
         torso_rot = d.xmat[self._torso].reshape(3, 3)
         com_vel = d.subtree_linvel[self._base] if hasattr(d, "subtree_linvel") else np.zeros(3)
         bq, bd = self._base_joint_qpos, self._base_joint_dof
