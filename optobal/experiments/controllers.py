@@ -2,23 +2,37 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 from optobal.balance.fixed_gain import fixed_high, fixed_low
 from optobal.control.base import BalanceController
 from optobal.errors import ConfigError
 
-CONTROLLERS: dict[str, Callable[[], BalanceController]] = {
-    "fixed-high": fixed_high,
-    "fixed-low": fixed_low,
+#: name -> what it is (paper 003 section V and DESIGN.md "The balance scheme")
+CONTROLLERS: dict[str, str] = {
+    "vision": "paper 003's scheme with the camera and perception in the loop",
+    "oracle": "the same scheme fed the true ball state (isolates perception error)",
+    "blind": "the scheme without vision: CoP at the polygon centre, gains react to E_SGN",
+    "fixed-high": "constant high gains, constant reference (paper 003 Fig. 6)",
+    "fixed-low": "constant low gains, constant reference (paper 003 Fig. 7)",
 }
+#: controllers that need ball estimates, and those that need the t_res calibration
+NEEDS_CAMERA = ("vision",)
+NEEDS_ESTIMATES = ("vision", "oracle")
 
 
-def make_controller(name: str) -> BalanceController:
-    try:
-        factory = CONTROLLERS[name]
-    except KeyError:
-        raise ConfigError(
-            f"controller={name!r}: allowed values are {', '.join(CONTROLLERS)}"
-        ) from None
-    return factory()
+def make_controller(name: str, scene_xml=None, auto_calibrate: bool = True) -> BalanceController:
+    if name not in CONTROLLERS:
+        raise ConfigError(f"controller={name!r}: allowed values are {', '.join(CONTROLLERS)}")
+    if name == "fixed-high":
+        return fixed_high()
+    if name == "fixed-low":
+        return fixed_low()
+    from optobal.balance.scheme import OpticalImpedanceController
+
+    if name == "blind":
+        return OpticalImpedanceController("blind", vision=False)
+    from optobal.experiments.calibration import TresTable
+
+    table = (
+        TresTable(scene_xml, auto=auto_calibrate) if scene_xml else TresTable(auto=auto_calibrate)
+    )
+    return OpticalImpedanceController(name, vision=True, t_res=table)

@@ -10,7 +10,7 @@ from numpy.typing import NDArray
 
 @dataclass
 class Trace:
-    """Time series of one run, one row per physics step (1 kHz)."""
+    """Time series of one run, one row per supervisor tick (5 ms, 200 Hz)."""
 
     time_s: NDArray[np.float64]  # (T,)
     cop: NDArray[np.float64]  # (T, 3) combined CoP, world [m] (NaN when airborne)
@@ -26,7 +26,7 @@ class Trace:
 @dataclass(frozen=True)
 class Metrics:
     impact_time_s: float  # first ball-robot contact (NaN: none)
-    impact_speed_mps: float  # ball speed at first contact
+    impact_speed_mps: float  # ball speed just before first contact
     peak_cop_excursion: float  # max |CoP - polygon centre| along the approach / half-length
     peak_com_displacement_m: float  # max horizontal CoM distance from its value at release
     settling_time_s: float  # after impact, until the CoM speed stays below 2 cm/s (NaN: never)
@@ -54,7 +54,12 @@ def compute_metrics(
     after = t >= release_time_s
     contact_idx = np.flatnonzero(trace.ball_contact)
     impact_time = float(t[contact_idx[0]]) if contact_idx.size else float("nan")
-    impact_speed = float(trace.ball_speed[contact_idx[0]]) if contact_idx.size else float("nan")
+    # the last sample before the first contact: the trace is sampled at 200 Hz and the
+    # contact decelerates the ball within a few ms (at the bottom of the swing the speed
+    # is at its maximum, so the sample before is within 0.1 % of the impact speed)
+    impact_speed = (
+        float(trace.ball_speed[max(contact_idx[0] - 1, 0)]) if contact_idx.size else float("nan")
+    )
     d = np.asarray(approach_direction[:2], dtype=np.float64)
     along = (trace.cop[:, :2] - polygon_center[:2]) @ d
     valid = after & np.isfinite(along)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -22,7 +23,6 @@ from optobal.experiments.scenario import (
 )
 from optobal.model import RobotModel
 from optobal.robots import coman
-from optobal.sim.scene import PendulumConfig
 from optobal.sim.world import World
 
 #: After a fall is detected the run goes on this long so the plot shows it [s].
@@ -48,6 +48,8 @@ class RunResult:
     polygon_half_length_m: float
     approach_direction: NDArray[np.float64]  # (3,)
     wall_time_s: float
+    controller: object = None  # the BalanceController after the run (logs, telemetry)
+    perception: object = None  # the perception front end (vision/oracle), else None
 
     def summary(self) -> dict:
         return {
@@ -74,74 +76,198 @@ def _polygon_extent(polygon: NDArray, direction: NDArray) -> tuple[NDArray, floa
     return center, float((hi - lo) / 2)
 
 
-def run_impact(scenario: Scenario, progress: Callable[[float], None] | None = None) -> RunResult:
+#: The supervisor, the trace and the outcome detector run every TICK_STEPS physics steps
+#: (5 ms, 200 Hz); the SEA law of eq. 5 runs every step (1 kHz) on fresh rotor readings.
+TICK_STEPS = 5
+#: Camera frame period in physics steps: 25 fps (ASUS Xtion PRO Live in paper 003).
+FRAME_STEPS = 40
+
+
+class _Perception:
+    """Frames -> (delayed) ball estimates for vision; ground truth for the oracle."""
+
+    def __init__(
+        self, scenario: Scenario, world: World, rng: np.random.Generator, camera: bool
+    ) -> None:
+        self.scenario = scenario
+        self.world = world
+        self.rng = rng
+        self.queue: deque[tuple[float, object]] = deque()  # (delivery time, estimate)
+        self.background: list = []
+        self.learned = False
+        self.frames = 0
+        self.dropped = 0
+        self.perception_s = 0.0
+        self.render_s = 0.0
+        self.estimates: list[tuple[float, object]] = []  # (stamp, estimate) for scoring
+        self.truth: list[tuple[float, np.ndarray, np.ndarray]] = []
+        self._prev_truth: tuple[float, np.ndarray] | None = None
+        self.camera = None
+        if camera:
+            from optobal.sim.camera import CameraNoise, RGBDCamera
+            from perception.pipeline import PerceptionPipeline, PipelineConfig
+
+            noise = CameraNoise() if scenario.camera_noise else None
+            self.camera = RGBDCamera(world.model, coman.CAMERA, noise=noise, rng=rng)
+            self.pipeline = PerceptionPipeline(PipelineConfig(estimator=scenario.estimator))
+
+    def on_frame(self, released: bool) -> None:
+        t = self.world.time_s
+        ball = self.world.ball()
+        self.truth.append((t, ball.position.copy(), ball.velocity.copy()))
+        if self.scenario.frame_drop > 0 and self.rng.random() < self.scenario.frame_drop:
+            self.dropped += 1
+            return
+        self.frames += 1
+        if self.camera is None:  # oracle: the true state, acceleration by differences
+            acc = np.zeros(3)
+            if self._prev_truth is not None and t > self._prev_truth[0]:
+                acc = (ball.velocity - self._prev_truth[1]) / (t - self._prev_truth[0])
+            self._prev_truth = (t, ball.velocity.copy())
+            estimate = None
+            if released:
+                from perception.tracker import BallEstimate
+
+                estimate = BallEstimate(
+                    ball.position.copy(),
+                    ball.velocity.copy(),
+                    acc,
+                    np.eye(9) * 1e-8,
+                    t,
+                    self.frames,
+                )
+            self._deliver(t, estimate)
+            return
+        w0 = time.perf_counter()
+        frame = self.camera.render(self.world.data)
+        w1 = time.perf_counter()
+        self.render_s += w1 - w0
+        if not self.learned:
+            self.background.append(frame)
+            if released:  # learn on the frames of the hold, then track from this one
+                self.pipeline.learn_background(self.background)
+                self.learned = True
+                self.background = []
+            return
+        result = self.pipeline.process(frame)
+        self.perception_s += time.perf_counter() - w1
+        self._deliver(t, result.estimate)
+
+    def _deliver(self, stamp: float, estimate) -> None:
+        self.queue.append((stamp + self.scenario.latency_s, estimate))
+        if estimate is not None:
+            self.estimates.append((stamp, estimate))
+
+    def due(self, now: float):
+        while self.queue and self.queue[0][0] <= now + 1e-9:
+            yield self.queue.popleft()[1]
+
+    def close(self) -> None:
+        if self.camera is not None:
+            self.camera.close()
+
+
+def run_impact(
+    scenario: Scenario,
+    progress: Callable[[float], None] | None = None,
+    auto_calibrate: bool = True,
+) -> RunResult:
     """Simulate `scenario` to its end (or shortly after a fall); deterministic per seed."""
+    from optobal.balance.scheme import ImpactGeometry, ObjectModel, OpticalImpedanceController
+    from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
+
     wall0 = time.perf_counter()
     rng = np.random.default_rng(scenario.seed)
     drop = float(scenario.drop_height_m + RELEASE_HEIGHT_SIGMA_M * rng.standard_normal())
     drop = min(max(drop, 1e-3), scenario.rod_length_m)
     release_time = scenario.hold_s + float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
     pendulum = dataclasses.replace(scenario.pendulum, drop_height_m=drop)
-    assert isinstance(pendulum, PendulumConfig)
     world = World.pendulum_impact(pendulum, scenario.scene_path)
     model = robot_model(scenario.robot)
-    controller = make_controller(scenario.controller)
+    controller = make_controller(scenario.controller, scenario.scene_path, auto_calibrate)
+    if isinstance(controller, OpticalImpedanceController):
+        g = world.pendulum
+        controller.configure(
+            ImpactGeometry(g.approach_direction, g.rest_ball_center_world),
+            ObjectModel(scenario.ball_mass_kg, scenario.ball_radius_m),
+        )
     preload = controller.reset(world.state(), model)
     world.reset(spring_preload=preload)
     k_spring = np.array([coman.spring_stiffness(j) for j in coman.SEA_JOINTS])
     tau_max = np.array([coman.torque_limit(j) for j in coman.SEA_JOINTS])
     sea = SEAController(k_spring, tau_max)
+    perception = None
+    if scenario.controller in NEEDS_ESTIMATES:
+        perception = _Perception(scenario, world, rng, camera=scenario.controller in NEEDS_CAMERA)
 
     n_steps = int(round(scenario.duration_s / world.dt))
-    rows_t = np.zeros(n_steps)
-    rows_cop = np.zeros((n_steps, 3))
-    rows_com = np.zeros((n_steps, 3))
-    rows_ball = np.zeros((n_steps, 3))
-    rows_speed = np.zeros(n_steps)
-    rows_contact = np.zeros(n_steps, dtype=bool)
-    rows_tau = np.zeros((n_steps, 12))
-    rows_sat = np.zeros(n_steps, dtype=bool)
-    rows_kp = np.zeros(n_steps)
+    n_rows = n_steps // TICK_STEPS + 1
+    rows_t = np.zeros(n_rows)
+    rows_cop = np.zeros((n_rows, 3))
+    rows_com = np.zeros((n_rows, 3))
+    rows_ball = np.zeros((n_rows, 3))
+    rows_speed = np.zeros(n_rows)
+    rows_contact = np.zeros(n_rows, dtype=bool)
+    rows_tau = np.zeros((n_rows, 12))
+    rows_sat = np.zeros(n_rows, dtype=bool)
+    rows_kp = np.zeros(n_rows)
 
     detector: OutcomeDetector | None = None
     polygon = np.zeros((0, 2))
     stop_at = n_steps
     n = 0
-    for i in range(n_steps):
-        state = world.state()
-        if world.ball_held and state.time_s >= release_time:
-            world.release_ball()
-            detector = OutcomeDetector(float(state.base_position[2]))
-            polygon = np.array(state.support_polygon)
-        ref = controller.reference(state)
-        saturated_before = sea.saturated_steps
-        tau = sea.command(ref, state.theta, state.dtheta)
-        ball = world.ball()
-        rows_t[i] = state.time_s
-        rows_cop[i] = state.cop
-        rows_com[i] = state.com
-        rows_ball[i] = ball.position
-        rows_speed[i] = np.linalg.norm(ball.velocity)
-        rows_contact[i] = ball.in_contact_with_robot
-        rows_tau[i] = tau
-        rows_sat[i] = sea.saturated_steps > saturated_before
-        rows_kp[i] = float(np.mean(ref.k_p))
-        n = i + 1
-        world.step(tau)
-        if detector is not None:
-            verdict = detector.diverged(world.time_s, world.warnings(), world.is_finite())
-            if verdict is None:
-                verdict = detector.check(state)
-            if verdict is not None and stop_at == n_steps:
-                stop_at = min(n_steps, i + 1 + int(AFTER_FALL_S / world.dt))
-        elif not world.is_finite() or world.warnings():
-            detector = OutcomeDetector(float(state.base_position[2]))
-            detector.diverged(world.time_s, world.warnings(), world.is_finite())
-            stop_at = i + 1
-        if progress is not None and i % 100 == 0:
-            progress(state.time_s / scenario.duration_s)
-        if i + 1 >= stop_at:
-            break
+    ref = None
+    tau = np.zeros(12)
+    saturated_since_tick = False
+    try:
+        for i in range(n_steps):
+            if perception is not None and i % FRAME_STEPS == 0:
+                perception.on_frame(released=not world.ball_held)
+            if i % TICK_STEPS == 0:
+                state = world.state()
+                if world.ball_held and state.time_s >= release_time:
+                    world.release_ball()
+                    detector = OutcomeDetector(float(state.base_position[2]))
+                    polygon = np.array(state.support_polygon)
+                if perception is not None and isinstance(controller, OpticalImpedanceController):
+                    controller._com_now = state.com
+                    for estimate in perception.due(state.time_s):
+                        controller.observe(state.time_s, estimate)
+                ref = controller.reference(state)
+                ball = world.ball()
+                rows_t[n] = state.time_s
+                rows_cop[n] = state.cop
+                rows_com[n] = state.com
+                rows_ball[n] = ball.position
+                rows_speed[n] = np.linalg.norm(ball.velocity)
+                rows_contact[n] = ball.in_contact_with_robot
+                rows_tau[n] = tau
+                rows_sat[n] = saturated_since_tick
+                rows_kp[n] = float(np.mean(ref.k_p))
+                n += 1
+                saturated_since_tick = False
+                if detector is not None:
+                    verdict = detector.diverged(world.time_s, world.warnings(), world.is_finite())
+                    if verdict is None:
+                        verdict = detector.check(state)
+                    if verdict is not None and stop_at == n_steps:
+                        stop_at = min(n_steps, i + int(AFTER_FALL_S / world.dt))
+                elif not world.is_finite() or world.warnings():
+                    detector = OutcomeDetector(float(state.base_position[2]))
+                    detector.diverged(world.time_s, world.warnings(), world.is_finite())
+                    stop_at = i
+                if progress is not None and i % 100 == 0:
+                    progress(state.time_s / scenario.duration_s)
+            theta, dtheta = world.motor_state()
+            before = sea.saturated_steps
+            tau = sea.command(ref, theta, dtheta)
+            saturated_since_tick |= sea.saturated_steps > before
+            world.step(tau)
+            if i + 1 >= stop_at:
+                break
+    finally:
+        if perception is not None:
+            perception.close()
     if detector is None:  # the run ended before the release
         detector = OutcomeDetector(float(world.state().base_position[2]))
     trace = Trace(
@@ -159,7 +285,7 @@ def run_impact(scenario: Scenario, progress: Callable[[float], None] | None = No
         polygon = np.array(world.state().support_polygon)
     direction = world.pendulum.approach_direction
     center, half = _polygon_extent(polygon, direction)
-    metrics = compute_metrics(trace, release_time, center, half, direction, world.dt)
+    metrics = compute_metrics(trace, release_time, center, half, direction, world.dt * TICK_STEPS)
     return RunResult(
         scenario=scenario,
         verdict=detector.final(float(trace.time_s[-1]) if n else 0.0),
@@ -172,4 +298,6 @@ def run_impact(scenario: Scenario, progress: Callable[[float], None] | None = No
         polygon_half_length_m=half,
         approach_direction=direction,
         wall_time_s=time.perf_counter() - wall0,
+        controller=controller,
+        perception=perception,
     )

@@ -29,6 +29,7 @@ BALL_MASSES_KG = {"default": 6.0, "dysturbance": 3.5}
 #: (sigma 2 mm) and the release falls anywhere in a camera frame period (40 ms).
 RELEASE_HEIGHT_SIGMA_M = 0.002
 RELEASE_PHASE_MAX_S = 0.040
+ESTIMATORS = ("kf", "finite-diff")
 
 
 def level_drop_height(level: str) -> float:
@@ -59,6 +60,13 @@ class Scenario:
     duration_s: float = 3.5
     level: str | None = field(default=None)
     scene: str | None = None  # pendulum scene file; None = the robot's scene_pendulum.xml
+    #: Perception: estimates reach the controller this long after the frame's capture [s]
+    #: (default one frame at 25 fps, as the paper's ~35 ms pipeline); frames are dropped
+    #: with probability frame_drop; camera_noise applies the depth and RGB noise models.
+    latency_s: float = 0.04
+    frame_drop: float = 0.0
+    camera_noise: bool = True
+    estimator: str = "kf"
 
     def __post_init__(self) -> None:
         if self.robot not in ROBOTS:
@@ -73,6 +81,14 @@ class Scenario:
             )
         if self.level is not None and self.level not in LEVELS:
             raise ConfigError(f"level={self.level!r}: allowed values are {', '.join(LEVELS)}")
+        if not (math.isfinite(self.latency_s) and 0.0 <= self.latency_s <= 0.5):
+            raise ConfigError(f"latency_s={self.latency_s!r}: allowed range [0, 0.5] s")
+        if not (math.isfinite(self.frame_drop) and 0.0 <= self.frame_drop < 1.0):
+            raise ConfigError(f"frame_drop={self.frame_drop!r}: allowed range [0, 1)")
+        if self.estimator not in ESTIMATORS:
+            raise ConfigError(
+                f"estimator={self.estimator!r}: allowed values are {', '.join(ESTIMATORS)}"
+            )
         _ = self.pendulum  # validates the pendulum parameters
 
     @classmethod

@@ -57,6 +57,9 @@ class RobotState:
     support_polygon: NDArray[np.float64]  # (k, 2) convex hull of loaded soles, CCW [m]
     torso_tilt_rad: float  # angle of the torso's z axis from vertical
     foot_tilt_rad: dict[str, float]  # angle of each sole's normal from vertical
+    kinetic_energy_j: float  # kinetic energy of the robot (rotors included) [J]
+    gravity_energy_j: float  # M g z_CoM [J]
+    spring_energy_j: float  # sum 1/2 K (theta - q)^2 of the SEA springs [J]
 
 
 @dataclass(frozen=True, eq=False)

@@ -133,9 +133,12 @@ class World:
         self.data = mujoco.MjData(model)
         self.pendulum = pendulum
         self.dt = float(model.opt.timestep)
+        # kinetic energy for the Lyapunov monitor (paper 003 eq. 8, 18)
+        model.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
         self._ix = _index(model)
         self._base = model.body(coman.BASE_BODY).id
         self._torso = model.body(coman.TORSO_BODY).id
+        self._robot_mass = float(model.body_subtreemass[self._base])
         self._base_joint_qpos = model.jnt_qposadr[model.body_jntadr[self._base]]
         self._base_joint_dof = model.jnt_dofadr[model.body_jntadr[self._base]]
         self._feet = {}
@@ -204,6 +207,10 @@ class World:
     def _hold_ball(self) -> None:
         self.data.qpos[self._hinge_qpos] = self.pendulum.release_angle_rad
         self.data.qvel[self._hinge_dof] = 0.0
+
+    def motor_state(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(theta, dtheta) of the 12 SEA rotors: all the SEA law needs each step."""
+        return self.data.qpos[self._ix.rotor_qpos], self.data.qvel[self._ix.rotor_dof]
 
     def release_ball(self) -> None:
         self.ball_held = False
@@ -299,13 +306,14 @@ class World:
         torso_rot = d.xmat[self._torso].reshape(3, 3)
         com_vel = d.subtree_linvel[self._base] if hasattr(d, "subtree_linvel") else np.zeros(3)
         bq, bd = self._base_joint_qpos, self._base_joint_dof
+        spring = ix.stiffness * (theta - q[:n_sea])
         return RobotState(
             time_s=float(d.time),
             q=frozen(q),
             dq=frozen(d.qvel[ix.link_dof]),
             theta=frozen(theta),
             dtheta=frozen(d.qvel[ix.rotor_dof]),
-            spring_torque=frozen(ix.stiffness * (theta - q[:n_sea])),
+            spring_torque=frozen(spring),
             base_position=frozen(d.qpos[bq : bq + 3]),
             base_quat_wxyz=frozen(d.qpos[bq + 3 : bq + 7]),
             base_linear_velocity=frozen(d.qvel[bd : bd + 3]),
@@ -318,7 +326,18 @@ class World:
             support_polygon=frozen(polygon),
             torso_tilt_rad=float(np.arccos(np.clip(torso_rot[2, 2], -1.0, 1.0))),
             foot_tilt_rad={s: self.sole_tilt(s) for s in coman.SIDES},
+            kinetic_energy_j=self._robot_kinetic_energy(),
+            gravity_energy_j=float(self._robot_mass * GRAVITY * d.subtree_com[self._base][2]),
+            spring_energy_j=float(0.5 * spring @ (theta - q[:n_sea])),
         )
+
+    def _robot_kinetic_energy(self) -> float:
+        """MuJoCo's kinetic energy less the pendulum's (the two trees do not couple in M)."""
+        kinetic = float(self.data.energy[1])
+        if self._hinge_dof is not None:
+            inertia = self.data.M[self.model.dof_Madr[self._hinge_dof]]
+            kinetic -= 0.5 * float(inertia) * float(self.data.qvel[self._hinge_dof]) ** 2
+        return kinetic
 
     def _robot_nq(self) -> int:
         return int(self._hinge_qpos) if self._hinge_qpos is not None else self.model.nq

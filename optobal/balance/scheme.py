@@ -1,0 +1,465 @@
+"""Optical impedance balancing (paper 003) as a `BalanceController`: vision, oracle, blind.
+
+The supervisor (`supervisor.py`) decides the mode; this module turns modes into SEA
+references: the lean posture from the elastic-collision CoM target (eq. 12-14), the
+stiffness band [k_P,min, k_P,max] (eq. 20-27) distributed by W_K (eq. 23) and damping by
+W_D (eq. 28-29), the Lyapunov energy V_T (eq. 8) and its sign E_SGN (eq. 18), and the
+stiffness-rise gate (eq. 19) with the eq. 10 rate limit.
+
+Reduction: the six sagittal drives (ankle, knee, hip pitch of both legs, S_m of eq. 1)
+are scheduled; the leg roll/yaw drives keep the nominal stiffness.
+
+V_T is evaluated for the whole robot, as the energy of the closed loop of eq. 1, 2, 5:
+H = T + U_g + sum 1/2 K (theta - q)^2 + sum 1/2 K_P (theta - theta_d)^2 - tau_hold . theta,
+whose rate is -(D + K_D) dtheta^2 - link friction + external power: for the 3-DoF
+reduction this is eq. 8 up to a constant (U_g expanded about q_d, eq. 8's linear term).
+Changes of the reference or of K_P move H by definition; E_SGN restarts after a
+reference change, and a gain change is charged by eq. 10's rate limit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from optobal.balance.fixed_gain import DAMPING_RATIO, K_P_HIGH, rotor_damping
+from optobal.balance.impact import predict_impact
+from optobal.balance.impedance import (
+    k_p_max_from_saturation,
+    k_p_min_from_eigenvalue_bound,
+    rate_limited_stiffness,
+    stiffness_may_rise,
+    stiffness_weights,
+)
+from optobal.balance.lyapunov import (
+    double_support_selection,
+    energy_sign,
+    gravity_stiffness_bound,
+    link_side_stiffness,
+    min_eigenvalue,
+)
+from optobal.balance.supervisor import (
+    Mode,
+    Posture,
+    Stiffness,
+    Supervisor,
+    SupervisorConfig,
+    Threat,
+)
+from optobal.control.base import BalanceController
+from optobal.control.sea import JointReference, spring_equilibrium_theta
+from optobal.errors import ConfigError
+from optobal.model import RobotModel
+from optobal.model.reduction import DRIVE_INDEX, DoubleSupport
+from optobal.robots import coman
+from optobal.sim.state import RobotState
+from perception.prediction import threat as path_threat
+from perception.prediction import time_to_plane
+from perception.tracker import BallEstimate
+
+N_SEA = len(coman.SEA_JOINTS)
+
+
+@dataclass(frozen=True)
+class SchemeConfig:
+    """Parameters of the scheme (SI units)."""
+
+    #: Stiffest sagittal drive when standing and leaning [N m/rad]: the fixed-high gain, so
+    #: the vision robot stands exactly as stiff as the fixed-high baseline until it leans.
+    k_p_nominal: float = K_P_HIGH
+    #: Upper clamp of k_P,max (eq. 20-22, which is unbounded at zero error) [N m/rad].
+    k_p_ceiling: float = K_P_HIGH
+    #: Keep the leaned CoM this far inside the toe edge [m] (2 cm of the 13 cm toe).
+    lean_margin_m: float = 0.02
+    #: Damping ratio xi_d of eq. 20 and 29 (1 in the convergent case).
+    xi_d: float = 1.0
+    #: "Position error equal to zero" of eq. 19, per drive [rad] (0.01 rad is ~5 mm of CoM).
+    rise_tolerance_rad: float = 0.01
+    #: A path within this distance of the CoM axis reaches the robot [m]: the ball centre
+    #: is 0.2 m from it at contact (torso half-depth 0.07 + radius 0.1 + pelvis offset).
+    threat_radius_m: float = 0.35
+    #: How far ahead the threat test looks [s].
+    threat_horizon_s: float = 2.0
+    #: Effective stiffness of the robot at the impact point, K_s of eq. 12 [N/m].
+    #: The ball meets the pelvis shell; MuJoCo's contact there has solref 0.005 s with
+    #: the 6 kg ball: K ~ m (2 pi / 0.005)^2 / ... ~ 1e4 N/m order (the lean is clamped
+    #: by the polygon for every paper level anyway, see docs/balance.md).
+    impact_stiffness_n_per_m: float = 1.0e4
+    #: k_P,min keeps the closed-loop stiffness's smallest eigenvalue this fraction of alpha
+    #: above zero (eq. 7 in matrix form): 10 % covers the foot and contact compliance the
+    #: rigid-sole model of the Hessian leaves out.
+    stiffness_margin_fraction: float = 0.1
+    #: Supervisor tick and energy sample period [s].
+    tick_s: float = 0.005
+    energy_period_s: float = 0.01
+    #: Operating range of alpha (eq. 4): sagittal lean d and knee offset [rad].
+    alpha_lean_range_rad: tuple[float, float] = (-0.15, 0.35)
+    alpha_knee_range_rad: tuple[float, float] = (-0.1, 0.1)
+
+    def __post_init__(self) -> None:
+        for name in (
+            "k_p_nominal",
+            "k_p_ceiling",
+            "lean_margin_m",
+            "xi_d",
+            "stiffness_margin_fraction",
+            "rise_tolerance_rad",
+            "threat_radius_m",
+            "threat_horizon_s",
+            "impact_stiffness_n_per_m",
+            "tick_s",
+            "energy_period_s",
+        ):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ConfigError(f"SchemeConfig.{name}={value!r}: must be finite and > 0")
+
+
+@dataclass(frozen=True)
+class ObjectModel:
+    """What the robot assumes about the incoming object (paper 003: m_o is known)."""
+
+    mass_kg: float
+    radius_m: float
+
+
+@dataclass(frozen=True)
+class ImpactGeometry:
+    """The approach seen from the robot: unit direction toward the ball (horizontal) and the
+    plane its centre crosses at contact (point on it, normal = direction)."""
+
+    direction: NDArray[np.float64]  # (3,)
+    contact_plane_point: NDArray[np.float64]  # (3,)
+
+
+TresLookup = Callable[[NDArray[np.float64]], float]
+
+
+def gravity_hessians(ds: DoubleSupport, config: SchemeConfig) -> list[NDArray[np.float64]]:
+    """d^2 U / dq_r^2 (3, 3) at postures sampled over the operating range (leans, knees)."""
+    home = ds.home_reduced()
+    out = []
+    for d in np.linspace(*config.alpha_lean_range_rad, 5):
+        for dk in np.linspace(*config.alpha_knee_range_rad, 3):
+            q_r = home + np.array([-d - dk / 2, dk, d - dk / 2])  # keeps the torso upright
+            out.append(ds.gravity_stiffness(q_r))
+    return out
+
+
+def k_p_min_static(
+    hessians: list[NDArray[np.float64]],
+    s_m: NDArray[np.float64],
+    k_spring: NDArray[np.float64],
+    w_k: NDArray[np.float64],
+    margin: float,
+    k_hi: float = 1e5,
+) -> float:
+    """Smallest scalar k with lambda_m(S_m^T diag(K k w / (K + k w)) S_m + d^2U/dq^2) >= margin
+    at every sampled posture (eq. 7 in matrix form; bisection, the result meets the bound).
+
+    Reading (docs/balance.md): eq. 7 asks the closed-loop stiffness, springs in series with
+    the position loops and gravity's destabilising Hessian, to stay positive definite. The
+    norm bound alpha applies the worst gravity stiffness (~213 N m/rad, the ankle mode) to
+    every direction; with W_K's gravity shares (hip 0.07) that needs k_P,min above the
+    standing gains and leaves nothing to lower. The Hessians themselves are known from the
+    model, so the condition is applied as it is.
+    """
+
+    def worst(k: float) -> float:
+        k_link = link_side_stiffness(s_m, k_spring, k * w_k)
+        return min(min_eigenvalue(k_link + h) for h in hessians)
+
+    if worst(k_hi) < margin:
+        return math.inf
+    lo, hi = 0.0, k_hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if worst(mid) >= margin else (mid, hi)
+    return hi
+
+
+@dataclass
+class Telemetry:
+    mode: str = "idle"
+    k_p_sagittal_mean: float = 0.0
+    v_t_j: float = 0.0
+    e_sgn: int = 0
+    lean_target_x: float = math.nan
+    t_b_s: float = math.nan
+
+
+class OpticalImpedanceController(BalanceController):
+    """Paper 003's scheme. vision/oracle differ only in where estimates come from (the
+    runner feeds `observe`); blind gets none."""
+
+    def __init__(
+        self,
+        name: str,
+        vision: bool,
+        t_res: TresLookup | None = None,
+        config: SchemeConfig | None = None,
+        supervisor_config: SupervisorConfig | None = None,
+    ) -> None:
+        self.name = name
+        self.vision = vision
+        self.config = config or SchemeConfig()
+        self.supervisor = Supervisor(supervisor_config or SupervisorConfig(), vision=vision)
+        if vision and t_res is None:
+            raise ConfigError(f"controller {name!r} needs a t_res calibration (see `calibrate`)")
+        self._t_res = t_res
+        self.geometry: ImpactGeometry | None = None
+        self.object: ObjectModel | None = None
+        self.telemetry_now = Telemetry()
+        self.gain_log: list[tuple[float, str, float]] = []  # (time, mode, mean sagittal K_P)
+        self.lean_target_xy: NDArray[np.float64] | None = None
+        self._lean_posture = None
+        self._forced_lean: NDArray[np.float64] | None = None
+
+    # --- setup ------------------------------------------------------------------------
+    def configure(self, geometry: ImpactGeometry, obj: ObjectModel) -> None:
+        self.geometry, self.object = geometry, obj
+
+    def reset(self, state: RobotState, model: RobotModel) -> NDArray[np.float64]:
+        c = self.config
+        self.model = model
+        self.ds = DoubleSupport(model, state.q, state.base_position, state.base_quat_wxyz)
+        self.k_spring = np.array([coman.spring_stiffness(j) for j in coman.SEA_JOINTS])
+        self.s_m = double_support_selection()
+        hessians = gravity_hessians(self.ds, c)
+        self.alpha = gravity_stiffness_bound(hessians)  # eq. 4 over the operating range
+        tau_r = self.ds.reduced_gravity(self.ds.home_reduced())
+        self.w_k = stiffness_weights(tau_r, self.s_m)  # (6,) unit norm, drive order
+        k_drive = self.k_spring[DRIVE_INDEX]
+        self.k_scalar_nominal = c.k_p_nominal / float(np.max(self.w_k))
+        self.k_scalar_ceiling = c.k_p_ceiling / float(np.max(self.w_k))
+        # eq. 24-25 as printed (norm bound), kept for the record: infeasible below nominal
+        self.k_scalar_min_norm_bound = k_p_min_from_eigenvalue_bound(
+            self.alpha, self.s_m, k_drive, self.w_k
+        ).k_p_min
+        k_min = k_p_min_static(
+            hessians, self.s_m, k_drive, self.w_k, c.stiffness_margin_fraction * self.alpha
+        )
+        if not math.isfinite(k_min):
+            raise ConfigError(
+                f"k_P,min infeasible: gravity stiffness (alpha {self.alpha:.0f} N m/rad) exceeds "
+                "what the SEA springs can hold"
+            )
+        self.k_scalar_min = min(k_min, self.k_scalar_nominal)
+        # Eq. 19 asks for a zero error before stiffening; a residual error e injects
+        # 1/2 e^T dK e. Accept per tick a tenth of the energy monitor's deadband: an
+        # injection E_SGN cannot see, and mJ against the joules of an impact.
+        self.rise_allowance_j = 0.1 * self.supervisor.config.energy_deadband_j
+        self.k_scalar = self.k_scalar_nominal
+        self._k_p = self._gains(self.k_scalar)
+        self._set_reference(self.ds.home, state)
+        self._next_tick = -math.inf
+        self._next_energy = -math.inf
+        self._v_prev: float | None = None
+        self._last_e_sgn = -1
+        return self._tau_hold
+
+    def _gains(self, k_scalar: float) -> NDArray[np.float64]:
+        k_p = np.full(N_SEA, self.config.k_p_nominal)
+        k_p[DRIVE_INDEX] = k_scalar * self.w_k
+        return k_p
+
+    def _set_reference(self, posture, state: RobotState) -> None:
+        """Reference = `posture` (feet at home); gravity compensated there (eq. 5)."""
+        self._posture = posture
+        self._tau_hold = self.model.contact_consistent_gravity(posture.q_pin)[:N_SEA]
+        self._q_d = posture.q_sea.copy()
+        self._theta_d = spring_equilibrium_theta(self._q_d, self._tau_hold, self.k_spring)
+        self._v_prev = None  # E_SGN restarts: the energy's reference changed
+
+    # --- inputs -----------------------------------------------------------------------
+    def observe(self, time_s: float, estimate: BallEstimate | None) -> None:
+        """A ball estimate delivered at `time_s` (after the perception latency)."""
+        if not self.vision or self.geometry is None:
+            return
+        if estimate is None:
+            self.supervisor.on_threat(time_s, None)
+            return
+        g = self.geometry
+        reaches = path_threat(
+            estimate, self._com_now, self.config.threat_radius_m, self.config.threat_horizon_s
+        )
+        crossing = time_to_plane(estimate, g.contact_plane_point, g.direction)
+        t_b = math.inf
+        if crossing is not None:
+            t_b = crossing.time_s - (time_s - estimate.stamp_s)  # from now, not from the stamp
+        if self.supervisor.mode in (Mode.IDLE, Mode.TRACKING):
+            self._plan_lean(estimate, crossing)
+        t_res = (
+            self._t_res(self.lean_target_xy - self.ds.home.com[:2])
+            if (self.lean_target_xy is not None and self._t_res is not None)
+            else math.inf
+        )
+        self.telemetry_now.t_b_s = t_b
+        before = self.supervisor.mode
+        self.supervisor.on_threat(
+            time_s, Threat(t_b, t_res, bool(reaches and crossing is not None))
+        )
+        if before is not Mode.LEANING and self.supervisor.mode is Mode.LEANING:
+            self._set_reference(self._lean_posture, self._state_now)
+
+    def _plan_lean(self, estimate: BallEstimate, crossing) -> None:
+        """Eq. 12-14 along the approach: the CoM target and its posture."""
+        assert self.geometry is not None and self.object is not None
+        d = self.geometry.direction
+        speed = float(max(0.0, -(crossing.velocity @ d))) if crossing is not None else 0.0
+        accel = float(max(0.0, -(estimate.acceleration @ d)))
+        home = self.ds.home.com
+        polygon = self._polygon_now @ d[:2]
+        pred = predict_impact(
+            self.object.mass_kg,
+            speed,
+            accel,
+            self.model.total_mass,
+            self.config.impact_stiffness_n_per_m,
+            float(self._cop_now[:2] @ d[:2]),
+            float(home[2]),
+            (float(polygon.min()), float(polygon.max())),
+            self.config.lean_margin_m,
+        )
+        along_home = float(home[:2] @ d[:2])
+        target = home[:2] + (pred.target.x_com - along_home) * d[:2]
+        if self.lean_target_xy is None or np.linalg.norm(target - self.lean_target_xy) > 2e-3:
+            self.lean_target_xy = target
+            self._lean_posture = self.ds.lean_posture(target)
+        self.telemetry_now.lean_target_x = float(target[0])
+
+    def force_lean(self, target_xy: NDArray[np.float64], state: RobotState) -> None:
+        """Calibration: lean now toward `target_xy` with the nominal gains."""
+        self.lean_target_xy = np.asarray(target_xy, dtype=np.float64)
+        self._forced_lean = self.lean_target_xy
+        self._lean_posture = self.ds.lean_posture(self.lean_target_xy)
+        self._set_reference(self._lean_posture, state)
+
+    # --- the control step ---------------------------------------------------------------
+    def _energy(self, state: RobotState) -> float:
+        """H of the module docstring [J]."""
+        e = state.theta - self._theta_d
+        return (
+            state.kinetic_energy_j
+            + state.gravity_energy_j
+            + state.spring_energy_j
+            + 0.5 * float(self._k_p @ (e * e))
+            - float(self._tau_hold @ state.theta)
+        )
+
+    def reference(self, state: RobotState) -> JointReference:
+        c = self.config
+        self._state_now = state
+        self._com_now = state.com
+        self._cop_now = state.cop if np.all(np.isfinite(state.cop)) else state.com
+        self._polygon_now = (
+            state.support_polygon if len(state.support_polygon) else (np.zeros((1, 2)))
+        )
+        t = state.time_s
+        if t >= self._next_tick:
+            self._next_tick = t + c.tick_s - 1e-9
+            self._tick(state)
+        k_d = self._damping()
+        return JointReference(q_d=self._q_d, k_p=self._k_p, k_d=k_d, tau_hold=self._tau_hold)
+
+    def _tick(self, state: RobotState) -> None:
+        c = self.config
+        sup = self.supervisor
+        t = state.time_s
+        e_sgn = 0
+        if t >= self._next_energy:
+            self._next_energy = t + c.energy_period_s - 1e-9
+            v = self._energy(state)
+            if self._v_prev is not None:
+                e_sgn = energy_sign(v, self._v_prev, sup.config.energy_deadband_j)
+            self._v_prev = v
+            if e_sgn != 0:
+                self._last_e_sgn = e_sgn
+            self.telemetry_now.v_t_j = v
+            self.telemetry_now.e_sgn = e_sgn
+        lean_err = (
+            float(np.linalg.norm(state.com[:2] - self.lean_target_xy))
+            if self.lean_target_xy is not None
+            else math.inf
+        )
+        posture_before = sup.posture
+        # restored: back at the standing stiffness (k_P,max at rest is the ceiling)
+        k_restored = self.k_scalar >= 0.98 * self.k_scalar_ceiling
+        if self._forced_lean is None:
+            sup.on_tick(
+                t, e_sgn, lean_err, float(np.linalg.norm(state.com_velocity[:2])), k_restored
+            )
+        if sup.posture is not posture_before:
+            self._set_reference(
+                self._lean_posture if sup.posture is Posture.LEAN else self.ds.home, state
+            )
+        self._schedule_stiffness(state, e_sgn)
+        self.telemetry_now.mode = str(sup.mode)
+        self.telemetry_now.k_p_sagittal_mean = float(np.mean(self._k_p[DRIVE_INDEX]))
+        if not self.gain_log or self.gain_log[-1][1] != str(sup.mode):
+            self.gain_log.append((t, str(sup.mode), self.telemetry_now.k_p_sagittal_mean))
+
+    def _k_rise_target(self, state: RobotState) -> float:
+        """k_P,max from actuator saturation (eq. 20-22), clamped to [k_min, ceiling].
+
+        With motor-side gravity compensation eq. 5 is tau_m = K_P (theta_d - theta) +
+        tau_hold - K_D dtheta exactly (theta_d = q_d + K^-1 tau_hold), so eq. 21 is taken
+        with q_E = theta_d - theta and u_gc = tau_hold: then u_gc does not depend on K_P and
+        the quadratic of eq. 22 is exact.
+        """
+        idx = DRIVE_INDEX
+        tau_max = np.array([coman.torque_limit(coman.SEA_JOINTS[i]) for i in idx])
+        k_max = k_p_max_from_saturation(
+            self._theta_d[idx] - state.theta[idx],
+            state.dtheta[idx],
+            self._tau_hold[idx],
+            tau_max,
+            np.full(6, coman.ROTOR_INERTIA),
+            self.config.xi_d,
+            k_p_floor=self.k_scalar_min,
+            k_p_ceiling=self.k_scalar_ceiling,
+        )
+        return k_max.k_p_max
+
+    def _schedule_stiffness(self, state: RobotState, e_sgn: int) -> None:
+        sup = self.supervisor
+        if sup.stiffness is Stiffness.LOW:
+            self.k_scalar = self.k_scalar_min  # lowering never injects energy (eq. 10)
+        elif sup.stiffness is Stiffness.NOMINAL:
+            self.k_scalar = (
+                self.k_scalar_nominal
+                if sup.mode is not Mode.SETTLED
+                else max(self.k_scalar, self.k_scalar_min)
+            )
+        else:  # RISING toward k_P,max, gated by eq. 19 and rate limited by eq. 10
+            idx = DRIVE_INDEX
+            e = state.theta[idx] - self._theta_d[idx]
+            target = self._k_rise_target(state)
+            allowed = stiffness_may_rise(self._last_e_sgn, e, self.config.rise_tolerance_rad)
+            k_now = self._k_p[idx]
+            step = rate_limited_stiffness(
+                k_now,
+                target * self.w_k,
+                e,
+                state.dtheta[idx],
+                coman.ROTOR_DAMPING + self._damping()[idx],
+                self.config.tick_s,
+                rise_allowed=allowed,
+                allowance_j=self.rise_allowance_j,
+            )
+            self.k_scalar = float(np.max(step.k_p / self.w_k))
+        self._k_p = self._gains(self.k_scalar)
+
+    def _damping(self) -> NDArray[np.float64]:
+        """K_D per drive: eq. 20 and 28-29 give 2 xi sqrt(J k_P) distributed by W_D; the rotor
+        actually rides on K_P + K (eq. 2), so the damping is taken against both, with the
+        fixed-gain baselines' ratio: at nominal gains the scheme damps like fixed-high."""
+        return rotor_damping(self._k_p, self.k_spring, DAMPING_RATIO)
+
+    def telemetry(self) -> dict[str, float]:
+        t = self.telemetry_now
+        return {"k_p_mean": t.k_p_sagittal_mean, "v_t_j": t.v_t_j, "e_sgn": float(t.e_sgn)}

@@ -1,0 +1,184 @@
+"""t_res calibration (paper 003 section III-C): the closed loop's time to reach a lean.
+
+"The time (t_res) taken for the humanoid to move its joints from rest to a predefined
+position ... could be computed beforehand via simulations": for lean displacements of the
+CoM (distances along a direction) the scheme's controller, standing at rest with its
+nominal gains, is switched to the lean posture and the time until its CoM is within the
+supervisor's `lean_reached_m` of the target is measured. Results are cached as JSON keyed
+by a hash of the robot file, the scene file and the gains, one entry per direction, in
+``$OPTOBAL_CACHE_DIR`` (default ``~/.cache/optobal``). A missing entry is calibrated on
+demand when allowed (it takes a few seconds per direction), otherwise a clear error says
+how to make it; a cache written for another robot file, scene or gains is reported stale.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import logging
+import math
+import os
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from optobal.balance.scheme import OpticalImpedanceController, SchemeConfig
+from optobal.balance.supervisor import SupervisorConfig
+from optobal.control.sea import SEAController
+from optobal.errors import OptobalError
+from optobal.experiments.output import write_json_atomic
+from optobal.robots import coman
+from optobal.sim.scene import PendulumConfig
+from optobal.sim.world import World
+
+log = logging.getLogger(__name__)
+
+CALIBRATION_VERSION = 1
+#: Lean distances calibrated per direction [m]: from a small lean to the largest the toe
+#: allows standing centred (0.13 - 0.03 - 0.02 margin = 0.08 m).
+DISTANCES_M = (0.01, 0.03, 0.05, 0.07, 0.09)
+SETTLE_S = 0.2  # at rest before the lean starts [s]
+TIMEOUT_S = 2.0  # a lean not reached by then counts as unreachable (inf) [s]
+
+
+class CalibrationError(OptobalError):
+    """The t_res cache is missing or stale and may not be rebuilt here."""
+
+
+def cache_dir() -> Path:
+    return Path(os.environ.get("OPTOBAL_CACHE_DIR", Path.home() / ".cache" / "optobal"))
+
+
+def calibration_key(scene_xml: Path, config: SchemeConfig, supervisor: SupervisorConfig) -> str:
+    h = hashlib.sha256()
+    for path in (coman.ROBOT_XML, Path(scene_xml)):
+        h.update(Path(path).read_bytes())
+    h.update(
+        json.dumps(
+            [asdict(config), asdict(supervisor), CALIBRATION_VERSION], sort_keys=True, default=str
+        ).encode()
+    )
+    return h.hexdigest()[:16]
+
+
+def measure_t_res(
+    displacement_xy: NDArray[np.float64],
+    scene_xml: Path,
+    config: SchemeConfig,
+    supervisor: SupervisorConfig,
+) -> float:
+    """Seconds from the reference switch until the CoM is within `lean_reached_m` of home +
+    displacement (inf when not within TIMEOUT_S)."""
+    from optobal.experiments.runner import robot_model
+
+    world = World.pendulum_impact(PendulumConfig(0.05), scene_xml)
+    controller = OpticalImpedanceController(
+        "calibration", vision=False, config=config, supervisor_config=supervisor
+    )
+    world.reset(spring_preload=controller.reset(world.state(), robot_model()))
+    sea = SEAController(
+        np.array([coman.spring_stiffness(j) for j in coman.SEA_JOINTS]),
+        np.array([coman.torque_limit(j) for j in coman.SEA_JOINTS]),
+    )
+    target = controller.ds.home.com[:2] + np.asarray(displacement_xy, dtype=np.float64)
+    started = None
+    n = int((SETTLE_S + TIMEOUT_S) / world.dt)
+    for i in range(n):
+        state = world.state()
+        if started is None and state.time_s >= SETTLE_S:
+            controller.force_lean(target, state)
+            started = state.time_s
+        ref = controller.reference(state)
+        if (
+            started is not None
+            and np.linalg.norm(state.com[:2] - target) <= supervisor.lean_reached_m
+        ):
+            return state.time_s - started
+        world.step(sea.command(ref, state.theta, state.dtheta))
+    return math.inf
+
+
+class TresTable:
+    """t_res lookup by lean displacement; calibrates missing directions when allowed."""
+
+    def __init__(
+        self,
+        scene_xml: Path = coman.SCENE_PENDULUM_XML,
+        config: SchemeConfig | None = None,
+        supervisor: SupervisorConfig | None = None,
+        auto: bool = True,
+    ) -> None:
+        self.scene_xml = Path(scene_xml)
+        self.config = config or SchemeConfig()
+        self.supervisor = supervisor or SupervisorConfig()
+        self.auto = auto
+        self.key = calibration_key(self.scene_xml, self.config, self.supervisor)
+        self.path = cache_dir() / f"tres-coman-{self.key}.json"
+        self.entries: dict[str, dict] = {}
+        if self.path.is_file():
+            try:
+                self.entries = json.loads(self.path.read_text())["directions"]
+            except (OSError, ValueError, KeyError) as err:
+                log.warning("t_res cache %s is unreadable (%s): recalibrating", self.path, err)
+
+    def _stale_files(self) -> list[Path]:
+        return [p for p in cache_dir().glob("tres-coman-*.json") if p != self.path]
+
+    def calibrate(self, direction_deg: float) -> dict:
+        key = f"{round(direction_deg) % 360:d}"
+        a = math.radians(float(key))
+        unit = np.array([math.cos(a), math.sin(a)])
+        t = [
+            measure_t_res(dist * unit, self.scene_xml, self.config, self.supervisor)
+            for dist in DISTANCES_M
+        ]
+        self.entries[key] = {
+            "distances_m": list(DISTANCES_M),
+            "t_res_s": [x if math.isfinite(x) else None for x in t],
+        }
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        write_json_atomic(
+            self.path,
+            {
+                "key": self.key,
+                "version": CALIBRATION_VERSION,
+                "robot": str(coman.ROBOT_XML),
+                "scene": str(self.scene_xml),
+                "directions": self.entries,
+            },
+        )
+        log.info("t_res calibrated for direction %s deg: %s", key, t)
+        return self.entries[key]
+
+    def entry(self, direction_deg: float) -> dict:
+        key = f"{round(direction_deg) % 360:d}"
+        if key in self.entries:
+            return self.entries[key]
+        if not self.auto:
+            stale = self._stale_files()
+            why = (
+                f"stale: {len(stale)} cache file(s) for another robot file, scene or gains "
+                f"({', '.join(p.name for p in stale)})"
+                if stale
+                else "missing"
+            )
+            raise CalibrationError(
+                f"t_res calibration for direction {key} deg is {why}; expected {self.path}. "
+                "Run `run_experiment.py calibrate` (or allow automatic calibration)."
+            )
+        if self._stale_files():
+            log.warning("t_res cache files for another robot/scene/gains exist; calibrating anew")
+        return self.calibrate(float(key))
+
+    def __call__(self, displacement_xy: NDArray[np.float64]) -> float:
+        d = np.asarray(displacement_xy, dtype=np.float64)
+        dist = float(np.linalg.norm(d))
+        direction = math.degrees(math.atan2(d[1], d[0])) if dist > 0 else 0.0
+        e = self.entry(direction)
+        xs = np.array(e["distances_m"])
+        ys = np.array([math.inf if v is None else v for v in e["t_res_s"]])
+        if dist <= xs[0]:
+            return float(ys[0] * dist / xs[0])
+        return float(np.interp(dist, xs, ys))
