@@ -70,6 +70,14 @@ class DetectorConfig:
     flood_fraction: full-frame foreground fraction above which the model is declared
     invalid. max_rotation_rad / max_translation_m: pose change from the learned pose that
     invalidates the model. relearn_frames: steady frames to relearn from.
+    mask_held_ball: the ball is usually in view, held still, while the background is learned,
+    so its image becomes background and a slowly leaving ball is seen only as a crescent
+    (biased centroid, rejected area). With this on, the largest ball-coloured blob of the
+    learned background (dilated by held_ball_dilate_px) is "background unknown": there the
+    colour filter alone decides (a pixel that shows the ball now is ball-coloured; one the
+    ball has left shows the real background and is not), but only in frames where a
+    ball-coloured foreground of at least min_area_px appears outside that region (the ball
+    has started to move), so a static ball-coloured object stays background.
     """
 
     hsv_lower: tuple[int, int, int] = (0, 120, 60)
@@ -92,6 +100,8 @@ class DetectorConfig:
     max_rotation_rad: float = math.radians(0.3)
     max_translation_m: float = 0.003
     relearn_frames: int = 5
+    mask_held_ball: bool = True
+    held_ball_dilate_px: int = 2
 
     def __post_init__(self) -> None:
         for name in ("hsv_lower", "hsv_upper"):
@@ -122,6 +132,7 @@ class DetectorConfig:
             ("max_rotation_rad", self.max_rotation_rad > 0.0, "> 0"),
             ("max_translation_m", self.max_translation_m > 0.0, "> 0"),
             ("relearn_frames", self.relearn_frames >= 1, ">= 1"),
+            ("held_ball_dilate_px", self.held_ball_dilate_px >= 0, ">= 0"),
         ]
         for name, ok, allowed in checks:
             if not ok:
@@ -186,6 +197,7 @@ class BallDetector:
         self._model: cv2.BackgroundSubtractorMOG2 | None = None
         self._background: NDArray[np.uint8] | None = None
         self._background_pose: NDArray[np.float64] | None = None
+        self._held_mask: NDArray[np.uint8] | None = None
         self._relearn_model: cv2.BackgroundSubtractorMOG2 | None = None
         self._relearn_count = 0
         self._last_pose: NDArray[np.float64] | None = None
@@ -214,9 +226,33 @@ class BallDetector:
         self._model = model
         self._background = model.getBackgroundImage()
         self._background_pose = pose.copy()
+        self._held_mask = self._held_ball_mask(self._background)
         self._relearn_model = None
         self._relearn_count = 0
         self.mode = DetectorMode.MOG2
+
+    def _held_ball_mask(self, background: NDArray[np.uint8]) -> NDArray[np.uint8] | None:
+        """Largest ball-coloured blob of the background image (dilated), or None."""
+        c = self.config
+        if not c.mask_held_ball:
+            return None
+        colour = self._colour(background)
+        count, labels, stats, _ = cv2.connectedComponentsWithStats(colour, connectivity=8)
+        if count <= 1:
+            return None
+        best = 1 + int(np.argmax(stats[1:, cv2.CC_STAT_AREA]))
+        if stats[best, cv2.CC_STAT_AREA] < c.min_area_px:
+            return None
+        mask = np.where(labels == best, 255, 0).astype(np.uint8)
+        if c.held_ball_dilate_px:
+            k = 2 * c.held_ball_dilate_px + 1
+            mask = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
+        return mask
+
+    @property
+    def held_ball_mask(self) -> NDArray[np.uint8] | None:
+        """(H, W) uint8 mask (255) where the learned background shows the held ball."""
+        return self._held_mask
 
     def _invalidate(self) -> None:
         self.mode = DetectorMode.COLOUR_ONLY
@@ -320,6 +356,13 @@ class BallDetector:
                 mask = colour
             else:
                 mask = cv2.bitwise_and(fg, colour)
+                if self._held_mask is not None:  # background unknown under the held ball
+                    held = self._held_mask[y0:y1, x0:x1]
+                    # only once something ball-coloured moves outside the held region (a
+                    # static ball-coloured object stays background)
+                    moving = cv2.countNonZero(cv2.bitwise_and(mask, cv2.bitwise_not(held)))
+                    if moving >= c.min_area_px:
+                        mask = cv2.bitwise_and(cv2.bitwise_or(fg, held), colour)
         else:
             self.last_foreground_fraction = float("nan")
             fraction = float("nan")

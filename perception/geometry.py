@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import cv2
 import numpy as np
 from numpy.typing import NDArray
 
@@ -29,6 +30,7 @@ __all__ = [
     "pixel_rays",
     "project_world_points",
     "robust_depth",
+    "silhouette_measurement",
     "sphere_centre_direction",
     "transform_points",
     "world_to_camera",
@@ -253,5 +255,102 @@ def ball_measurement(
         covariance_world=rot @ cov_cam @ rot.T,
         surface_depth_m=z,
         n_depth_pixels=n,
+        stamp_s=frame.stamp_s,
+    )
+
+
+def silhouette_measurement(
+    frame: Frame,
+    mask: NDArray[np.uint8],
+    config: MeasurementConfig = MeasurementConfig(),
+    border_px: int = 2,
+    min_points: int = 40,
+    min_visible_fraction: float = 0.4,
+    range_sigma_fraction: float = 0.0,
+    max_sigma_fraction: float = 0.03,
+) -> Measurement | None:
+    """Ball centre from the outline of its image alone (no depth): the sphere's silhouette
+    is a cone of rays at angle alpha around the centre ray c, r_i . c = cos(alpha), with
+    sin(alpha) = r / D. Linear least squares for w = c / cos(alpha) over the outline rays
+    (r_i . w = 1) gives the centre direction and the range D = r / sin(alpha) exactly
+    under perspective, also for an outline cut by the image border (points within
+    border_px of it are left out).
+
+    For a ball inside the sensor's minimum range (no valid depth) or partly out of view.
+    Covariance from the fit's residuals (floored at config.pixel_sigma_px) and the
+    geometry of the visible arc, with neighbouring outline points counted as one in four
+    (they are correlated by the mask's clean-up). None when fewer than min_points outline
+    points are usable or they span less than min_visible_fraction of the outline.
+    range_sigma_fraction: a floor on the range sigma as a fraction of the range, for
+    outline biases the fit cannot see (a tessellated, antialiased render draws the ball's
+    edge 1-3 px inside the true silhouette: docs/perception.md). max_sigma_fraction: a fit
+    whose own largest position sigma exceeds this fraction of the range (a short arc of a
+    ball mostly out of view) gives None.
+    """
+    h, w = mask.shape
+    contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    if not contours:
+        return None
+    pts = max(contours, key=cv2.contourArea).reshape(-1, 2).astype(np.float64)
+    total = len(pts)
+    keep = ((pts[:, 0] >= border_px) & (pts[:, 0] < w - border_px)
+            & (pts[:, 1] >= border_px) & (pts[:, 1] < h - border_px))
+    pts = pts[keep]
+    if len(pts) < min_points or len(pts) < min_visible_fraction * total:
+        return None
+    intr = frame.intrinsics
+    centre_px = pts.mean(axis=0)
+    # contour pixels are inside the blob: its edge lies half a pixel further out
+    out = pts + 0.5 - centre_px
+    out /= np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-9)
+    uv = pts + 0.5 + 0.5 * out
+    rays = pixel_rays(intr, uv)
+    rays /= np.linalg.norm(rays, axis=1, keepdims=True)
+    wv, *_ = np.linalg.lstsq(rays, np.ones(len(rays)), rcond=None)
+    norm_w = float(np.linalg.norm(wv))
+    if not (norm_w > 1.0):
+        return None
+    cos_a = 1.0 / norm_w
+    sin_a = math.sqrt(1.0 - cos_a * cos_a)
+    r = config.ball_radius_m
+    centre_range = r / sin_a
+    centre_cam = wv / norm_w * centre_range
+    # covariance of w from the residuals, then of the centre by a numerical Jacobian
+    f = math.sqrt(intr.fx * intr.fy)
+    resid = rays @ wv - 1.0
+    sigma_ang = max(float(np.std(resid)) * cos_a, config.pixel_sigma_px / f)  # [rad]
+    n_eff = max(len(rays) / 4.0, 4.0)
+    ata = rays.T @ rays * (n_eff / len(rays))
+    try:
+        cov_w = (sigma_ang / cos_a) ** 2 * np.linalg.inv(ata)
+    except np.linalg.LinAlgError:
+        return None
+
+    def centre_of(wx: NDArray[np.float64]) -> NDArray[np.float64]:
+        nw = float(np.linalg.norm(wx))
+        sa = math.sqrt(max(1.0 - 1.0 / (nw * nw), 1e-12))
+        return wx / nw * (r / sa)
+
+    jac = np.zeros((3, 3))
+    for i in range(3):
+        step = np.zeros(3)
+        step[i] = 1e-6 * norm_w
+        jac[:, i] = (centre_of(wv + step) - centre_of(wv - step)) / (2 * step[i])
+    cov_cam = jac @ cov_w @ jac.T
+    if math.sqrt(float(np.max(np.linalg.eigvalsh(cov_cam)))) > max_sigma_fraction * centre_range:
+        return None
+    if range_sigma_fraction > 0.0:
+        e3 = centre_cam / centre_range
+        var_r = float(e3 @ cov_cam @ e3)
+        floor = (range_sigma_fraction * centre_range) ** 2
+        if var_r < floor:
+            cov_cam = cov_cam + (floor - var_r) * np.outer(e3, e3)
+    rot = frame.camera_to_world[:3, :3]
+    surface_z = float(centre_cam[2] - r)
+    return Measurement(
+        position_world=transform_points(frame.camera_to_world, centre_cam),
+        covariance_world=rot @ cov_cam @ rot.T,
+        surface_depth_m=surface_z,
+        n_depth_pixels=0,
         stamp_s=frame.stamp_s,
     )

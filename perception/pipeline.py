@@ -21,6 +21,7 @@ from perception.geometry import (
     MeasurementConfig,
     ball_measurement,
     project_world_points,
+    silhouette_measurement,
 )
 from perception.tracker import (
     BallEstimate,
@@ -38,7 +39,11 @@ class PipelineConfig:
     the prediction once tracking; roi_sigma_gain: the ROI half size also grows by this many
     predicted position sigmas (projected to pixels); min_completeness / max_completeness:
     a blob whose area is outside these fractions of the disc expected at its measured range
-    (partly hidden, out of view, merged) gives no measurement."""
+    (partly hidden, out of view, merged) gives no measurement. silhouette_fallback: when
+    the blob is cut by the image border or has no valid depth (closer than the sensor's
+    0.4 m minimum), measure the ball from its outline instead
+    (``geometry.silhouette_measurement``), with a range sigma of at least
+    silhouette_range_sigma_fraction of the range."""
 
     detector: DetectorConfig = field(default_factory=DetectorConfig)
     measurement: MeasurementConfig = field(default_factory=MeasurementConfig)
@@ -49,6 +54,8 @@ class PipelineConfig:
     roi_sigma_gain: float = 3.0
     min_completeness: float = 0.6
     max_completeness: float = 1.6
+    silhouette_fallback: bool = True
+    silhouette_range_sigma_fraction: float = 0.03
 
     def __post_init__(self) -> None:
         if not (0.0 <= self.min_completeness < 1.0):
@@ -58,6 +65,9 @@ class PipelineConfig:
         if self.estimator not in ("kf", "finite-diff"):
             raise ValueError(f"estimator={self.estimator!r}: allowed values are 'kf', "
                              "'finite-diff'")
+        if not (0.0 <= self.silhouette_range_sigma_fraction < 1.0):
+            raise ValueError(f"silhouette_range_sigma_fraction="
+                             f"{self.silhouette_range_sigma_fraction}: allowed range is [0, 1)")
         if self.roi_sigma_gain < 0.0:
             raise ValueError(f"roi_sigma_gain={self.roi_sigma_gain}: allowed range is >= 0")
 
@@ -70,6 +80,12 @@ class PerceptionResult:
     detection: Detection | None
     measurement: Measurement | None
     estimate: BallEstimate | None
+
+
+def _touches_border(detection: Detection, width: int, height: int, margin_px: int = 1) -> bool:
+    """Whether the blob's bounding box reaches the image border (ball partly out of view)."""
+    x, y, w, h = detection.bbox
+    return x < margin_px or y < margin_px or x + w > width - margin_px or y + h > height - margin_px
 
 
 class PerceptionPipeline:
@@ -121,6 +137,12 @@ class PerceptionPipeline:
         margin_px = f * self.config.roi_sigma_gain * sigma_m / float(z[0])
         return uv[0], radius_px + margin_px / self.config.detector.roi_margin
 
+    def _silhouette(self, frame: Frame, detection: Detection) -> Measurement | None:
+        return silhouette_measurement(
+            frame, detection.mask, self.config.measurement,
+            range_sigma_fraction=self.config.silhouette_range_sigma_fraction,
+        )
+
     def process(self, frame: Frame) -> PerceptionResult:
         centre, radius_px = self._roi(frame)
         detection = self.detector.detect(frame, centre, radius_px)
@@ -128,12 +150,21 @@ class PerceptionPipeline:
             detection = self.detector.detect(frame)  # lost in the ROI: search the full frame
         measurement = None
         if detection is not None:
-            measurement = ball_measurement(
-                frame, detection.centroid_px, self.config.measurement, detection.mask
-            )
-            if measurement is not None:
-                ratio = self.completeness(frame, detection, measurement)
-                if not (self.config.min_completeness <= ratio <= self.config.max_completeness):
-                    measurement = None
+            silhouette = self.config.silhouette_fallback
+            cut = silhouette and _touches_border(detection, frame.intrinsics.width,
+                                                 frame.intrinsics.height)
+            if cut:  # partly out of view: the moment centroid is biased, use the outline
+                measurement = self._silhouette(frame, detection)
+            if measurement is None:
+                measurement = ball_measurement(
+                    frame, detection.centroid_px, self.config.measurement, detection.mask
+                )
+                if measurement is not None:
+                    ratio = self.completeness(frame, detection, measurement)
+                    if not (self.config.min_completeness <= ratio
+                            <= self.config.max_completeness):
+                        measurement = None
+                elif silhouette and not cut:  # no valid depth (inside the minimum range)
+                    measurement = self._silhouette(frame, detection)
         estimate = self.estimator.update(frame.stamp_s, measurement)
         return PerceptionResult(frame.stamp_s, detection, measurement, estimate)

@@ -164,11 +164,23 @@ def test_ball_partly_out_of_view_gives_finite_estimates_and_no_crash(noisy_scene
     assert max(errs) < 0.06
 
 
-def test_ball_inside_the_minimum_range_is_predicted_not_measured(noisy_scene):
-    # comes to 0.3 m from the camera: depth reads 0 there
+def test_ball_inside_the_minimum_range_is_measured_from_its_outline(noisy_scene):
+    # comes to 0.3 m from the camera: depth reads 0 there, the silhouette still fits
     path = linear_path([1.5, 0.0, 0.75], [-1.5, 0.0, 0.0], t0=LEARN * DT)
     src = SyntheticFrameSource(STAMPS[:30], ball_after(path), camera_pose(), noisy_scene)
     _, results = run(list(src.frames()))
+    late = [r for r in results if path(r.stamp_s)[0] < 0.35 and r.detection is not None]
+    assert late and all(r.measurement is not None for r in late)
+    assert all(r.measurement.n_depth_pixels == 0 for r in late)  # no depth was used
+    errs = [np.linalg.norm(r.measurement.position_world - path(r.stamp_s)) for r in late]
+    assert max(errs) < 0.01
+
+
+def test_ball_inside_the_minimum_range_is_predicted_without_the_outline_fallback(noisy_scene):
+    path = linear_path([1.5, 0.0, 0.75], [-1.5, 0.0, 0.0], t0=LEARN * DT)
+    src = SyntheticFrameSource(STAMPS[:30], ball_after(path), camera_pose(), noisy_scene)
+    _, results = run(list(src.frames()),
+                     PerceptionPipeline(PipelineConfig(silhouette_fallback=False)))
     late = [r for r in results if path(r.stamp_s)[0] < 0.35]
     assert late and all(r.measurement is None for r in late)
     predicted = [r.estimate for r in late if r.estimate is not None]
