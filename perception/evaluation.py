@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
-from perception.prediction import time_to_plane
+from perception.prediction import PlaneCrossing, time_to_plane
 from perception.tracker import BallEstimate
 
-__all__ = ["ReplaySummary", "groundtruth_velocity", "replay_summary"]
+__all__ = ["ReplaySummary", "groundtruth_velocity", "replay_summary", "true_crossing_time"]
 
 
 def groundtruth_velocity(
@@ -57,7 +57,9 @@ class ReplaySummary:
         return "| metric | value |\n|---|---|\n" + "".join(f"| {a} | {b} |\n" for a, b in rows)
 
 
-def _true_crossing(stamps: NDArray, positions: NDArray, point: NDArray, n: NDArray) -> float:
+def true_crossing_time(stamps: NDArray, positions: NDArray, point: NDArray, n: NDArray) -> float:
+    """First stamp [s] where the path crosses the plane (point, unit normal n) against n,
+    linearly interpolated; NaN if it never does."""
     s = (positions - point) @ n
     idx = np.nonzero((s[:-1] > 0.0) & (s[1:] <= 0.0))[0]
     if len(idx) == 0:
@@ -74,6 +76,8 @@ def replay_summary(
     remaining_s: float = 0.3,
     include: NDArray[np.bool_] | None = None,
     use_acceleration: bool = True,
+    predictor: Callable[[BallEstimate, Sequence[float], Sequence[float]],
+                        PlaneCrossing | None] | None = None,
 ) -> ReplaySummary:
     """Score estimates (one per frame, None where there was none) against ground truth.
 
@@ -82,6 +86,9 @@ def replay_summary(
     the normal toward the approaching ball; the time-to-impact error is scored at the
     estimate nearest to ``remaining_s`` before the true crossing. include: optional mask
     over estimates restricting the position/velocity RMSE and NEES (e.g. ball beyond 0.5 m).
+    predictor: (estimate, plane point, plane normal) -> PlaneCrossing | None for the
+    time-to-impact (default: ``time_to_plane`` with use_acceleration, the filter's
+    constant-acceleration path; ``prediction.time_to_plane_pendulum`` is the pendulum prior).
     """
     gt_t, gt_p = (np.asarray(groundtruth[0], dtype=np.float64),
                   np.asarray(groundtruth[1], dtype=np.float64))
@@ -110,13 +117,16 @@ def replay_summary(
         point = np.asarray(impact_plane[0], dtype=np.float64)
         normal = np.asarray(impact_plane[1], dtype=np.float64)
         normal = normal / np.linalg.norm(normal)
-        t_hit = _true_crossing(gt_t, gt_p, point, normal)
+        t_hit = true_crossing_time(gt_t, gt_p, point, normal)
         if math.isfinite(t_hit):
             candidates = [e for _, e in valid if e.stamp_s <= t_hit]
             if candidates:
                 best = min(candidates, key=lambda e: abs((t_hit - e.stamp_s) - remaining_s))
                 if abs((t_hit - best.stamp_s) - remaining_s) <= 0.1:
-                    crossing = time_to_plane(best, point, normal, use_acceleration)
+                    if predictor is None:
+                        crossing = time_to_plane(best, point, normal, use_acceleration)
+                    else:
+                        crossing = predictor(best, point, normal)
                     tti_true = t_hit - best.stamp_s
                     if crossing is not None:
                         tti_error = crossing.time_s - tti_true

@@ -19,7 +19,15 @@ from numpy.typing import NDArray
 
 from perception.tracker import BallEstimate
 
-__all__ = ["ClosestApproach", "PlaneCrossing", "closest_approach", "threat", "time_to_plane"]
+__all__ = [
+    "GRAVITY_MPS2",
+    "ClosestApproach",
+    "PlaneCrossing",
+    "closest_approach",
+    "threat",
+    "time_to_plane",
+    "time_to_plane_pendulum",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,3 +156,133 @@ def threat(
         raise ValueError(f"n_sigma={n_sigma}: allowed range is >= 0")
     ca = closest_approach(estimate, centre, horizon_s, use_acceleration)
     return ca.distance_m <= radius + n_sigma * ca.sigma_m
+
+
+GRAVITY_MPS2 = 9.81
+"""Gravity [m/s^2] of the pendulum predictor (world z up)."""
+
+
+def _pendulum_crossing_times(
+    states: NDArray[np.float64], n: NDArray[np.float64], point: NDArray[np.float64],
+    rod_length_m: float, gravity: float, max_time_s: float, dt_s: float,
+) -> NDArray[np.float64]:
+    """Crossing times (K,) of K pendulum states (K, 6) = (p, v); NaN where none."""
+    p, v = states[:, :3], states[:, 3:]
+    speed = np.linalg.norm(v, axis=1)
+    vh = np.linalg.norm(v[:, :2], axis=1)
+    ok = (speed > 1e-6) & (vh > 1e-9)
+    e = np.zeros_like(p)
+    e[ok, :2] = v[ok, :2] / vh[ok, None]  # horizontal direction of the swing plane
+    theta = np.where(ok, np.arctan2(v[:, 2], np.where(ok, vh, 1.0)), 0.0)
+    omega = np.where(ok, speed / rod_length_m, 0.0)
+    z = np.array([0.0, 0.0, 1.0])
+    # pivot: one rod length from the ball, perpendicular to v, in the vertical plane of v
+    pivot = p + rod_length_m * (np.cos(theta)[:, None] * z - np.sin(theta)[:, None] * e)
+
+    def dist(th: NDArray) -> NDArray:
+        pos = pivot + rod_length_m * (np.sin(th)[:, None] * e - np.cos(th)[:, None] * z)
+        return (pos - point) @ n
+
+    k = gravity / rod_length_m
+    out = np.full(len(states), np.nan)
+    s_prev = dist(theta)
+    out[ok & (s_prev == 0.0)] = 0.0
+    active = ok & (s_prev > 0.0)
+    t = 0.0
+    while np.any(active) and t < max_time_s:
+        # RK4 on theta'' = -(g / L) sin(theta)
+        k1t, k1w = omega, -k * np.sin(theta)
+        k2t, k2w = omega + 0.5 * dt_s * k1w, -k * np.sin(theta + 0.5 * dt_s * k1t)
+        k3t, k3w = omega + 0.5 * dt_s * k2w, -k * np.sin(theta + 0.5 * dt_s * k2t)
+        k4t, k4w = omega + dt_s * k3w, -k * np.sin(theta + dt_s * k3t)
+        theta = theta + dt_s / 6.0 * (k1t + 2 * k2t + 2 * k3t + k4t)
+        omega = omega + dt_s / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w)
+        s_new = dist(theta)
+        hit = active & (s_new <= 0.0)
+        out[hit] = t + dt_s * s_prev[hit] / (s_prev[hit] - s_new[hit])
+        active &= ~hit
+        s_prev = s_new
+        t += dt_s
+    return out
+
+
+def time_to_plane_pendulum(
+    estimate: BallEstimate,
+    plane_point: Sequence[float],
+    plane_normal: Sequence[float],
+    rod_length_m: float,
+    gravity_mps2: float = GRAVITY_MPS2,
+    max_time_s: float = 2.0,
+    dt_s: float = 0.001,
+    with_uncertainty: bool = True,
+) -> PlaneCrossing | None:
+    """t_B of eq. 15 for a pendulum impactor: a prior that the ball hangs on a rod of
+    rod_length_m [m] from a fixed pivot and swings in a vertical plane under gravity.
+
+    The estimate's velocity fixes the swing plane (vertical, containing v), the rod (one
+    rod length away, perpendicular to v) and the angular state (theta from the elevation
+    of v, omega = |v| / L); theta'' = -(g / L) sin(theta) is integrated (RK4, dt_s) to the
+    first crossing of the plane. The estimated acceleration is not used: the tangential
+    acceleration of a pendulum decays toward the bottom, which biases a constant-
+    acceleration extrapolation early (docs/perception.md). Sigma and the velocity
+    covariance at the crossing are propagated from the (p, v) covariance by finite
+    differences (skipped, NaN, when with_uncertainty=False); the velocity covariance at
+    the crossing is the estimate's own (not propagated). None when the modelled swing
+    does not reach the plane within max_time_s (too little energy, moving away).
+    """
+    if not (math.isfinite(rod_length_m) and rod_length_m > 0.0):
+        raise ValueError(f"rod_length_m={rod_length_m!r}: must be finite and > 0")
+    if not (math.isfinite(gravity_mps2) and gravity_mps2 > 0.0):
+        raise ValueError(f"gravity_mps2={gravity_mps2!r}: must be finite and > 0")
+    if not (0.0 < dt_s <= 0.05):
+        raise ValueError(f"dt_s={dt_s!r}: allowed range is (0, 0.05] s")
+    n = _unit(plane_normal)
+    point = np.asarray(plane_point, dtype=np.float64)
+    x0 = np.concatenate([estimate.position, estimate.velocity])
+    if with_uncertainty:
+        steps = np.concatenate([np.full(3, 1e-4), np.full(3, 1e-4)])
+        states = np.vstack([x0, x0 + np.diag(steps)])
+    else:
+        states = x0[None]
+    times = _pendulum_crossing_times(states, n, point, rod_length_m, gravity_mps2,
+                                     max_time_s, dt_s)
+    t = float(times[0])
+    if not math.isfinite(t):
+        return None
+    # the state at the crossing from one more (short) integration of the nominal swing
+    speed = float(np.linalg.norm(estimate.velocity))
+    vh = float(np.linalg.norm(estimate.velocity[:2]))
+    e = np.array([estimate.velocity[0] / vh, estimate.velocity[1] / vh, 0.0])
+    theta0 = math.atan2(float(estimate.velocity[2]), vh)
+    zed = np.array([0.0, 0.0, 1.0])
+    pivot = estimate.position + rod_length_m * (math.cos(theta0) * zed - math.sin(theta0) * e)
+    # integrate the nominal swing to the crossing time for the state there
+    theta, omega, tt = theta0, speed / rod_length_m, 0.0
+    k = gravity_mps2 / rod_length_m
+    while tt < t - 1e-12:
+        h = min(dt_s, t - tt)
+        k1t, k1w = omega, -k * math.sin(theta)
+        k2t, k2w = omega + 0.5 * h * k1w, -k * math.sin(theta + 0.5 * h * k1t)
+        k3t, k3w = omega + 0.5 * h * k2w, -k * math.sin(theta + 0.5 * h * k2t)
+        k4t, k4w = omega + h * k3w, -k * math.sin(theta + h * k3t)
+        theta += h / 6.0 * (k1t + 2 * k2t + 2 * k3t + k4t)
+        omega += h / 6.0 * (k1w + 2 * k2w + 2 * k3w + k4w)
+        tt += h
+    position = pivot + rod_length_m * (math.sin(theta) * e - math.cos(theta) * zed)
+    velocity = rod_length_m * omega * (math.cos(theta) * e + math.sin(theta) * zed)
+    if with_uncertainty:
+        dt_dx = (times[1:] - t) / steps
+        if np.all(np.isfinite(dt_dx)):
+            cov6 = estimate.covariance[:6, :6]
+            sigma = math.sqrt(max(float(dt_dx @ cov6 @ dt_dx), 0.0))
+        else:
+            sigma = math.inf
+        # not propagated: the estimate's own velocity covariance (an approximation)
+        vel_cov = estimate.covariance[3:6, 3:6].copy()
+    else:
+        sigma = math.nan
+        vel_cov = np.full((3, 3), np.nan)
+    return PlaneCrossing(
+        time_s=t, time_sigma_s=sigma, position=position, velocity=velocity,
+        velocity_covariance=vel_cov, stamp_s=estimate.stamp_s + t,
+    )

@@ -37,6 +37,7 @@ __all__ = [
     "RecordingSource",
     "RecordingWarning",
     "RecordingWriter",
+    "first_image_size",
     "read_groundtruth",
 ]
 
@@ -44,6 +45,11 @@ DEPTH_SCALE = 5000.0
 """TUM RGB-D depth scale: PNG value = depth [m] * 5000."""
 CAMERA_JSON = "camera.json"
 FORMAT = "optobal-tum-rgbd/1"
+#: camera.json entries the reader interprets; RecordingWriter(metadata=) may not set them.
+RESERVED_KEYS = frozenset({
+    "format", "depth_scale", "camera_frame", "intrinsics", "camera_to_world",
+    "camera_to_world_per_frame", "ball_radius_m", "ball_rgb",
+})
 
 
 class RecordingError(ValueError):
@@ -62,13 +68,20 @@ class RecordingWriter:
     """Writes frames to a new TUM RGB-D folder. Use as a context manager or call close().
 
     Refuses a non-empty existing folder unless force=True (then files are overwritten).
+    metadata: further JSON-safe entries for camera.json (e.g. the impact plane, the
+    scene); keys the reader interprets (``RESERVED_KEYS``) are refused.
     """
 
     def __init__(
         self, path: str | Path, ball_radius_m: float | None = None,
         ball_rgb: tuple[int, int, int] | None = None, force: bool = False,
-        depth_scale: float = DEPTH_SCALE,
+        depth_scale: float = DEPTH_SCALE, metadata: dict[str, object] | None = None,
     ) -> None:
+        clash = sorted(set(metadata or {}) & RESERVED_KEYS)
+        if clash:
+            raise ValueError(f"metadata keys {clash} are reserved for camera.json's own "
+                             f"entries ({', '.join(sorted(RESERVED_KEYS))})")
+        self.metadata = dict(metadata or {})
         self.path = Path(path)
         if self.path.exists():
             if not self.path.is_dir():
@@ -84,7 +97,7 @@ class RecordingWriter:
         self.depth_scale = depth_scale
         self._rgb_lines: list[str] = []
         self._depth_lines: list[str] = []
-        self._gt_lines: list[str] = []
+        self._gt: dict[str, tuple[float, str]] = {}
         self._poses: list[tuple[float, NDArray[np.float64]]] = []
         self._intrinsics: Intrinsics | None = None
         self._last_stamp: float | None = None
@@ -118,8 +131,18 @@ class RecordingWriter:
         self._depth_lines.append(f"{_fmt_stamp(frame.stamp_s)} depth/{name}")
         self._poses.append((frame.stamp_s, frame.camera_to_world.copy()))
         if ball_centre_world is not None:
-            x, y, z = (float(c) for c in ball_centre_world)
-            self._gt_lines.append(f"{_fmt_stamp(frame.stamp_s)} {x:.6f} {y:.6f} {z:.6f} 0 0 0 1")
+            self.add_groundtruth(frame.stamp_s, ball_centre_world)
+
+    def add_groundtruth(self, stamp_s: float, ball_centre_world: Sequence[float]) -> None:
+        """A ground-truth ball centre [m] at stamp_s, also between frames (TUM's
+        groundtruth.txt has its own rate); written sorted by stamp at close()."""
+        if self._closed:
+            raise RuntimeError(f"{self.path}: writer is closed")
+        x, y, z = (float(c) for c in ball_centre_world)
+        if not all(math.isfinite(c) for c in (stamp_s, x, y, z)):
+            raise ValueError(f"{self.path}: ground truth at {stamp_s} is not finite")
+        key = _fmt_stamp(stamp_s)
+        self._gt[key] = (float(stamp_s), f"{key} {x:.6f} {y:.6f} {z:.6f} 0 0 0 1")
 
     def close(self) -> None:
         if self._closed:
@@ -134,10 +157,11 @@ class RecordingWriter:
             "# depth maps\n# file: written by perception.recording\n" + header
             + "".join(line + "\n" for line in self._depth_lines)
         )
-        if self._gt_lines:
+        if self._gt:
+            lines = [line for _, line in sorted(self._gt.values())]
             (self.path / "groundtruth.txt").write_text(
                 "# ball centre (world frame)\n# file: written by perception.recording\n"
-                "# timestamp tx ty tz qx qy qz qw\n" + "".join(x + "\n" for x in self._gt_lines)
+                "# timestamp tx ty tz qx qy qz qw\n" + "".join(x + "\n" for x in lines)
             )
         meta: dict[str, object] = {"format": FORMAT, "depth_scale": self.depth_scale,
                                    "camera_frame": "opencv optical (x right, y down, z fwd)"}
@@ -155,6 +179,7 @@ class RecordingWriter:
             meta["ball_radius_m"] = self.ball_radius_m
         if self.ball_rgb is not None:
             meta["ball_rgb"] = list(self.ball_rgb)
+        meta.update(self.metadata)
         (self.path / CAMERA_JSON).write_text(json.dumps(meta, indent=1))
 
 
@@ -286,6 +311,8 @@ class RecordingSource(FrameSource):
             except (KeyError, TypeError, ValueError) as err:
                 raise RecordingError(f"{meta_path}: bad 'intrinsics': {err}") from None
         self._intrinsics = intrinsics
+        self.metadata: dict = meta
+        """camera.json as read ({} when absent), including the writer's metadata entries."""
         self.depth_scale = float(depth_scale or meta.get("depth_scale", DEPTH_SCALE))
         self.ball_radius_m: float | None = meta.get("ball_radius_m")
         self.ball_rgb: tuple[int, int, int] | None = (
@@ -362,3 +389,18 @@ class RecordingSource(FrameSource):
             frame = self._load(r, d)
             if frame is not None:
                 yield frame
+
+
+def first_image_size(path: str | Path) -> tuple[int, int]:
+    """(width, height) of the first RGB image listed in a recording's rgb.txt, to complete
+    intrinsics given as fx, fy, cx, cy for a recording without camera.json."""
+    path = Path(path)
+    entries = _read_list(path / "rgb.txt")
+    if not entries:
+        raise RecordingError(f"{path / 'rgb.txt'}: lists no images")
+    first = entries[0]
+    image = cv2.imread(str(path / first.file), cv2.IMREAD_UNCHANGED)
+    if image is None:
+        raise RecordingError(f"{path / 'rgb.txt'}:{first.line}: cannot read image "
+                             f"{path / first.file} (missing, corrupt or not an image)")
+    return int(image.shape[1]), int(image.shape[0])
