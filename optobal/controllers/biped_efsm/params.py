@@ -1,0 +1,149 @@
+"""Paper 001 constants, robot facts and validated parameter sets, in one place.
+
+Lee, Lee, Lee and Park, "Toward Reactive Walking: Control of Biped Robots Exploiting an
+Event-Based FSM", IEEE T-RO 2021. Section and equation numbers refer to that paper.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from optobal.paths import SCENES_DIR
+
+# --- paper constants (section V-B unless stated) -------------------------------------
+GRAVITY_M_S2 = 9.81  # MuJoCo's default gravity; the LIPM (eq. 1-2) uses the same value
+ZETA_M = 0.03  # margin parameter zeta of law L1 / eq. 3 [m]
+R_M = 0.08  # margin parameter r of law L2 / Table I (SSA termination) [m]
+DELTA_XP_M = 0.0007  # desired-CoP interval per control period, eq. 4 [m]
+PAPER_CONTROL_PERIOD_S = 0.0005  # the real robot's 2 kHz EtherCAT loop (section V-A) [s]
+D_THR_M = 0.01  # threshold d^thr of the state-transition parameter epsilon [m]
+TASK_KP = 100.0  # task stiffness gain k_p of eq. 6, all tasks [1/s^2]
+TASK_KV = 20.0  # task damping gain k_v of eq. 6, all tasks [1/s]
+SWING_RAISE_M = 0.05  # swing foot height above the support sole while raising (SSD) [m]
+SWING_LAND_M = 0.005  # ... while landing (SSA): 5 mm to avoid an early contact [m]
+STEP_LENGTH_M = 0.1  # Experiment #1 step length [m]
+FORWARD_STEPS = 11  # Experiment #1 number of footsteps
+PUSH_FORCE_N = 75.0  # Experiment #3: the push force in equilibrium with the CoM force [N]
+PUSH_DURATION_S = 2.0  # Experiment #3: the push blocks the motion for about 2 s [s]
+
+# --- robot facts (scenes/biped_efsm/robot.xml; README.md there) ------------------------
+SCENE_DIR = SCENES_DIR / "biped_efsm"
+ROBOT_XML = SCENE_DIR / "robot.xml"
+SCENE_XML = {
+    "flat": SCENE_DIR / "scene.xml",
+    "obstacle": SCENE_DIR / "scene_obstacle.xml",
+    "pendulum": SCENE_DIR / "scene_pendulum.xml",
+}
+ROBOT_MASS_KG = 89.6  # section V-A
+ROBOT_HEIGHT_M = 1.43  # section V-A
+FOOT_LENGTH_M = 0.30  # section V-A
+FOOT_WIDTH_M = 0.15  # section V-A
+SIDES = ("right", "left")
+LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+JOINTS = tuple(f"{side}_{j}" for side in SIDES for j in LEG_JOINTS)  # 12, actuator order
+UPPER_BODY = "upper_body"
+HOME_KEY = "home"
+IMU_QUAT_SENSOR = "imu_quat"
+NOMINAL_FOOT_SPACING_M = 0.21  # lateral distance of the sole centres in the home pose [m]
+PENDULUM_JOINT = "pendulum_hinge"
+PENDULUM_BODY = "pendulum"
+OBSTACLE_GEOM = "obstacle"
+
+
+def sole_site(side: str) -> str:
+    return f"{side}_sole"
+
+
+def ankle_site(side: str) -> str:
+    return f"{side}_ankle_ft"
+
+
+def foot_body(side: str) -> str:
+    return f"{side}_foot"
+
+
+def other_side(side: str) -> str:
+    if side not in SIDES:
+        raise ValueError(f"side must be one of {SIDES}, got {side!r}")
+    return SIDES[1 - SIDES.index(side)]
+
+
+def _finite_positive(name: str, value: float) -> None:
+    if not (math.isfinite(value) and value > 0.0):
+        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+
+
+def _finite_nonnegative(name: str, value: float) -> None:
+    if not (math.isfinite(value) and value >= 0.0):
+        raise ValueError(f"{name} must be finite and >= 0, got {value!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class EfsmParams:
+    """E-FSM parameters (section III, Table I, section IV-B); paper values by default.
+
+    delta_xp_m is per *paper* control period (0.5 ms); at another control period the CoP
+    keeps the paper's rate, delta_xp_m / PAPER_CONTROL_PERIOD_S = 1.4 m/s (see
+    ``delta_per_period``).
+    """
+
+    zeta_m: float = ZETA_M
+    r_m: float = R_M
+    delta_xp_m: float = DELTA_XP_M
+    d_thr_m: float = D_THR_M
+    use_epsilon: bool = True
+    # Ours: "x_m' ~ 0" of Table I read as "the CoM no longer moves toward the support
+    # foot": x_m' >= -tolerance. 5 mm/s is ~1 % of the CoM speeds of a 0.1 m step.
+    ssd_velocity_tolerance_m_s: float = 0.005
+    gravity_m_s2: float = GRAVITY_M_S2
+
+    def __post_init__(self) -> None:
+        _finite_positive("zeta_m", self.zeta_m)
+        _finite_positive("r_m", self.r_m)
+        _finite_positive("delta_xp_m", self.delta_xp_m)
+        _finite_positive("d_thr_m", self.d_thr_m)
+        _finite_nonnegative("ssd_velocity_tolerance_m_s", self.ssd_velocity_tolerance_m_s)
+        _finite_positive("gravity_m_s2", self.gravity_m_s2)
+
+    def delta_per_period(self, control_period_s: float) -> float:
+        """Eq. 4's Delta x_p^des for a control period [m], at the paper's CoP rate."""
+        _finite_positive("control_period_s", control_period_s)
+        return self.delta_xp_m * control_period_s / PAPER_CONTROL_PERIOD_S
+
+
+@dataclasses.dataclass(frozen=True)
+class WbcParams:
+    """OS-WBC parameters (section IV, appendix D); paper values where it gives them."""
+
+    kp: float = TASK_KP
+    kv: float = TASK_KV
+    swing_raise_m: float = SWING_RAISE_M
+    swing_land_m: float = SWING_LAND_M
+    # Ours (the paper bounds F_s but does not print the bound): per-component limits of
+    # the swing-foot task wrench. 60 N is twice the 32 N the blocked foot of Experiment
+    # #2 pressed on the obstacle; 15 N m tilts a 1.7 kg foot at ~40 rad/s^2.
+    swing_force_limit_n: float = 60.0
+    swing_moment_limit_n_m: float = 15.0
+    # Ours (Fig. 16 shows a safety margin but not its size): the support polygon used by
+    # the balancing condition (eq. 23) is this much smaller on every side [m].
+    polygon_margin_m: float = 0.02
+    # Ours: weight of the normal force in the DS redistribution objective (appendix C,
+    # "minimise the tangential forces and moments" of [35]); moments are weighed per
+    # CONTACT_LENGTH_M. Small: the normal forces take the load split freely.
+    normal_force_weight: float = 1e-3
+    contact_length_m: float = 0.1
+    # Relative eigenvalue below which W (appendix C) counts as rank deficient.
+    rank_tolerance: float = 1e-9
+    balancing: bool = True
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            if f.name == "balancing":
+                continue
+            _finite_positive(f.name, getattr(self, f.name))
+        if self.swing_land_m >= self.swing_raise_m:
+            raise ValueError(
+                f"swing_land_m must be < swing_raise_m ({self.swing_raise_m}), "
+                f"got {self.swing_land_m!r}"
+            )
