@@ -9,6 +9,7 @@ from pathlib import Path
 
 from optobal.errors import OptobalError
 from optobal.experiments.controllers import CONTROLLERS
+from optobal.experiments.recording import add_cli_commands as add_recording_commands
 from optobal.experiments.scenario import LEVELS, Scenario, level_drop_height
 
 DEFAULT_LEVEL = "moderate"
@@ -114,6 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, help="output folder (default runs/impact-...)")
     p.add_argument("--force", action="store_true", help="overwrite results already in --out")
     p.set_defaults(func=cmd_impact)
+    add_recording_commands(sub)  # record, replay
     return parser
 
 
