@@ -150,8 +150,9 @@ class EventFsm:
     to the midpoint of the feet and the machine stays in STAND.
     """
 
-    def __init__(self, params: EfsmParams, control_period_s: float, first_swing: str,
-                 n_steps: int) -> None:
+    def __init__(
+        self, params: EfsmParams, control_period_s: float, first_swing: str, n_steps: int
+    ) -> None:
         if first_swing not in SIDES:
             raise ValueError(f"first_swing must be one of {SIDES}, got {first_swing!r}")
         if n_steps < 0:

@@ -1,0 +1,350 @@
+"""E-FSM walking with the three-priority OS-WBC (paper 001, Fig. 4), on a MuJoCo world.
+
+Per control period: the state (encoders; the floating base pose and velocity taken from
+the simulator, standing in for the paper's IMU-based estimate) -> Pinocchio quantities ->
+O_w for each support choice -> E-FSM -> tasks (eq. 11):
+  1. CoM x in O_w, a force from the desired CoP (appendix D-1);
+  2. CoM y, z and upper-body yaw, plus the swing foot's 6D pose in single support, times
+     epsilon (the swing wrench saturated per component);
+  3. upper-body roll and pitch, modified by F_3^bal when the expected CoP leaves the
+     margin-reduced support polygon (eq. 23-29).
+Gamma = Gamma_t + Gamma_c + Gamma_gc (eq. 7), clipped to the actuator limits.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from optobal.controllers.biped_efsm import wbc
+from optobal.controllers.biped_efsm.efsm import EventFsm, FsmInputs, FsmOutput, WalkState
+from optobal.controllers.biped_efsm.params import (
+    FOOT_LENGTH_M,
+    FOOT_WIDTH_M,
+    JOINTS,
+    NOMINAL_FOOT_SPACING_M,
+    SIDES,
+    EfsmParams,
+    WbcParams,
+    ankle_site,
+    foot_body,
+    other_side,
+    sole_site,
+)
+
+Array = wbc.Array
+EZ = np.array([0.0, 0.0, 1.0])
+
+
+class Frame(NamedTuple):
+    """A ground frame: origin (3,) and rotation (3, 3), columns = its axes in the world."""
+
+    origin: Array
+    rotation: Array
+
+
+def rotating_frame(support_sole: Array, other_sole: Array) -> Frame:
+    """O_w (section III-A): origin at the support sole centre, x toward the ground projection
+    of the other foot, z against gravity."""
+    dx = other_sole[:2] - support_sole[:2]
+    ex = np.array([dx[0], dx[1], 0.0]) / max(float(np.hypot(*dx)), 1e-9)
+    ey = np.cross(EZ, ex)
+    return Frame(support_sole.copy(), np.column_stack([ex, ey, EZ]))
+
+
+def support_rectangle(
+    soles: list[tuple[Array, Array]], heading: Array, margin_m: float
+) -> tuple[Frame, tuple[float, float], tuple[float, float]]:
+    """The support polygon of eq. 23 as a rectangle (Fig. 16): the box of the loaded soles'
+    corners in a frame with x along `heading`, shrunk by margin_m on every side.
+    Returns (frame at the box centre, (x_lo, x_hi), (y_lo, y_hi)) in that frame."""
+    ex = np.array([heading[0], heading[1], 0.0])
+    ex /= np.linalg.norm(ex)
+    rot = np.column_stack([ex, np.cross(EZ, ex), EZ])
+    corners = []
+    for pos, r in soles:
+        for sx in (-0.5, 0.5):
+            for sy in (-0.5, 0.5):
+                corners.append(pos + r @ np.array([sx * FOOT_LENGTH_M, sy * FOOT_WIDTH_M, 0.0]))
+    local = np.array([rot.T @ c for c in corners])
+    centre_local = 0.5 * (local.min(axis=0) + local.max(axis=0))
+    half = 0.5 * (local.max(axis=0) - local.min(axis=0)) - margin_m
+    origin = rot @ centre_local
+    origin[2] = float(np.mean([p[2] for p, _ in soles]))
+    return Frame(origin, rot), (-half[0], half[0]), (-half[1], half[1])
+
+
+@dataclasses.dataclass(frozen=True)
+class FootstepPlan:
+    """Where each swing foot goes: step_length_m ahead of the support foot's actual
+    position and NOMINAL_FOOT_SPACING_M beside it (footsteps relative to the support foot,
+    so a blocked foot makes the robot step in place, Fig. 9-10)."""
+
+    n_steps: int = 11
+    step_length_m: float = 0.1
+    first_swing: str = "right"
+
+    def __post_init__(self) -> None:
+        if self.n_steps < 0:
+            raise ValueError(f"n_steps must be >= 0, got {self.n_steps!r}")
+        if not (math.isfinite(self.step_length_m) and -0.3 <= self.step_length_m <= 0.3):
+            raise ValueError(f"step_length_m must be in [-0.3, 0.3], got {self.step_length_m!r}")
+        if self.first_swing not in SIDES:
+            raise ValueError(f"first_swing must be one of {SIDES}, got {self.first_swing!r}")
+
+    def target(self, swing: str, support_pos: Array) -> Array:
+        lateral = NOMINAL_FOOT_SPACING_M if swing == "left" else -NOMINAL_FOOT_SPACING_M
+        return np.array([support_pos[0] + self.step_length_m, support_pos[1] + lateral])
+
+
+class Telemetry(NamedTuple):
+    """What the paper plots, for one control period (world frame unless stated)."""
+
+    time_s: float
+    state: str
+    support: str
+    x_p_des: float  # O_w [m]
+    x_cp: float  # O_w [m]
+    x_m: float  # O_w [m]
+    xd_m: float  # O_w [m/s]
+    x_s: float  # O_w [m]
+    epsilon: float
+    com: Array  # (3,)
+    swing_target: Array  # (3,) world target of the swing foot (nan in DS)
+    cop_expected: Array  # (2,) eq. 18, 22 from the reference torque, world xy [m]
+    cop_desired: Array  # (2,) x_p^des in world xy [m]
+    balancing: bool  # F_3^bal applied this period
+    torque: Array  # (12,) reference torque Gamma (before the actuator clip) [N m]
+    swing_force: Array  # (6,) epsilon F_s after saturation
+    wbc_time_s: float  # wall time of this control step [s]
+
+
+class EfsmWalkingController:
+    """reset(model, data) once, then step(model, data) -> actuator torques (12,) per period.
+
+    step() reads data after mj_step1 (or mj_forward), like a sampled sensor.
+    """
+
+    def __init__(
+        self,
+        efsm: EfsmParams | None = None,
+        wbc_params: WbcParams | None = None,
+        plan: FootstepPlan | None = None,
+    ) -> None:
+        self.efsm_params = efsm or EfsmParams()
+        self.p = wbc_params or WbcParams()
+        self.plan = plan or FootstepPlan()
+        self.dyn = wbc.RobotDynamics()
+        self.telemetry: Telemetry | None = None
+
+    # --- setup -------------------------------------------------------------------------
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        self.dyn.bind_mujoco(model)
+        self.dt = float(model.opt.timestep)
+        self.act_ids = np.array([model.actuator(n).id for n in JOINTS])
+        self.torque_limit = model.actuator_forcerange[self.act_ids, 1].copy()
+        q, v = self.dyn.state_from_mujoco(data)
+        kin = self.dyn.evaluate(q, v)
+        soles = kin.sole_pos
+        self.z_m0 = float(kin.com[2] - 0.5 * (soles["right"][2] + soles["left"][2]))
+        self.yaw0 = float(np.arctan2(kin.ub_rot[1, 0], kin.ub_rot[0, 0]))
+        self.r_ub_des = wbc.rot_z(self.yaw0)
+        self.fsm = EventFsm(self.efsm_params, self.dt, self.plan.first_swing, self.plan.n_steps)
+        swing = self.plan.first_swing
+        self.swing_xy = self.plan.target(swing, soles[other_side(swing)])
+        self._sensor = {
+            side: (
+                model.sensor(f"{side}_ankle_force").adr[0],
+                model.sensor(f"{side}_ankle_torque").adr[0],
+                model.site(ankle_site(side)).id,
+                model.site(sole_site(side)).id,
+                model.body(foot_body(side)).id,
+            )
+            for side in SIDES
+        }
+        self._foot_mass = {
+            side: float(model.body_subtreemass[self._sensor[side][4]]) for side in SIDES
+        }
+
+    # --- measurement (monitoring only) ----------------------------------------------
+    def measured_foot_wrenches(
+        self, model: mujoco.MjModel, data: mujoco.MjData
+    ) -> dict[str, Array]:
+        """Ground wrench on each foot [f; n about the sole centre] (world) from its ankle
+        F/T sensor: quasi-static balance of the foot below the sensor (the sensor reads the
+        wrench of the ankle link on the foot, in the site frame)."""
+        out = {}
+        g = -model.opt.gravity[2]
+        for side, (fa, ta, site, sole, body) in self._sensor.items():
+            r = data.site_xmat[site].reshape(3, 3)
+            f_par = r @ data.sensordata[fa : fa + 3]
+            n_par = r @ data.sensordata[ta : ta + 3]
+            weight = np.array([0.0, 0.0, -self._foot_mass[side] * g])
+            sole_p = data.site_xpos[sole]
+            f = -f_par - weight
+            n = (
+                -n_par
+                - np.cross(data.site_xpos[site] - sole_p, f_par)
+                - np.cross(data.xipos[body] - sole_p, weight)
+            )
+            out[side] = np.concatenate([f, n])
+        return out
+
+    # --- control ---------------------------------------------------------------------
+    def _inputs(self, kin: wbc.Kinematics) -> tuple[dict[str, FsmInputs], dict[str, Frame]]:
+        inputs, frames = {}, {}
+        for side in SIDES:
+            fr = rotating_frame(kin.sole_pos[side], kin.sole_pos[other_side(side)])
+            ex = fr.rotation[:, 0]
+            x_s = float(np.hypot(*(kin.sole_pos[other_side(side)] - kin.sole_pos[side])[:2]))
+            inputs[side] = FsmInputs(
+                x_m=float(ex @ (kin.com - fr.origin)),
+                xd_m=float(ex @ kin.com_vel),
+                x_s=x_s,
+                z_m0=self.z_m0,
+            )
+            frames[side] = fr
+        return inputs, frames
+
+    def step(self, model: mujoco.MjModel, data: mujoco.MjData) -> Array:
+        import time
+
+        t0 = time.perf_counter()
+        p, dyn = self.p, self.dyn
+        q, v = dyn.state_from_mujoco(data)
+        kin = dyn.evaluate(q, v)
+        inputs, frames = self._inputs(kin)
+        out = self.fsm.step(inputs)
+        support = out.support
+        swing = other_side(support)
+        if out.footstep_event:
+            self.swing_xy = self.plan.target(swing, kin.sole_pos[support])
+        single = out.state in (WalkState.SSD, WalkState.SSA)
+        contacts = [support] if single else [support, swing]
+        fr = frames[support]
+        ex, ey = fr.rotation[:, 0], fr.rotation[:, 1]
+
+        jc = np.vstack([kin.j_sole[c] for c in contacts])
+        jc_bias = np.concatenate([kin.sole_bias[c] for c in contacts])
+        cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jc_bias, dyn.s, p.rank_tolerance)
+        s = dyn.s
+
+        def bias(j: Array, jdot_qd: Array) -> Array:
+            return jdot_qd + j @ cd.qdd_0
+
+        # --- task 2: CoM y, z in O_w, upper-body yaw (+ swing foot in single support)
+        rot_err = wbc.orientation_error(self.r_ub_des, kin.ub_rot)
+        com_rel = kin.com - fr.origin
+        j2_rows = [ey @ kin.j_com, EZ @ kin.j_com, kin.j_ub[2]]
+        a2_ref = [
+            p.kp * (0.0 - ey @ com_rel) - p.kv * (ey @ kin.com_vel),
+            p.kp * (self.z_m0 - com_rel[2]) - p.kv * kin.com_vel[2],
+            p.kp * rot_err[2] - p.kv * kin.ub_omega[2],
+        ]
+        a2_bias = [ey @ kin.com_bias, kin.com_bias[2], kin.ub_bias[2]]
+        swing_target = np.full(3, np.nan)
+        if single:
+            h = p.swing_raise_m if out.swing_raise else p.swing_land_m
+            swing_target = np.array([*self.swing_xy, kin.sole_pos[support][2] + h])
+            e_pos = swing_target - kin.sole_pos[swing]
+            e_rot = wbc.orientation_error(self.r_ub_des, kin.sole_rot[swing])
+            vel = kin.sole_vel[swing]
+            j2_rows.extend(kin.j_sole[swing])
+            a2_ref.extend(p.kp * np.concatenate([e_pos, e_rot]) - p.kv * vel)
+            a2_bias.extend(kin.sole_bias[swing])
+        j2 = np.vstack(j2_rows)
+        j1 = (ex @ kin.j_com)[None, :]
+        j3 = kin.j_ub[:2]
+        m1 = wbc.task_maps(j1, cd, s)
+        m12 = wbc.task_maps(np.vstack([j1, j2]), cd, s)
+        m2 = wbc.task_maps(j2, cd, s)
+        m3 = wbc.task_maps(j3, cd, s)
+        f2 = m2.lam @ (np.array(a2_ref) - bias(j2, np.array(a2_bias)))
+        swing_force = np.zeros(6)
+        if single:
+            lim = np.array([p.swing_force_limit_n] * 3 + [p.swing_moment_limit_n_m] * 3)
+            swing_force = out.epsilon * np.clip(f2[3:], -lim, lim)
+            f2[3:] = swing_force
+        gamma2 = m1.n_tilde_t @ (m2.jt_tilde_t @ f2)
+        # --- task 3: upper-body roll and pitch
+        a3_ref = p.kp * rot_err[:2] - p.kv * kin.ub_omega[:2]
+        f3 = m3.lam @ (a3_ref - bias(j3, kin.ub_bias[:2]))
+        proj3 = m12.n_tilde_t @ m3.jt_tilde_t  # (k, 2)
+        gamma3 = proj3 @ f3
+        # --- task 1: CoM x force from the desired CoP (appendix D-1), in O_w
+        points = [kin.sole_pos[c] for c in contacts]
+        k_w = wbc.grasp_map(points, fr.origin, fr.rotation)
+        kg = -k_w @ cd.g_map  # d(resultant in O_w)/d Gamma (6, k)
+        w_bias = k_w @ cd.lambda_0 + kg @ cd.gamma_gc
+        w_rest = kg @ (gamma2 + gamma3)
+        q1 = float(kg[4] @ m1.jt_tilde_t[:, 0])
+        f1 = wbc.com_x_force(out.x_p_des, w_rest, w_bias, q1)
+        gamma1 = m1.jt_tilde_t[:, 0] * f1
+        # --- balancing (eq. 23-29) in the support rectangle's frame
+        heading = kin.sole_rot[support][:, 0]
+        rect, xr, yr = support_rectangle(
+            [(kin.sole_pos[c], kin.sole_rot[c]) for c in contacts], heading, p.polygon_margin_m
+        )
+        k_r = wbc.grasp_map(points, rect.origin, rect.rotation)
+        kg_r = -k_r @ cd.g_map
+        gamma_t = gamma1 + gamma2 + gamma3
+        wr_total = k_r @ cd.lambda_0 + kg_r @ (gamma_t + cd.gamma_gc)
+        balancing = False
+        if p.balancing and wr_total[2] > 0.0:
+            xe, ye = wbc.cop_from_wrench(wr_total)
+            inside = xr[0] < xe < xr[1] and yr[0] < ye < yr[1]
+            if not inside:
+                w_sigma = k_r @ cd.lambda_0 + kg_r @ (gamma1 + gamma2 + cd.gamma_gc)
+                q3 = kg_r[3:5] @ proj3
+                if abs(np.linalg.det(q3)) > 1e-9:
+                    target = (float(np.clip(xe, *xr)), float(np.clip(ye, *yr)))
+                    f3_bal = wbc.balancing_force(q3, f3, target, w_sigma)
+                    gamma3 = proj3 @ (f3 + f3_bal)
+                    gamma_t = gamma1 + gamma2 + gamma3
+                    balancing = True
+        # --- contact wrench redistribution (appendix C), double support only
+        gamma_c = np.zeros(dyn.k)
+        if not single and cd.v2.shape[1] == 6:
+            lam_pred = cd.lambda_0 - cd.g_map @ (gamma_t + cd.gamma_gc)
+            k_world = wbc.grasp_map(points, np.zeros(3), np.eye(3))
+            lam_opt = wbc.min_tangential_distribution(
+                lam_pred, k_world, p.normal_force_weight, p.contact_length_m
+            )
+            eps = out.epsilon if out.state is WalkState.DS else 1.0
+            f_cor = eps * lam_opt[:6] - lam_pred[:6]  # the unloading foot: contacts[0]
+            select = np.hstack([np.eye(6), np.zeros((6, 6))])
+            gamma_c = wbc.redistribution_torque(cd.v2, cd.g_map, select, f_cor)
+        gamma = gamma_t + gamma_c + cd.gamma_gc
+        # --- telemetry: expected CoP in the world (eq. 18, 22)
+        lam_exp = cd.lambda_0 - cd.g_map @ gamma
+        w_world = wbc.grasp_map(points, np.zeros(3), np.eye(3)) @ lam_exp
+        cop_exp = np.array(wbc.cop_from_wrench(w_world)) if w_world[2] > 1.0 else np.full(2, np.nan)
+        cop_des = (fr.origin + ex * out.x_p_des)[:2]
+        inp = inputs[support]
+        self.telemetry = Telemetry(
+            time_s=float(data.time),
+            state=str(out.state),
+            support=support,
+            x_p_des=out.x_p_des,
+            x_cp=out.x_cp,
+            x_m=inp.x_m,
+            xd_m=inp.xd_m,
+            x_s=inp.x_s,
+            epsilon=out.epsilon,
+            com=kin.com,
+            swing_target=swing_target,
+            cop_expected=cop_exp,
+            cop_desired=cop_des,
+            balancing=balancing,
+            torque=gamma,
+            swing_force=swing_force,
+            wbc_time_s=time.perf_counter() - t0,
+        )
+        self.last_output: FsmOutput = out
+        ctrl = np.zeros(model.nu)
+        ctrl[self.act_ids] = np.clip(gamma, -self.torque_limit, self.torque_limit)
+        return ctrl

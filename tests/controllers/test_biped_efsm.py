@@ -1,0 +1,358 @@
+"""Paper 001: the DYROS-RED-like scene, the E-FSM logic (eq. 2-4, Table I, epsilon), the
+OS-WBC algebra (appendix A-D) and short closed-loop walks."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from optobal.controllers.biped_efsm import efsm as fsm
+from optobal.controllers.biped_efsm import params as bp
+from optobal.controllers.biped_efsm.efsm import EventFsm, FsmInputs, WalkState
+from optobal.controllers.biped_efsm.params import EfsmParams
+
+Z0 = 0.95  # LIPM height of the model [m]
+G = bp.GRAVITY_M_S2
+
+
+# --- scene -----------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def scene_model() -> mujoco.MjModel:
+    return mujoco.MjModel.from_xml_path(str(bp.SCENE_XML["flat"]))
+
+
+@pytest.mark.parametrize("scene", sorted(bp.SCENE_XML))
+def test_every_scene_compiles_and_steps_without_warnings(scene: str) -> None:
+    model = mujoco.MjModel.from_xml_path(str(bp.SCENE_XML[scene]))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(bp.HOME_KEY).id)
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        data.ctrl[:] = rng.uniform(-1.0, 1.0, model.nu)
+        mujoco.mj_step(model, data)
+    assert np.all(np.isfinite(data.qpos))
+    assert sum(w.number for w in data.warning) == 0
+
+
+def test_robot_matches_the_paper_mass_height_foot_and_dof(scene_model: mujoco.MjModel) -> None:
+    m = scene_model
+    data = mujoco.MjData(m)
+    mujoco.mj_resetDataKeyframe(m, data, m.key(bp.HOME_KEY).id)
+    mujoco.mj_forward(m, data)
+    root = m.body(bp.UPPER_BODY).id
+    assert m.body_subtreemass[root] == pytest.approx(bp.ROBOT_MASS_KG, abs=1e-6)
+    assert m.nu == 12 and [m.actuator(i).name for i in range(m.nu)] == list(bp.JOINTS)
+    for side in bp.SIDES:
+        size = m.geom(f"{side}_foot_collision").size
+        assert 2 * size[0] == pytest.approx(bp.FOOT_LENGTH_M)
+        assert 2 * size[1] == pytest.approx(bp.FOOT_WIDTH_M)
+        assert data.site_xpos[m.site(bp.sole_site(side)).id][2] == pytest.approx(0.0, abs=1e-3)
+        sole_y = data.site_xpos[m.site(bp.sole_site(side)).id][1]
+        assert abs(sole_y) == pytest.approx(bp.NOMINAL_FOOT_SPACING_M / 2, abs=1e-9)
+    # straight-leg height: hip-pitch axis 0.86 m above the soles + 0.15 m + 0.42 m cover
+    assert 0.15 + 2 * 0.38 + 0.10 + 0.42 == pytest.approx(bp.ROBOT_HEIGHT_M)
+    assert np.all(m.dof_armature[6:] > 0.0)
+    assert np.all(m.actuator_forcerange[:, 1] >= 150.0)
+
+
+# --- eq. 2-4 --------------------------------------------------------------------------
+def test_capture_point_is_eq_2() -> None:
+    assert fsm.capture_point(0.02, 0.3, Z0, G) == pytest.approx(0.02 + math.sqrt(Z0 / G) * 0.3)
+    with pytest.raises(ValueError, match="z_m0"):
+        fsm.capture_point(0.0, 0.0, 0.0, G)
+
+
+@pytest.mark.parametrize(
+    ("x_m", "expected"), [(0.10, 0.0), (0.031, 0.0), (0.03, 0.0), (0.01, -0.02), (-0.05, -0.08)]
+)
+def test_single_support_cop_is_eq_3(x_m: float, expected: float) -> None:
+    assert fsm.desired_cop_single_support(x_m, bp.ZETA_M) == pytest.approx(expected)
+
+
+def test_double_support_cop_steps_by_delta_then_snaps_to_the_next_foot_eq_4() -> None:
+    x, x_s, delta = 0.0, 0.0025, 0.0007
+    seq = []
+    for _ in range(5):
+        x = fsm.desired_cop_double_support(x, x_s, delta)
+        seq.append(x)
+    assert seq[:3] == pytest.approx([0.0007, 0.0014, 0.0021])
+    assert seq[3] == x_s and seq[4] == x_s
+    assert fsm.desired_cop_double_support(0.01, 0.0, delta) == pytest.approx(0.0093)
+    with pytest.raises(ValueError, match="delta_m"):
+        fsm.desired_cop_double_support(0.0, 0.1, 0.0)
+
+
+def test_cop_rate_keeps_the_papers_1_4_m_per_s_at_1_khz() -> None:
+    assert EfsmParams().delta_per_period(0.001) == pytest.approx(0.0014)
+    assert EfsmParams().delta_per_period(bp.PAPER_CONTROL_PERIOD_S) == pytest.approx(0.0007)
+
+
+# --- epsilon ---------------------------------------------------------------------------
+def test_epsilon_is_in_0_1_continuous_and_monotone_in_d() -> None:
+    d = np.linspace(-0.05, 0.05, 20001)
+    eps = np.array([fsm.transition_parameter(x, bp.D_THR_M) for x in d])
+    assert eps.min() == 0.0 and eps.max() == 1.0
+    assert np.all(np.diff(eps) >= 0.0)
+    assert np.max(np.abs(np.diff(eps))) <= (d[1] - d[0]) / bp.D_THR_M + 1e-12
+    assert fsm.transition_parameter(0.005, bp.D_THR_M) == pytest.approx(0.5)
+    with pytest.raises(ValueError, match="d_thr_m"):
+        fsm.transition_parameter(0.0, -1.0)
+
+
+def test_transition_distance_is_zero_exactly_at_each_termination() -> None:
+    x_s, r = 0.2, bp.R_M
+    assert fsm.transition_distance(WalkState.DS, x_s, x_s, 0.0, r) == 0.0
+    assert fsm.transition_distance(WalkState.SSA, x_s, 0.0, x_s - r, r) == pytest.approx(0.0)
+    assert fsm.ssa_terminated(x_s - r, x_s, r)
+    assert fsm.transition_distance(WalkState.SSD, x_s, 0.0, 0.0, r) == math.inf
+
+
+# --- Table I on synthetic states --------------------------------------------------------
+def _both(x_m: float, xd_m: float, x_s: float = 0.2) -> dict[str, FsmInputs]:
+    """The same CoM seen from each support foot: x_m from `right`, x_s - x_m from `left`."""
+    return {
+        "right": FsmInputs(x_m, xd_m, x_s, Z0),
+        "left": FsmInputs(x_s - x_m, -xd_m, x_s, Z0),
+    }
+
+
+def test_first_footstep_starts_in_ds_and_moves_the_cop_onto_the_support_foot() -> None:
+    m = EventFsm(EfsmParams(), 0.001, first_swing="right", n_steps=3)
+    out = m.step(_both(0.1, 0.0))
+    assert out.state is WalkState.DS and out.support == "right"
+    assert out.x_p_des == pytest.approx(0.1 + 0.0014)
+    for _ in range(200):
+        out = m.step(_both(0.1, 0.0))
+        if out.state is not WalkState.DS:
+            break
+    # DS ended when x_p^des reached x_s; the left foot now supports: SSD starts
+    assert out.state is WalkState.SSD and out.support == "left" and out.footstep_event
+
+
+def test_ssd_is_omitted_when_the_com_is_already_at_rest() -> None:
+    m = EventFsm(EfsmParams(), 0.001, first_swing="right", n_steps=3)
+    m.state, m.support, m.x_p_des = WalkState.DS, "right", 0.2
+    out = m.step(_both(0.1, 0.0))  # DS terminates: x_p_des == x_s
+    assert out.state is WalkState.SSD
+    out = m.step(_both(0.1, 0.0))  # CoM at rest: SSD's criterion holds at once
+    assert out.state is WalkState.SSA and out.transitioned
+
+
+def test_ssd_lasts_while_the_com_moves_toward_the_support_foot() -> None:
+    m = EventFsm(EfsmParams(), 0.001, first_swing="right", n_steps=3)
+    m.state, m.support = WalkState.SSD, "left"
+    # seen from the left (support) foot the CoM moves toward it: x_m' < 0
+    out = m.step({"left": FsmInputs(0.08, -0.2, 0.2, Z0), "right": FsmInputs(0.12, 0.2, 0.2, Z0)})
+    assert out.state is WalkState.SSD and out.swing_raise and out.x_p_des == 0.0
+    out = m.step({"left": FsmInputs(0.02, -0.001, 0.2, Z0), "right": FsmInputs(0.18, 0.0, 0.2, Z0)})
+    assert out.state is WalkState.SSA and not out.swing_raise
+    assert out.x_p_des == pytest.approx(0.02 - bp.ZETA_M)  # eq. 3 with x_m <= zeta
+
+
+def test_ssa_ends_when_the_capture_point_reaches_the_swing_foot_less_r() -> None:
+    m = EventFsm(EfsmParams(), 0.001, first_swing="right", n_steps=3)
+    m.state, m.support = WalkState.SSA, "left"
+    x_s = 0.2
+    xd_needed = (x_s - bp.R_M - 0.05) / math.sqrt(Z0 / G)  # CP exactly at x_s - r
+    out = m.step({"left": FsmInputs(0.05, 0.9 * xd_needed, x_s, Z0), "right": _both(0, 0)["right"]})
+    assert out.state is WalkState.SSA and 0.0 < out.epsilon <= 1.0
+    out = m.step(
+        {"left": FsmInputs(0.05, xd_needed + 1e-6, x_s, Z0), "right": _both(0, 0)["right"]}
+    )
+    assert out.state is WalkState.DS and out.steps_landed == 1 and out.support == "left"
+    assert out.epsilon == 1.0  # DS just began: x_p^des far from x_s
+
+
+def test_after_the_last_step_the_machine_stands() -> None:
+    m = EventFsm(EfsmParams(), 0.001, first_swing="right", n_steps=1)
+    m.state, m.support = WalkState.SSA, "left"
+    out = m.step({"left": FsmInputs(0.05, 1.0, 0.2, Z0), "right": _both(0, 0)["right"]})
+    assert out.state is WalkState.STAND
+    assert EventFsm(EfsmParams(), 0.001, "left", n_steps=0).state is WalkState.STAND
+
+
+def test_without_epsilon_it_is_always_one() -> None:
+    m = EventFsm(EfsmParams(use_epsilon=False), 0.001, first_swing="right", n_steps=3)
+    m.state, m.support, m.x_p_des = WalkState.DS, "right", 0.1995
+    assert m.step(_both(0.1, 0.0)).epsilon == 1.0
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("zeta_m", 0.0), ("r_m", -0.1), ("delta_xp_m", math.nan), ("d_thr_m", 0.0)],
+)
+def test_bad_efsm_parameters_raise_naming_the_field(field: str, value: float) -> None:
+    with pytest.raises(ValueError, match=field):
+        EfsmParams(**{field: value})
+
+
+# --- OS-WBC algebra (appendix A-D) -----------------------------------------------------
+from optobal.controllers.biped_efsm import wbc  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def dyn() -> wbc.RobotDynamics:
+    return wbc.RobotDynamics()
+
+
+def _kin(
+    dyn: wbc.RobotDynamics, scene_model: mujoco.MjModel, seed: int = 3, vel: float = 0.3
+) -> wbc.Kinematics:
+    """The home pose with random joint and base velocities (non-zero Coriolis terms)."""
+    data = mujoco.MjData(scene_model)
+    mujoco.mj_resetDataKeyframe(scene_model, data, scene_model.key(bp.HOME_KEY).id)
+    rng = np.random.default_rng(seed)
+    data.qpos[7:] += rng.normal(scale=0.05, size=12)
+    data.qvel[:] = rng.normal(scale=vel, size=scene_model.nv)
+    dyn.bind_mujoco(scene_model)
+    q, v = dyn.state_from_mujoco(data)
+    return dyn.evaluate(q, v)
+
+
+def _constrained_qdd(kin: wbc.Kinematics, jc: np.ndarray, jc_bias: np.ndarray, s, gamma):
+    """Independent forward dynamics with rigid contacts (KKT system): (q'', lambda)."""
+    n, c = kin.a.shape[0], jc.shape[0]
+    kkt = np.block([[kin.a, -jc.T], [jc, np.zeros((c, c))]])
+    rhs = np.concatenate([s.T @ gamma - kin.nle, -jc_bias])
+    sol = np.linalg.solve(kkt, rhs)
+    return sol[:n], sol[n:]
+
+
+def _contacts(kin: wbc.Kinematics, sides: tuple[str, ...]):
+    jc = np.vstack([kin.j_sole[x] for x in sides])
+    return jc, np.concatenate([kin.sole_bias[x] for x in sides])
+
+
+def test_pinocchio_and_mujoco_agree_on_the_inertia_with_armature(scene_model, dyn) -> None:
+    data = mujoco.MjData(scene_model)
+    mujoco.mj_resetDataKeyframe(scene_model, data, 0)
+    mujoco.mj_forward(scene_model, data)
+    full = np.zeros((scene_model.nv, scene_model.nv))
+    mujoco.mj_fullM(scene_model, data, full)
+    dyn.bind_mujoco(scene_model)
+    kin = dyn.evaluate(*dyn.state_from_mujoco(data))
+    assert np.allclose(full[6:, 6:], kin.a[6:, 6:], atol=1e-9)
+    assert np.allclose(kin.com, data.subtree_com[scene_model.body(bp.UPPER_BODY).id], atol=1e-9)
+
+
+@pytest.mark.parametrize("sides", [("left",), ("right", "left")])
+def test_gravity_coriolis_compensation_holds_the_joints_still(scene_model, dyn, sides) -> None:
+    """Appendix B. In DS with both soles fixed, zero joint accelerations are reachable only
+    when J_c' q' allows it: checked at rest there, with random velocities in SS."""
+    kin = _kin(dyn, scene_model, vel=0.3 if len(sides) == 1 else 0.0)
+    jc, jcb = _contacts(kin, sides)
+    cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
+    qdd, _ = _constrained_qdd(kin, jc, jcb, dyn.s, cd.gamma_gc)
+    assert np.allclose(qdd, cd.qdd_0, atol=1e-8)
+    assert np.max(np.abs(dyn.s @ qdd)) < 1e-8 * max(1.0, np.abs(kin.nle).max())
+
+
+def test_single_task_reproduces_the_commanded_acceleration_fixed_base(scene_model, dyn) -> None:
+    """Fully actuated, no contact (a fixed-base arm): Gamma = Gamma_gc + T (x''* - bias)."""
+    kin = _kin(dyn, scene_model)
+    s_full = np.eye(kin.a.shape[0])
+    cd = wbc.contact_dynamics(kin.a, kin.nle, np.zeros((0, 18)), np.zeros(0), s_full)
+    j = kin.j_sole["right"]
+    maps = wbc.task_maps(j, cd, s_full)
+    target = np.array([0.5, -1.0, 2.0, 0.3, -0.2, 0.1])
+    f = maps.lam @ (target - (kin.sole_bias["right"] + j @ cd.qdd_0))
+    gamma = cd.gamma_gc + maps.jt_tilde_t @ f
+    qdd = np.linalg.solve(kin.a, gamma - kin.nle)
+    assert np.allclose(j @ qdd + kin.sole_bias["right"], target, atol=1e-8)
+    assert np.allclose(cd.gamma_gc, kin.nle)  # fixed base: Gamma_gc = b + g
+
+
+def test_swing_foot_task_reproduces_its_acceleration_in_single_support(scene_model, dyn) -> None:
+    kin = _kin(dyn, scene_model)
+    jc, jcb = _contacts(kin, ("left",))
+    cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
+    j = kin.j_sole["right"]
+    maps = wbc.task_maps(j, cd, dyn.s)
+    target = np.array([1.0, 0.2, -0.5, 0.0, 0.4, -0.3])
+    f = maps.lam @ (target - (kin.sole_bias["right"] + j @ cd.qdd_0))
+    qdd, _ = _constrained_qdd(kin, jc, jcb, dyn.s, cd.gamma_gc + maps.jt_tilde_t @ f)
+    assert np.allclose(j @ qdd + kin.sole_bias["right"], target, atol=1e-7)
+
+
+@pytest.mark.parametrize("sides", [("left",), ("right", "left")])
+def test_lower_priority_torque_leaves_higher_priority_accelerations_unchanged(
+    scene_model, dyn, sides
+) -> None:
+    kin = _kin(dyn, scene_model)
+    jc, jcb = _contacts(kin, sides)
+    cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
+    j1 = kin.j_com[:1]
+    j2 = np.vstack(
+        [kin.j_com[1:], kin.j_ub[2:]] + ([kin.j_sole["right"]] if len(sides) == 1 else [])
+    )
+    m1 = wbc.task_maps(j1, cd, dyn.s)
+    m12 = wbc.task_maps(np.vstack([j1, j2]), cd, dyn.s)
+    rng = np.random.default_rng(7)
+    base = cd.gamma_gc + m1.jt_tilde_t @ rng.normal(size=1) * 50.0
+    qdd0, _ = _constrained_qdd(kin, jc, jcb, dyn.s, base)
+    gamma0 = rng.normal(size=12) * 30.0
+    qdd_a, _ = _constrained_qdd(kin, jc, jcb, dyn.s, base + m1.n_tilde_t @ gamma0)
+    qdd_b, _ = _constrained_qdd(kin, jc, jcb, dyn.s, base + m12.n_tilde_t @ gamma0)
+    assert np.allclose(j1 @ qdd_a, j1 @ qdd0, atol=1e-8)  # task 2's torque: task 1 unchanged
+    assert np.allclose(j1 @ qdd_b, j1 @ qdd0, atol=1e-8)  # task 3's torque: tasks 1, 2 too
+    assert np.allclose(j2 @ qdd_b, j2 @ qdd0, atol=1e-7)
+    assert not np.allclose(j2 @ qdd_a, j2 @ qdd0, atol=1e-3)  # it is a real torque
+
+
+def test_redistribution_torque_moves_only_the_internal_wrench(scene_model, dyn) -> None:
+    kin = _kin(dyn, scene_model)
+    jc, jcb = _contacts(kin, ("right", "left"))
+    cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
+    assert cd.v2.shape == (12, 6)  # appendix C: six redundant contact DoFs in DS
+    select = np.hstack([np.eye(6), np.zeros((6, 6))])
+    f_cor = np.array([5.0, -3.0, 40.0, 2.0, -1.0, 0.5])
+    gamma_c = wbc.redistribution_torque(cd.v2, cd.g_map, select, f_cor)
+    qdd0, lam0 = _constrained_qdd(kin, jc, jcb, dyn.s, cd.gamma_gc)
+    qdd1, lam1 = _constrained_qdd(kin, jc, jcb, dyn.s, cd.gamma_gc + gamma_c)
+    assert np.allclose(qdd1, qdd0, atol=1e-8)
+    assert np.allclose(lam1[:6] - lam0[:6], f_cor, atol=1e-6)
+    k_world = wbc.grasp_map([kin.sole_pos["right"], kin.sole_pos["left"]], np.zeros(3), np.eye(3))
+    assert np.allclose(k_world @ lam1, k_world @ lam0, atol=1e-6)  # resultant unchanged
+    assert np.allclose(lam0, cd.lambda_0 - cd.g_map @ cd.gamma_gc, atol=1e-6)  # eq. 8
+
+
+def test_com_x_force_places_the_expected_cop_at_the_desired_one(scene_model, dyn) -> None:
+    """Appendix D-1 with Gamma_2 = Gamma_3 = 0: the CoP of eq. 18 lands on x_p^des up to
+    the ^zF_c|1 ~ 0 approximation (sub-millimetre)."""
+    kin = _kin(dyn, scene_model)
+    jc, jcb = _contacts(kin, ("left",))
+    cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
+    origin = kin.sole_pos["left"]
+    k = wbc.grasp_map([origin], origin, np.eye(3))
+    kg = -k @ cd.g_map
+    m1 = wbc.task_maps(kin.j_com[:1], cd, dyn.s)
+    w_bias = k @ cd.lambda_0 + kg @ cd.gamma_gc
+    for x_des in (-0.05, 0.0, 0.04):
+        f1 = wbc.com_x_force(x_des, np.zeros(6), w_bias, float(kg[4] @ m1.jt_tilde_t[:, 0]))
+        gamma = cd.gamma_gc + m1.jt_tilde_t[:, 0] * f1
+        _, lam = _constrained_qdd(kin, jc, jcb, dyn.s, gamma)
+        x_p, _ = wbc.cop_from_wrench(k @ lam)
+        assert x_p == pytest.approx(x_des, abs=1e-3)
+
+
+def test_balancing_force_moves_the_expected_cop_to_the_polygon_edge(scene_model, dyn) -> None:
+    kin = _kin(dyn, scene_model)
+    jc, jcb = _contacts(kin, ("left",))
+    cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
+    origin = kin.sole_pos["left"]
+    k = wbc.grasp_map([origin], origin, np.eye(3))
+    kg = -k @ cd.g_map
+    j1 = kin.j_com[:1]
+    j2 = np.vstack([kin.j_com[1:], kin.j_ub[2:], kin.j_sole["right"]])
+    m12 = wbc.task_maps(np.vstack([j1, j2]), cd, dyn.s)
+    m3 = wbc.task_maps(kin.j_ub[:2], cd, dyn.s)
+    proj3 = m12.n_tilde_t @ m3.jt_tilde_t
+    f3 = np.array([400.0, -300.0])  # a large upper-body moment pushes the CoP away
+    w_sigma = k @ cd.lambda_0 + kg @ cd.gamma_gc
+    target = (0.10, -0.03)
+    f_bal = wbc.balancing_force(kg[3:5] @ proj3, f3, target, w_sigma)
+    w = w_sigma + kg @ (proj3 @ (f3 + f_bal))
+    assert wbc.cop_from_wrench(w) == pytest.approx(target, abs=2e-3)
