@@ -96,7 +96,8 @@ def log_frame(frame: Frame, images: bool = True, recording: Any = None) -> None:
     rr.log(IMAGE, rr.Pinhole(image_from_camera=intr.matrix, resolution=[intr.width, intr.height],
                              camera_xyz=rr.ViewCoordinates.RDF), recording=recording)
     if images:
-        rr.log(f"{IMAGE}/rgb", rr.Image(frame.rgb), recording=recording)
+        # JPEG: ~40 kB instead of 0.9 MB per 640x480 frame (the ~1 MB-per-image trap)
+        rr.log(f"{IMAGE}/rgb", rr.Image(frame.rgb).compress(jpeg_quality=85), recording=recording)
         depth = np.where(np.isfinite(frame.depth), frame.depth, 0.0).astype(np.float32)
         rr.log(f"{IMAGE}/depth", rr.DepthImage(depth, meter=1.0), recording=recording)
 

@@ -77,8 +77,11 @@ class SchemeConfig:
     lean_margin_m: float = 0.02
     #: Damping ratio xi_d of eq. 20 and 29 (1 in the convergent case).
     xi_d: float = 1.0
-    #: "Position error equal to zero" of eq. 19, per drive [rad] (0.01 rad is ~5 mm of CoM).
-    rise_tolerance_rad: float = 0.01
+    #: "Position error equal to zero" of eq. 19: ||theta - theta_d|| over the six sagittal
+    #: drives [rad]. 0.02 rad is ~1 cm of CoM, the lean tolerance; after an impact the feet
+    #: may have slid and the soft hip drives keep a residual of ~0.01 rad. What a rise at that
+    #: error injects is bounded per tick by the eq. 10 limiter (`rise_allowance_j`).
+    rise_tolerance_rad: float = 0.02
     #: A path within this distance of the CoM axis reaches the robot [m]: the ball centre
     #: is 0.2 m from it at contact (torso half-depth 0.07 + radius 0.1 + pelvis offset).
     threat_radius_m: float = 0.35

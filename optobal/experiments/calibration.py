@@ -85,7 +85,7 @@ def measure_t_res(
     target = controller.ds.home.com[:2] + np.asarray(displacement_xy, dtype=np.float64)
     started = None
     n = int((SETTLE_S + TIMEOUT_S) / world.dt)
-    for i in range(n):
+    for _i in range(n):
         state = world.state()
         if started is None and state.time_s >= SETTLE_S:
             controller.force_lean(target, state)

@@ -87,8 +87,14 @@ class _Perception:
     """Frames -> (delayed) ball estimates for vision; ground truth for the oracle."""
 
     def __init__(
-        self, scenario: Scenario, world: World, rng: np.random.Generator, camera: bool
+        self,
+        scenario: Scenario,
+        world: World,
+        rng: np.random.Generator,
+        camera: bool,
+        recorder=None,
     ) -> None:
+        self.recorder = recorder
         self.scenario = scenario
         self.world = world
         self.rng = rng
@@ -136,6 +142,8 @@ class _Perception:
                     t,
                     self.frames,
                 )
+                if self.recorder is not None:
+                    self.recorder.on_estimate(t, estimate)
             self._deliver(t, estimate)
             return
         w0 = time.perf_counter()
@@ -148,9 +156,13 @@ class _Perception:
                 self.pipeline.learn_background(self.background)
                 self.learned = True
                 self.background = []
+            if self.recorder is not None:
+                self.recorder.on_frame(frame, None)
             return
         result = self.pipeline.process(frame)
         self.perception_s += time.perf_counter() - w1
+        if self.recorder is not None:
+            self.recorder.on_frame(frame, result)
         self._deliver(t, result.estimate)
 
     def _deliver(self, stamp: float, estimate) -> None:
@@ -171,8 +183,12 @@ def run_impact(
     scenario: Scenario,
     progress: Callable[[float], None] | None = None,
     auto_calibrate: bool = True,
+    recorder=None,
 ) -> RunResult:
-    """Simulate `scenario` to its end (or shortly after a fall); deterministic per seed."""
+    """Simulate `scenario` to its end (or shortly after a fall); deterministic per seed.
+
+    recorder: an optional `optobal.viz.rerun_run.RunRecorder` fed during the run.
+    """
     from optobal.balance.scheme import ImpactGeometry, ObjectModel, OpticalImpedanceController
     from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
 
@@ -198,7 +214,15 @@ def run_impact(
     sea = SEAController(k_spring, tau_max)
     perception = None
     if scenario.controller in NEEDS_ESTIMATES:
-        perception = _Perception(scenario, world, rng, camera=scenario.controller in NEEDS_CAMERA)
+        perception = _Perception(
+            scenario, world, rng, camera=scenario.controller in NEEDS_CAMERA, recorder=recorder
+        )
+    pc_center, _ = _polygon_extent(
+        np.array(world.state().support_polygon), world.pendulum.approach_direction
+    )
+    pc_center, _ = _polygon_extent(
+        np.array(world.state().support_polygon), world.pendulum.approach_direction
+    )
 
     n_steps = int(round(scenario.duration_s / world.dt))
     n_rows = n_steps // TICK_STEPS + 1
@@ -245,6 +269,10 @@ def run_impact(
                 rows_sat[n] = saturated_since_tick
                 rows_kp[n] = float(np.mean(ref.k_p))
                 n += 1
+                if recorder is not None:
+                    recorder.on_tick(
+                        state, ball, pc_center, world.pendulum.approach_direction, controller
+                    )
                 saturated_since_tick = False
                 if detector is not None:
                     verdict = detector.diverged(world.time_s, world.warnings(), world.is_finite())
@@ -268,6 +296,8 @@ def run_impact(
     finally:
         if perception is not None:
             perception.close()
+        if recorder is not None:
+            recorder.close()
     if detector is None:  # the run ended before the release
         detector = OutcomeDetector(float(world.state().base_position[2]))
     trace = Trace(

@@ -1,0 +1,145 @@
+"""Paper 003's scheme in closed loop: oracle, vision, blind; gain bounds; calibration cache."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+
+from optobal.balance.scheme import OpticalImpedanceController
+from optobal.balance.supervisor import Stiffness
+from optobal.experiments.calibration import CalibrationError, TresTable, cache_dir
+from optobal.experiments.outcome import Outcome
+from optobal.experiments.runner import robot_model, run_impact
+from optobal.experiments.scenario import Scenario
+from optobal.model.reduction import DRIVE_INDEX
+from optobal.robots import coman
+from optobal.sim.scene import PendulumConfig
+from optobal.sim.world import World
+
+
+def test_oracle_survives_a_9_kg_high_impact_that_fells_blind_and_fixed_high():
+    outcomes = {
+        c: run_impact(Scenario.at_level(c, "high", ball_mass_kg=9.0)).verdict.outcome
+        for c in ("fixed-high", "blind", "oracle")
+    }
+    assert outcomes == {
+        "fixed-high": Outcome.FELL,
+        "blind": Outcome.FELL,
+        "oracle": Outcome.SURVIVED,
+    }
+
+
+def test_oracle_leans_toward_the_ball_and_reaches_the_lean_before_the_impact():
+    result = run_impact(Scenario.at_level("oracle", "moderate", duration_s=1.3))
+    ctl = result.controller
+    sup = ctl.supervisor
+    impact = result.metrics.impact_time_s
+    assert math.isfinite(sup.trigger_time_s) and sup.trigger_time_s < impact
+    lean = ctl.lean_target_xy - ctl.ds.home.com[:2]
+    assert lean[0] > 0.05 and abs(lean[1]) < 1e-3  # toward the ball (+x), to the toe margin
+    i = int(np.searchsorted(result.trace.time_s, impact))
+    assert np.linalg.norm(result.trace.com[i, :2] - ctl.lean_target_xy) < 0.02
+    modes = [t["to"] for t in sup.log()]
+    assert modes[:3] == ["tracking", "leaning", "braced"]
+
+
+def test_vision_sees_the_ball_and_triggers_the_lean_before_the_impact():
+    result = run_impact(Scenario.at_level("vision", "moderate", duration_s=1.25))
+    sup = result.controller.supervisor
+    assert result.perception.frames > 20 and len(result.perception.estimates) > 3
+    assert math.isfinite(sup.trigger_time_s)
+    assert sup.trigger_time_s < result.metrics.impact_time_s
+    assert not sup.blind_fallback
+
+
+def test_oracle_with_100_ms_latency_and_dropped_frames_still_triggers_in_time():
+    result = run_impact(
+        Scenario.at_level(
+            "oracle", "moderate", duration_s=1.3, latency_s=0.1, frame_drop=0.3, seed=5
+        )
+    )
+    assert result.perception.dropped > 0
+    sup = result.controller.supervisor
+    assert math.isfinite(sup.trigger_time_s) and sup.trigger_time_s < result.metrics.impact_time_s
+
+
+def test_blind_lowers_its_stiffness_at_the_impact_and_restores_it_afterwards():
+    result = run_impact(Scenario.at_level("blind", "moderate", duration_s=3.5))
+    log = result.controller.gain_log
+    modes = [m for _, m, _ in log]
+    assert modes[0] == "idle" and "absorbing" in modes and "settled" in modes
+    k = {m: k for _, m, k in log}
+    assert k["absorbing"] < 0.6 * k["idle"]
+    assert result.controller.k_scalar == pytest.approx(result.controller.k_scalar_nominal)
+
+
+@pytest.fixture(scope="module")
+def scheme():
+    world = World.pendulum_impact(PendulumConfig(0.13))
+    ctl = OpticalImpedanceController("blind", vision=False)
+    world.reset(spring_preload=ctl.reset(world.state(), robot_model()))
+    return ctl, world.state()
+
+
+def test_gains_stay_positive_within_the_band_and_no_rise_breaks_eq_10(scheme):
+    ctl, state = scheme
+    rng = np.random.default_rng(11)
+    idx = DRIVE_INDEX
+    w = ctl.w_k
+    damping = coman.ROTOR_DAMPING
+    for _ in range(400):
+        ctl.supervisor.stiffness = rng.choice(list(Stiffness))
+        ctl._last_e_sgn = int(rng.choice([-1, 1]))
+        theta = ctl._theta_d + rng.normal(0, rng.choice([0.001, 0.01, 0.05]), 12)
+        dtheta = rng.normal(0, rng.choice([0.0, 0.1, 2.0]), 12)
+        s = dataclasses.replace(state, theta=theta, dtheta=dtheta)
+        k_before = ctl._k_p.copy()
+        k_d = ctl._damping()
+        ctl._schedule_stiffness(s, 0)
+        k = ctl._k_p
+        assert np.all(k > 0) and np.all(np.isfinite(k))
+        sag = k[idx]
+        assert np.all(sag >= ctl.k_scalar_min * w * (1 - 1e-9))
+        assert np.all(sag <= ctl.k_scalar_ceiling * w * (1 + 1e-9))
+        rise = np.maximum(sag - k_before[idx], 0.0)
+        e = theta[idx] - ctl._theta_d[idx]
+        injected = 0.5 * float(rise @ (e * e))
+        budget = ctl.config.tick_s * float(dtheta[idx] @ ((damping + k_d[idx]) * dtheta[idx]))
+        assert injected <= budget + ctl.rise_allowance_j + 1e-12
+
+
+def test_an_unattainable_saturation_bound_clamps_k_p_max_without_crashing(scheme):
+    ctl, state = scheme
+    saved = ctl._tau_hold.copy()
+    try:
+        ctl._tau_hold = np.full(12, 500.0)  # gravity compensation beyond the motor limits
+        s = dataclasses.replace(state, theta=ctl._theta_d + 0.05, dtheta=np.zeros(12))
+        assert ctl._k_rise_target(s) == pytest.approx(ctl.k_scalar_min)
+    finally:
+        ctl._tau_hold = saved
+
+
+def test_a_missing_calibration_is_reported_with_the_command_that_makes_it(tmp_path, monkeypatch):
+    monkeypatch.setenv("OPTOBAL_CACHE_DIR", str(tmp_path))
+    table = TresTable(auto=False)
+    with pytest.raises(CalibrationError, match="missing.*run_experiment.py calibrate"):
+        table(np.array([0.05, 0.0]))
+
+
+def test_a_calibration_for_another_scene_or_gains_is_reported_stale(tmp_path, monkeypatch):
+    monkeypatch.setenv("OPTOBAL_CACHE_DIR", str(tmp_path))
+    (cache_dir() / "tres-coman-0123456789abcdef.json").write_text(json.dumps({"directions": {}}))
+    with pytest.raises(CalibrationError, match="stale"):
+        TresTable(auto=False)(np.array([0.05, 0.0]))
+
+
+def test_calibrated_t_res_grows_with_the_lean_distance_and_is_cached():
+    table = TresTable()
+    near, far = table(np.array([0.02, 0.0])), table(np.array([0.08, 0.0]))
+    assert 0.0 < near < far < 1.0
+    again = TresTable(auto=False)  # read back from the cache, no simulation
+    assert again(np.array([0.08, 0.0])) == pytest.approx(far)
