@@ -79,6 +79,11 @@ def scenario_from_args(args: argparse.Namespace) -> Scenario:
         seed=args.seed,
         duration_s=args.duration,
         scene=args.scene,
+        **(
+            dict(latency_s=args.latency, frame_drop=args.frame_drop,
+                 camera_noise=not args.no_noise, estimator=args.estimator)
+            if hasattr(args, "latency") else {}
+        ),
     )
     if args.drop_height is not None:
         return Scenario(controller=args.controller, drop_height_m=args.drop_height, **common)
@@ -96,8 +101,23 @@ def cmd_impact(args: argparse.Namespace) -> int:
         f"impact-{scenario.controller}-{scenario.level or f'{scenario.drop_height_m:g}m'}"
         f"-seed{scenario.seed}"
     )
-    line = run_and_write(scenario, Path(out), force=args.force)
+    line = run_and_write(scenario, Path(out), force=args.force, rerun=args.rerun)
     print(line)
+    return 0
+
+
+def cmd_calibrate(args: argparse.Namespace) -> int:
+    from optobal.experiments.calibration import TresTable
+
+    table = TresTable(Path(args.scene)) if args.scene else TresTable()
+    for azimuth in args.azimuth:
+        entry = table.calibrate(azimuth)
+        pairs = ", ".join(
+            f"{d * 100:.0f} cm: {'unreachable' if t is None else f'{t:.3f} s'}"
+            for d, t in zip(entry["distances_m"], entry["t_res_s"], strict=True)
+        )
+        print(f"t_res toward {azimuth:g} deg: {pairs}")
+    print(f"cache: {table.path}")
     return 0
 
 
@@ -110,11 +130,27 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("impact", help="one pendulum impact against the humanoid")
-    p.add_argument("--controller", choices=list(CONTROLLERS), default="fixed-high")
+    p.add_argument("--controller", choices=list(CONTROLLERS), default="vision",
+                   help="balance controller (default vision): " + "; ".join(
+                       f"{k}: {v}" for k, v in CONTROLLERS.items()))
     _add_scenario_args(p)
+    p.add_argument("--latency", type=float, default=0.04, metavar="S",
+                   help="perception latency from capture to the controller [s] (default 0.04)")
+    p.add_argument("--frame-drop", type=float, default=0.0, metavar="P",
+                   help="probability that a camera frame is lost (default 0)")
+    p.add_argument("--no-noise", action="store_true", help="noise-free camera")
+    p.add_argument("--estimator", choices=["kf", "finite-diff"], default="kf",
+                   help="ball state estimator: Kalman filter or the paper's 5-frame differences")
+    p.add_argument("--rerun", type=Path, metavar="FILE.rrd",
+                   help="also write a Rerun recording of the run")
     p.add_argument("--out", type=Path, help="output folder (default runs/impact-...)")
     p.add_argument("--force", action="store_true", help="overwrite results already in --out")
     p.set_defaults(func=cmd_impact)
+    p = sub.add_parser("calibrate", help="measure t_res (time to reach a lean) by simulation")
+    p.add_argument("--azimuth", type=float, nargs="+", default=[0.0], metavar="DEG",
+                   help="lean directions to calibrate (default 0 = toward a frontal ball)")
+    p.add_argument("--scene", type=str, default=None, metavar="XML")
+    p.set_defaults(func=cmd_calibrate)
     add_recording_commands(sub)  # record, replay
     return parser
 
