@@ -1,0 +1,638 @@
+"""Sweeps: the Cartesian product of scenario parameters, run on every core or on Ray.
+
+`expand_grid` turns axes (parameter -> values) and a repeat count into full scenario
+dicts, validated by the robot's job before anything runs. `run_sweep` skips the runs
+already in the results store (by scenario hash), runs the rest on a backend and appends
+each row to the store the moment it arrives; rerunning the same sweep resumes it.
+
+Backends (one task per run, never per frame; rows come back to this process, which is
+the only writer of the store):
+
+- ``local``: a `ProcessPoolExecutor` with the *spawn* start method (no GL or OpenCV
+  state is inherited; each worker creates its own GL context when a run renders),
+  `jobs.THREAD_ENV` in the workers' environment and `jobs.init_worker` as initializer,
+  so OpenCV and BLAS use one thread per worker. A worker that dies (a crash inside a
+  native library) breaks the pool: the pool is restarted, the runs that were in flight
+  go again one at a time, and the one that kills its worker alone is recorded as
+  ``error``.
+- ``ray``: the same on Ray: a local Ray with ``num_cpus = workers`` bound to
+  127.0.0.1 (dashboard included), or the cluster at ``ray_address``; every node needs
+  the same optobal installed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import itertools
+import math
+import multiprocessing
+import os
+import signal
+import sys
+import time
+from collections import Counter
+from collections.abc import Callable, Generator, Iterable, Iterator, Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+from optobal.errors import ConfigError, OptobalError
+from optobal.experiments import jobs
+from optobal.experiments.jobs import Row, error_row, execute, get_job, scenario_hash
+from optobal.experiments.store import ResultStore
+
+BACKENDS = ("local", "ray")
+#: Runs queued per worker beyond the one it is running (keeps Ctrl-C quick).
+QUEUE_PER_WORKER = 1
+#: Pool restarts after worker deaths before the sweep gives up.
+MAX_POOL_RESTARTS = 5
+RAY_INSTALL_HINT = (
+    "--backend ray: Ray is not installed. Install the optional extra with "
+    "pip install 'optobal[ray]' (or pip install 'ray[default]>=2.9'), or use --backend local"
+)
+
+RunFn = Callable[[dict], dict]
+
+
+class SweepError(OptobalError):
+    """The sweep cannot go on (e.g. workers keep dying); the store keeps its rows."""
+
+
+# ---------------------------------------------------------------- the product
+
+
+def expand_grid(
+    robot: str,
+    axes: Mapping[str, Sequence[Any]],
+    repeats: int = 1,
+    first_seed: int = 0,
+) -> list[dict]:
+    """Full scenario dicts of the Cartesian product of `axes` x seeds.
+
+    axes: parameter name -> values (``controller`` among them); a parameter with a
+        single value is simply fixed. Seeds are ``first_seed .. first_seed+repeats-1``
+        unless ``seed`` is an axis itself (then `repeats` must be 1).
+    Order: seed outermost, then the axes in the given order, so an interrupted sweep
+    has every condition at its first seeds. Raises ConfigError for an unknown parameter
+    or controller, an empty axis or a value the job rejects, before anything runs.
+    """
+    job = get_job(robot)
+    allowed = tuple(job.parameters())
+    for name in axes:
+        if name not in allowed:
+            raise ConfigError(
+                f"unknown parameter {name!r} for robot {robot!r}: allowed parameters are "
+                f"{', '.join(allowed)}"
+            )
+    if "controller" not in axes:
+        raise ConfigError(
+            f"controller: no controllers given; allowed values are {', '.join(job.controllers())}"
+        )
+    if not isinstance(repeats, int) or repeats < 1:
+        raise ConfigError(
+            f"repeats={repeats!r}: must be an integer >= 1 (the sweep would be empty)"
+        )
+    for name, values in axes.items():
+        if len(values) == 0:
+            raise ConfigError(
+                f"{name}: empty list of values, so the product is empty (no runs); give at "
+                "least one value"
+            )
+    if "level" in axes and "drop_height_m" in axes:
+        raise ConfigError("level and drop_height_m: give one of them (a level sets the height)")
+    names = list(axes)
+    if "seed" in axes:
+        if repeats != 1:
+            raise ConfigError(f"repeats={repeats}: must be 1 when seed is a parameter axis")
+        seeds: list[Any] = [None]
+    else:
+        seeds = list(range(first_seed, first_seed + repeats))
+    controllers = set(job.controllers())
+    for name in axes["controller"]:
+        if name not in controllers:
+            raise ConfigError(
+                f"controller={name!r}: allowed values for robot {robot!r} are "
+                f"{', '.join(sorted(controllers))}"
+            )
+    out: list[dict] = []
+    seen: set[str] = set()
+    for seed in seeds:
+        for combo in itertools.product(*(axes[n] for n in names)):
+            partial = dict(zip(names, combo, strict=True))
+            partial["robot"] = robot
+            if seed is not None:
+                partial["seed"] = seed
+            scenario = job.scenario(partial)
+            key = scenario_hash(scenario)
+            if key not in seen:
+                seen.add(key)
+                out.append(scenario)
+    return out
+
+
+# ---------------------------------------------------------------- progress
+
+
+def _clock(seconds: float) -> str:
+    if not math.isfinite(seconds):
+        return "--:--"
+    seconds = int(round(seconds))
+    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+
+
+class Progress:
+    """A plain stderr progress bar: counts, failures, ETA. Quiet unless `stream` is a
+    TTY; `close` always prints one summary line."""
+
+    def __init__(
+        self,
+        total: int,
+        skipped: int,
+        stream: TextIO | None = None,
+        enabled: bool | None = None,
+        label: str = "sweep",
+    ) -> None:
+        self.stream = stream if stream is not None else sys.stderr
+        self.enabled = self.stream.isatty() if enabled is None else enabled
+        self.total, self.skipped, self.label = total, skipped, label
+        self.counts: Counter[str] = Counter()
+        self.t0 = time.perf_counter()
+        self._last_draw = 0.0
+
+    @property
+    def done(self) -> int:
+        return sum(self.counts.values())
+
+    def update(self, row: Mapping[str, Any]) -> None:
+        self.counts[str(row.get("outcome", "?"))] += 1
+        now = time.perf_counter()
+        if self.enabled and (now - self._last_draw > 0.2 or self.done == self.total):
+            self._last_draw = now
+            self.stream.write("\r" + self.line(now) + "\x1b[K")
+            self.stream.flush()
+
+    def line(self, now: float | None = None) -> str:
+        elapsed = (now or time.perf_counter()) - self.t0
+        done = self.done
+        eta = elapsed / done * (self.total - done) if done else math.inf
+        width = 24
+        filled = int(width * done / self.total) if self.total else width
+        outcomes = ", ".join(f"{k} {v}" for k, v in sorted(self.counts.items()) if k != "error")
+        return (
+            f"{self.label} [{'#' * filled}{'.' * (width - filled)}] {done}/{self.total}"
+            f" | {self.counts.get('error', 0)} error | {outcomes or '-'}"
+            f" | {_clock(elapsed)} elapsed, ETA {_clock(eta)}"
+        )
+
+    def close(self, store: Path, status: str = "done") -> str:
+        elapsed = time.perf_counter() - self.t0
+        rate = self.done / elapsed * 60 if elapsed > 0 else 0.0
+        counts = ", ".join(f"{k} {v}" for k, v in sorted(self.counts.items())) or "none"
+        text = (
+            f"{self.label} {status}: {self.done} of {self.total} new runs finished "
+            f"({counts}), {self.skipped} already in the store; {_clock(elapsed)} wall, "
+            f"{rate:.1f} runs/min -> {store}"
+        )
+        if status != "done":
+            text += " (rerun the same command to resume)"
+        if self.enabled:
+            self.stream.write("\r\x1b[K")
+        print(text, file=self.stream, flush=True)
+        return text
+
+
+# ---------------------------------------------------------------- backends
+
+
+@contextlib.contextmanager
+def _thread_env() -> Iterator[None]:
+    """`jobs.THREAD_ENV` in this process's environment while workers are spawned (they
+    inherit it before loading any library), restored afterwards."""
+    saved = {k: os.environ.get(k) for k in jobs.THREAD_ENV}
+    os.environ.update(jobs.THREAD_ENV)
+    try:
+        yield
+    finally:
+        for key, value in saved.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
+def _pool_worker_init() -> None:
+    """Initializer of local pool workers: one thread each; Ctrl-C goes to the parent,
+    which stops the workers itself (no traceback per worker)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    jobs.init_worker()
+
+
+def _crash_row(scenario: dict, message: str) -> Row:
+    row = error_row(scenario, SweepError(message), math.nan)
+    return jobs._stamp(row)
+
+
+def _kill_pool(pool: ProcessPoolExecutor) -> None:
+    # Stop running workers now: their rows would be thrown away anyway.
+    processes = getattr(pool, "_processes", None) or {}
+    for process in list(processes.values()):
+        with contextlib.suppress(Exception):
+            process.terminate()
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+def run_local(run: RunFn, scenarios: Iterable[dict], workers: int) -> Iterator[tuple[dict, Row]]:
+    """Run `scenarios` on a spawn process pool of `workers`; yields (scenario, row) as
+    runs finish (completion order).
+
+    A worker that dies breaks the pool; the runs then in flight are suspects and run
+    again one at a time in a pool of one, where a death names its run for certain: that
+    run is recorded as ``error`` and the others go on."""
+    todo = list(scenarios)
+    todo.reverse()  # pop() from the end keeps the given order
+    context = multiprocessing.get_context("spawn")
+    fruitless = 0  # consecutive pool deaths without a single finished run
+    with _thread_env():
+        while todo:
+            lost: list[dict] = []
+            finished = yield from _pool_round(run, todo, workers, context, lost)
+            suspects = lost[::-1]
+            while suspects:
+                alone: list[dict] = []
+                finished += yield from _pool_round(run, suspects, 1, context, alone)
+                for scenario in alone:
+                    yield (
+                        scenario,
+                        _crash_row(
+                            scenario,
+                            "the worker process died while running this scenario alone "
+                            "(a crash in native code, or out of memory)",
+                        ),
+                    )
+            fruitless = fruitless + 1 if lost and not finished else 0
+            if fruitless > MAX_POOL_RESTARTS:
+                raise SweepError(
+                    f"worker processes died {fruitless} times in a row without finishing "
+                    f"a run; stopping the sweep ({len(todo)} runs not run). The store "
+                    "keeps every finished row."
+                )
+
+
+def _pool_round(
+    run: RunFn,
+    todo: list[dict],
+    workers: int,
+    context: multiprocessing.context.BaseContext,
+    lost: list[dict],
+) -> Generator[tuple[dict, Row], None, int]:
+    """One pool's life: runs taken from the end of `todo` until it is empty or the pool
+    breaks; the runs a broken pool lost are appended to `lost`. Returns the number of
+    runs finished."""
+    pool = ProcessPoolExecutor(
+        max_workers=workers, mp_context=context, initializer=_pool_worker_init
+    )
+    depth = workers * (1 + QUEUE_PER_WORKER) if workers > 1 else 1
+    inflight: dict[Future, dict] = {}
+    broken = False
+    finished = 0
+    try:
+        while (todo and not broken) or inflight:
+            while todo and not broken and len(inflight) < depth:
+                scenario = todo.pop()
+                try:
+                    inflight[pool.submit(execute, run, scenario)] = scenario
+                except BrokenProcessPool:  # broke since the last wait: not this run's fault
+                    todo.append(scenario)
+                    broken = True
+            if not inflight:
+                break
+            done, _ = wait(inflight, return_when=FIRST_COMPLETED)
+            for future in done:
+                scenario = inflight.pop(future)
+                try:
+                    row = future.result()
+                except BrokenProcessPool:
+                    broken = True
+                    lost.append(scenario)
+                    continue
+                except Exception as err:  # noqa: BLE001 - e.g. a row that cannot be pickled
+                    row = jobs._stamp(error_row(scenario, err, math.nan))
+                finished += 1
+                yield scenario, row
+    except BaseException:
+        _kill_pool(pool)
+        raise
+    pool.shutdown(wait=True, cancel_futures=True)
+    return finished
+
+
+#: Ray >= 2.x resolves 127.0.0.1 as the node address to the machine's reachable IP and
+#: binds its servers there, except where clusters are disabled (its macOS/Windows mode,
+#: this switch). A private local Ray therefore sets it: every port on loopback only.
+RAY_LOCAL_ONLY_ENV = {"RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER": "0"}
+
+
+def _import_ray(local_only: bool = False):
+    """Import Ray (ConfigError with the install command if it is missing); with
+    `local_only`, set `RAY_LOCAL_ONLY_ENV` first (for Ray and the processes it starts)."""
+    if local_only:
+        os.environ.update(RAY_LOCAL_ONLY_ENV)
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError(RAY_INSTALL_HINT) from None
+    return ray
+
+
+def _ray_initialized() -> bool:
+    ray = sys.modules.get("ray")
+    return bool(ray is not None and ray.is_initialized())
+
+
+def run_ray(
+    run: RunFn, scenarios: Iterable[dict], workers: int, address: str | None = None
+) -> Iterator[tuple[dict, Row]]:
+    """Run `scenarios` as one Ray task each; yields (scenario, row) as runs finish.
+
+    Without `address` a private local Ray with ``num_cpus=workers`` is started with
+    every port on 127.0.0.1 and shut down at the end; with one, that cluster is joined.
+    A Ray already initialised in this process is used as it is."""
+    local_only = not address and not _ray_initialized()
+    saved_env = {k: os.environ.get(k) for k in RAY_LOCAL_ONLY_ENV}
+    ray = _import_ray(local_only=local_only)
+    from ray._private import ray_constants
+
+    saved_cluster = ray_constants.ENABLE_RAY_CLUSTER
+    started = False
+    inflight: dict[Any, dict] = {}
+    try:
+        if local_only:  # read at call time: covers a Ray imported before the variable was set
+            ray_constants.ENABLE_RAY_CLUSTER = False
+        if not ray.is_initialized():
+            started = True
+            runtime_env = {"env_vars": dict(jobs.THREAD_ENV)}
+            try:
+                if address:
+                    ray.init(address=address, runtime_env=runtime_env, log_to_driver=False)
+                else:
+                    ray.init(
+                        num_cpus=workers,
+                        runtime_env=runtime_env,
+                        dashboard_host="127.0.0.1",
+                        log_to_driver=False,
+                        configure_logging=False,
+                    )
+            except Exception as err:
+                where = f"--ray-address {address}" if address else "a local Ray"
+                raise SweepError(f"{where}: Ray did not start or connect ({err})") from err
+        capacity = int(ray.cluster_resources().get("CPU", workers)) if address else workers
+        task = ray.remote(num_cpus=1, max_retries=1)(execute)
+        todo = list(scenarios)
+        todo.reverse()
+        while todo or inflight:
+            while todo and len(inflight) < max(1, capacity) * (1 + QUEUE_PER_WORKER):
+                scenario = todo.pop()
+                inflight[task.remote(run, scenario)] = scenario
+            ready, _ = ray.wait(list(inflight), num_returns=1)
+            for ref in ready:
+                scenario = inflight.pop(ref)
+                try:
+                    row = ray.get(ref)
+                except Exception as err:  # noqa: BLE001 - a lost worker or task: data
+                    row = jobs._stamp(error_row(scenario, err, math.nan))
+                yield scenario, row
+    except BaseException:
+        for ref in list(inflight):
+            with contextlib.suppress(Exception):
+                ray.cancel(ref, force=True)
+        raise
+    finally:
+        if started:
+            ray.shutdown()
+        ray_constants.ENABLE_RAY_CLUSTER = saved_cluster
+        for key, value in saved_env.items():
+            if value is None:
+                os.environ.pop(key, None)
+            else:
+                os.environ[key] = value
+
+
+# ---------------------------------------------------------------- the sweep
+
+
+@dataclass
+class SweepResult:
+    """What one `run_sweep` call did."""
+
+    store: Path
+    total: int  # runs in the product
+    skipped: int  # already in the store
+    counts: dict[str, int] = field(default_factory=dict)  # outcome -> new runs
+    wall_time_s: float = 0.0
+    status: str = "done"
+    summary_line: str = ""
+
+    @property
+    def finished(self) -> int:
+        return sum(self.counts.values())
+
+
+def run_sweep(
+    scenarios: Sequence[dict],
+    out: Path | str,
+    workers: int = 1,
+    backend: str = "local",
+    ray_address: str | None = None,
+    run: RunFn | None = None,
+    retry_errors: bool = False,
+    progress: bool | None = None,
+    stream: TextIO | None = None,
+) -> SweepResult:
+    """Run every scenario not yet in the store at `out`; append each row as it comes.
+
+    scenarios: full scenario dicts (`expand_grid`), all of one robot unless `run` is
+        given. run: the job function (default: the robot's registered job).
+    retry_errors: run again the scenarios whose stored row is an ``error``.
+    progress: draw the bar (default: when the stream is a TTY).
+    Ctrl-C stops the workers and leaves the store readable; rerun to resume.
+    """
+    if backend not in BACKENDS:
+        raise ConfigError(f"backend={backend!r}: allowed values are {', '.join(BACKENDS)}")
+    if not isinstance(workers, int) or workers < 1:
+        raise ConfigError(f"workers={workers!r}: must be an integer >= 1")
+    if not scenarios:
+        raise ConfigError("scenarios: the product is empty (no runs); give at least one value")
+    if run is None:
+        robots = sorted({str(s.get("robot", "")) for s in scenarios})
+        if len(robots) != 1:
+            raise ConfigError(f"robot: one robot per sweep, got {', '.join(robots)}")
+        run = get_job(robots[0]).run
+    if backend == "ray":
+        _import_ray()  # fail before creating anything
+    store = ResultStore.create(out)
+    with store.writing():
+        finished = store.finished()
+        todo = []
+        for scenario in scenarios:
+            outcome = finished.get(scenario_hash(scenario))
+            if outcome is None or (retry_errors and outcome == "error"):
+                todo.append(scenario)
+        bar = Progress(len(todo), len(scenarios) - len(todo), stream=stream, enabled=progress)
+        result = SweepResult(store=store.root, total=len(scenarios), skipped=bar.skipped)
+        status = "done"
+        try:
+            if todo:
+                rows = (
+                    run_ray(run, todo, workers, ray_address)
+                    if backend == "ray"
+                    else run_local(run, todo, workers)
+                )
+                for _, row in rows:
+                    store.append(row)
+                    bar.update(row)
+        except KeyboardInterrupt:
+            status = "interrupted"
+            raise
+        except BaseException:
+            status = "stopped by an error"
+            raise
+        finally:
+            result.counts = dict(bar.counts)
+            result.wall_time_s = time.perf_counter() - bar.t0
+            result.status = status
+            result.summary_line = bar.close(store.root, status)
+            with contextlib.suppress(OptobalError, OSError):
+                store.compact()
+    return result
+
+
+# ---------------------------------------------------------------- command line
+
+
+def _csv(option: str, text: str) -> list[str]:
+    items = [item.strip() for item in text.split(",")]
+    if any(not item for item in items):
+        raise ConfigError(f"{option} {text!r}: expected a comma-separated list with no empty item")
+    return items
+
+
+def _floats(option: str, text: str) -> list[float]:
+    values = []
+    for item in _csv(option, text):
+        try:
+            value = float(item)
+        except ValueError:
+            raise ConfigError(f"{option}: {item!r} is not a number") from None
+        if not math.isfinite(value):
+            raise ConfigError(f"{option}: {item!r} is not a finite number")
+        values.append(value)
+    return values
+
+
+def axes_from_args(args: argparse.Namespace) -> dict[str, list[Any]]:
+    """Parameter axes of a `sweep` command line (see `add_parser`)."""
+    from optobal.experiments.scenario import LEVELS
+
+    axes: dict[str, list[Any]] = {"controller": _csv("--controllers", args.controllers)}
+    if args.levels is not None and args.drop_heights is not None:
+        raise ConfigError("--levels and --drop-heights: give one of them")
+    if args.levels is not None:
+        levels = list(LEVELS) if args.levels.strip() == "all" else _csv("--levels", args.levels)
+        for level in levels:
+            if level not in LEVELS:
+                raise ConfigError(
+                    f"--levels: {level!r} is not a level; allowed values are all, "
+                    f"{', '.join(LEVELS)}"
+                )
+        axes["level"] = levels
+    if args.drop_heights is not None:
+        axes["drop_height_m"] = _floats("--drop-heights", args.drop_heights)
+    if args.ball_mass is not None:
+        axes["ball_mass_kg"] = _floats("--ball-mass", args.ball_mass)
+    if args.azimuth is not None:
+        axes["azimuth_deg"] = _floats("--azimuth", args.azimuth)
+    if args.duration is not None:
+        axes["duration_s"] = [args.duration]
+    for spec in args.param or []:
+        name, sep, values = spec.partition("=")
+        if not sep or not name.strip():
+            raise ConfigError(f"--param {spec!r}: expected NAME=VALUE[,VALUE...]")
+        if name.strip() in axes:
+            raise ConfigError(f"--param {spec!r}: {name.strip()} is already set by an option")
+        axes[name.strip()] = _csv(f"--param {name.strip()}", values)
+    return axes
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    axes = axes_from_args(args)
+    scenarios = expand_grid(args.robot, axes, repeats=args.repeats, first_seed=args.first_seed)
+    if args.backend != "ray" and args.ray_address:
+        raise ConfigError("--ray-address: only with --backend ray")
+    if args.dry_run:
+        done = {}
+        with contextlib.suppress(OptobalError):
+            done = ResultStore(args.out).finished()
+        todo = sum(scenario_hash(s) not in done for s in scenarios)
+        print(f"sweep: {len(scenarios)} runs, {todo} not yet in {args.out}")
+        return 0
+    result = run_sweep(
+        scenarios,
+        args.out,
+        workers=args.workers,
+        backend=args.backend,
+        ray_address=args.ray_address,
+        retry_errors=args.retry_errors,
+    )
+    return 0 if result.status == "done" else 1
+
+
+def _workers(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--workers must be an integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"--workers must be >= 1, got {value}")
+    return value
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register the `sweep` subcommand."""
+    p = sub.add_parser(
+        "sweep",
+        help="run the Cartesian product of scenarios into a results store (resumable)",
+        description="Run every combination of the given values x seeds. Rows go to "
+        "DIR (Parquet, one row per run); rerunning the same command skips finished runs.",
+    )
+    p.add_argument("--controllers", required=True, metavar="A,B", help="controllers to run")
+    p.add_argument("--levels", metavar="all|L1,L2", help="impact levels (all, or names)")
+    p.add_argument("--drop-heights", metavar="M1,M2", help="drop heights [m] instead of levels")
+    p.add_argument("--repeats", type=int, default=1, metavar="N", help="seeds 0..N-1 (default 1)")
+    p.add_argument("--first-seed", type=int, default=0, metavar="S", help="first seed (default 0)")
+    p.add_argument("--ball-mass", metavar="KG1,KG2", help="ball masses [kg]")
+    p.add_argument("--azimuth", metavar="DEG1,DEG2", help="approach azimuths [deg]")
+    p.add_argument("--duration", type=float, metavar="S", help="simulated time per run [s]")
+    p.add_argument("--robot", default="coman", help="robot (default coman)")
+    p.add_argument(
+        "--param",
+        action="append",
+        metavar="NAME=V1,V2",
+        help="any other scenario parameter and its values (repeatable)",
+    )
+    p.add_argument(
+        "--workers",
+        type=_workers,
+        default=os.cpu_count() or 1,
+        metavar="N",
+        help="parallel runs (default: all cores)",
+    )
+    p.add_argument("--backend", choices=BACKENDS, default="local")
+    p.add_argument("--ray-address", metavar="ADDR", help="Ray cluster to join (--backend ray)")
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="results store")
+    p.add_argument("--retry-errors", action="store_true", help="run 'error' rows again")
+    p.add_argument("--dry-run", action="store_true", help="print the run count and exit")
+    p.set_defaults(func=cmd_sweep)
+    return p
