@@ -152,6 +152,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scene", type=str, default=None, metavar="XML")
     p.set_defaults(func=cmd_calibrate)
     add_recording_commands(sub)  # record, replay
+    from optobal.experiments import compare, report, sweep
+
+    for module in (sweep, report, compare):  # sweep, report, compare
+        module.add_parser(sub)
     return parser
 
 
