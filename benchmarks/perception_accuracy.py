@@ -14,6 +14,17 @@ Default sensor noise (Nguyen depth model, RGB sigma 2). Drop heights 0.05-0.21 m
   KF / finite-diff velocity RMSE ratio (target >= 2x), position NEES (3 dof, ideal 3).
 
     /work/venv/bin/python benchmarks/perception_accuracy.py [--seeds 10]
+
+With ``--source sim`` the frames are RENDERED by MuJoCo at the robot's head camera
+(``optobal.experiments.recording.pendulum_source``: scenes/coman/scene_pendulum.xml, robot
+standing with the fixed-high controller, ball held for 8 frames then released at a seeded
+instant, seeded release height +-2 mm, default camera noise), ground truth at 200 Hz, impact
+plane through the ball's rest position at the bottom of the swing, normal +x. Both
+time-to-impact predictors are scored: the filter's constant-acceleration path and the
+pendulum prior (``prediction.time_to_plane_pendulum``, rod length 1 m). Seeds start at
+--seed-offset (default 100: held out from the seeds 0-9 the fixes were developed on).
+
+    /work/venv/bin/python benchmarks/perception_accuracy.py --source sim [--seeds 10]
 """
 
 from __future__ import annotations
@@ -53,11 +64,94 @@ def model_tti_error(pend, remaining_s: float = 0.3) -> float:
     return math.nan if crossing is None else crossing.time_s - remaining_s
 
 
+def sim_main(seeds: range) -> None:
+    """The benchmark on rendered head-camera frames (see the module docstring)."""
+    from optobal.experiments.recording import NEAR_RANGE_M, pendulum_source
+    from perception.evaluation import true_crossing_time
+    from perception.prediction import time_to_plane_pendulum
+
+    print("| dh [m] | estimator | pos RMSE beyond 0.5 m [mm] | vel RMSE beyond 0.5 m "
+          "[% v_impact] | vel RMSE all before impact [% v_impact] | TTI err @0.3 s, "
+          "const. accel. [ms] mean / max abs | TTI err "
+          "@0.3 s, pendulum [ms] mean / max abs | NEES pos | frames tracked |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    totals: dict[str, list[float]] = {"kf": [], "finite-diff": []}
+    for dh in DROPS:
+        per = {k: {key: [] for key in ("pos", "vel", "velfar", "ca", "pend", "nees", "n", "of")}
+               for k in totals}
+        v_imp = math.sqrt(2 * 9.81 * dh)
+        for seed in seeds:
+            source = pendulum_source(dh, seed=seed, noise=True)
+            samples = list(source.samples())
+            source.camera.close()
+            geometry = source.world.pendulum
+            plane = (geometry.rest_ball_center_world, geometry.approach_direction)
+            gt = sorted([(s.frame.stamp_s, s.ball_centre_world) for s in samples]
+                        + [(t, p) for s in samples
+                           for t, p in zip(s.truth_stamps_s, s.truth_positions, strict=True)],
+                        key=lambda x: x[0])
+            gt_t = np.array([t for t, _ in gt])
+            gt_p = np.array([p for _, p in gt])
+            t_hit = true_crossing_time(gt_t, gt_p, plane[0], plane[1])
+            learn = [s.frame for s in samples if s.ball_held]
+            run = [s for s in samples if not s.ball_held]
+            far = np.array([np.linalg.norm(s.ball_centre_world - s.frame.camera_to_world[:3, 3])
+                            > NEAR_RANGE_M for s in run])
+            before = np.array([s.frame.stamp_s <= t_hit for s in run])
+            for kind in totals:
+                pipe = PerceptionPipeline(PipelineConfig(estimator=kind))
+                pipe.learn_background(learn)
+                ests = [pipe.process(s.frame).estimate for s in run]
+                s_far = replay_summary(ests, (gt_t, gt_p), include=far)
+                s_all = replay_summary(ests, (gt_t, gt_p), impact_plane=plane, include=before)
+                s_pend = replay_summary(
+                    ests, (gt_t, gt_p), impact_plane=plane, include=before,
+                    predictor=lambda e, pt, n: time_to_plane_pendulum(
+                        e, pt, n, 1.0, with_uncertainty=False))
+                m = per[kind]
+                m["pos"].append(s_far.position_rmse_m)
+                m["vel"].append(s_all.velocity_rmse_mps / v_imp)
+                m["velfar"].append(s_far.velocity_rmse_mps / v_imp)
+                m["ca"].append(s_all.tti_error_s)
+                m["pend"].append(s_pend.tti_error_s)
+                m["nees"].append(s_all.nees_position)
+                m["n"].append(sum(e is not None and e.stamp_s <= t_hit for e in ests))
+                m["of"].append(int(before.sum()))
+        for kind, m in per.items():
+            vel = float(np.sqrt(np.nanmean(np.square(m["vel"]))))
+            velfar = float(np.sqrt(np.nanmean(np.square(m["velfar"]))))
+            totals[kind].append(velfar)
+            ca, pend = np.array(m["ca"]), np.array(m["pend"])
+
+            def tti(x: np.ndarray) -> str:
+                if not np.any(np.isfinite(x)):
+                    return f"n/a (0/{len(x)})"
+                return (f"{1e3 * np.nanmean(x):+.1f} / {1e3 * np.nanmax(np.abs(x)):.1f} "
+                        f"({np.count_nonzero(np.isfinite(x))}/{len(x)})")
+
+            print(f"| {dh:.2f} | {kind} | {1e3 * np.sqrt(np.nanmean(np.square(m['pos']))):.2f} "
+                  f"| {100 * velfar:.2f} | {100 * vel:.2f} | {tti(ca)} | {tti(pend)} "
+                  f"| {np.nanmean(m['nees']):.2f} "
+                  f"| {np.mean(m['n']):.1f}/{np.mean(m['of']):.1f} |")
+    ratio = np.array(totals["finite-diff"]) / np.array(totals["kf"])
+    print()
+    print("finite-diff / kf velocity RMSE (beyond 0.5 m) ratio per drop height: "
+          + ", ".join(f"{r:.2f}" for r in ratio) + " (target >= 2)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--source", choices=["synthetic", "sim"], default="synthetic",
+                        help="synthetic ray-traced frames (default) or MuJoCo renders")
+    parser.add_argument("--seed-offset", type=int, default=None,
+                        help="first seed (default 0 synthetic, 100 sim)")
     args = parser.parse_args()
     cv2.setNumThreads(1)
+    if args.source == "sim":
+        offset = 100 if args.seed_offset is None else args.seed_offset
+        sim_main(range(offset, offset + args.seeds))
+        return
     print("| dh [m] | estimator | pos RMSE [mm] | vel RMSE [% v_impact] | TTI err @0.3 s "
           "[ms] mean / max abs | model TTI err [ms] | NEES pos | frames tracked |")
     print("|---|---|---|---|---|---|---|---|")
