@@ -1,0 +1,272 @@
+"""The paper-000 trot controller on a MuJoCo model: state readers, then the equations.
+
+Per control period (1 ms, Table III):
+1. state of the body: CoM position and velocity, roll-pitch-yaw and angular velocity
+   (the CoM is the trunk's: the paper's rigid-body model neglects the 8 % leg mass);
+2. feet in {B} through the leg kinematics (eq. 7-8) and the trunk orientation;
+3. gait clock: diagonal (1, 3) stands for the first half of each 1 s period, (2, 4) for
+   the second; at each switch the new swing legs record their lift-off state and their
+   landing point (eq. 24);
+4. stance: VMC wrench (eq. 3) -> GRF by the amended inverse (eq. 9-11, or eq. 31 inside
+   the area N when region intervention is on) -> joint torques (eq. 12);
+5. swing: cubic trajectories (eq. 25-27) tracked by foot VMC (eq. 28-29);
+6. torques limited to 230 N m and, above 21 rad/s, never further accelerating a joint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from . import decoupling as dc
+from . import gait
+from .kinematics import foot_jacobian, foot_position
+from .params import (
+    DIAGONALS,
+    HOME_KEY,
+    IMU_GYRO_SENSOR,
+    IMU_QUAT_SENSOR,
+    JOINT_ROLES,
+    TRUNK_BODY,
+    GaitParams,
+    RobotGeometry,
+    VmcGains,
+    joint_name,
+)
+
+
+def body_angles_from_quat(quat_wxyz: np.ndarray) -> np.ndarray:
+    """Roll, pitch, yaw [rad] (Z-Y-X Euler angles) of a unit quaternion (w, x, y, z)."""
+    w, x, y, z = np.asarray(quat_wxyz, dtype=float) / np.linalg.norm(quat_wxyz)
+    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
+    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    return np.array([roll, pitch, yaw])
+
+
+def limit_torques(
+    tau_n_m: np.ndarray, joint_speed_rad_s: np.ndarray, torque_limit: float, speed_limit: float
+) -> np.ndarray:
+    """Table I motor limits: |tau| <= 230 N m, and no torque that would drive a joint
+    already beyond 21 rad/s faster still (a motor cannot push past its top speed)."""
+    tau = np.clip(tau_n_m, -torque_limit, torque_limit)
+    over = (np.abs(joint_speed_rad_s) > speed_limit) & (tau * joint_speed_rad_s > 0.0)
+    return np.where(over, 0.0, tau)
+
+
+#: How far below the stance feet the swing foot aims at touch-down [m]. The stance feet
+#: show where the ground is; 3 mm (a 2.7 N press under K_pfz = 900 N/m) puts the foot
+#: down close to Q T_fly. A deeper aim lands it earlier, and a foot that lands early
+#: slides back in {B} at -V until the switch, eating into the landing offset of eq. 24.
+TOUCHDOWN_PRESS_M = 0.003
+
+
+@dataclass(frozen=True)
+class TrotTelemetry:
+    """What paper 000 plots (Fig. 11-17), one control period. World frame, SI units."""
+
+    time_s: float
+    com_m: np.ndarray  # (3,) CoM (trunk) position
+    com_velocity_m_s: np.ndarray  # (3,)
+    angles_rad: np.ndarray  # (3,) roll, pitch, yaw
+    angular_velocity_rad_s: np.ndarray  # (3,) world axes
+    wrench_desired: np.ndarray  # (6,) eq. 3 output ^B F_CoM
+    wrench_realised: np.ndarray  # (6,) M1 [F_i, F_i+2]: the passive force included (eq. 13)
+    stance: int  # 0: legs 1-3 stand, 1: legs 2-4 stand
+    intervening: bool  # CMPG inside N and RIC on: y passive, x active (eq. 31)
+    grf_n: np.ndarray  # (6,) [F_i, F_i+2] of the stance feet
+    torque_n_m: np.ndarray  # (12,) commanded joint torques, paper leg order
+    swing_target_m: np.ndarray  # (2, 3) swing-foot targets in {B}
+    swing_actual_m: np.ndarray  # (2, 3) swing-foot positions in {B}
+
+
+class DecouplingTrotController:
+    """Trot with six-dimensional force decoupling and region intervention (paper 000).
+
+    Usage: ``reset(model, data)`` once with the start state in ``data`` (after
+    ``mj_forward``), then every physics step, with position- and velocity-dependent
+    quantities current, ``data.ctrl[:] = step(model, data)``.
+    """
+
+    def __init__(
+        self,
+        speed_m_s: float = 0.5,
+        ric: bool = True,
+        geometry: RobotGeometry | None = None,
+        gains: VmcGains | None = None,
+        gait_params: GaitParams | None = None,
+    ) -> None:
+        if not (np.isfinite(speed_m_s) and 0.0 <= speed_m_s <= 1.5):
+            raise ValueError(f"speed_m_s must be in [0, 1.5] m/s, got {speed_m_s!r}")
+        self.speed_m_s = float(speed_m_s)
+        self.ric = bool(ric)
+        self.geometry = geometry if geometry is not None else RobotGeometry()
+        self.gains = gains if gains is not None else VmcGains()
+        self.gait = gait_params if gait_params is not None else GaitParams()
+        self.telemetry: TrotTelemetry | None = None
+        self._ready = False
+
+    # ---- setup ---------------------------------------------------------------------
+
+    def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """Resolve names; nominal feet ^B O_f (eq. 1) from the ``home`` keyframe; desired
+        height, lateral position and yaw from the state in ``data``; clock to zero.
+
+        Raises:
+            ValueError: the model lacks the home keyframe or a named element.
+        """
+        try:
+            key = model.key(HOME_KEY)
+        except KeyError as err:
+            raise ValueError(f"model has no keyframe named {HOME_KEY!r}") from err
+        self._trunk = model.body(TRUNK_BODY).id
+        self._quat_adr = int(model.sensor(IMU_QUAT_SENSOR).adr[0])
+        self._gyro_adr = int(model.sensor(IMU_GYRO_SENSOR).adr[0])
+        names = [[joint_name(leg, r) for r in JOINT_ROLES] for leg in range(4)]
+        self._qadr = np.array([[model.joint(n).qposadr[0] for n in row] for row in names])
+        self._dadr = np.array([[model.joint(n).dofadr[0] for n in row] for row in names])
+        self._act = np.array([[model.actuator(n).id for n in row] for row in names])
+        g = self.geometry
+        # Eq. 1: the balanced posture's feet in {B} (the trunk is level there).
+        self._nominal = np.array(
+            [foot_position(key.qpos[self._qadr[leg]], leg, g) for leg in range(4)]
+        )  # (4, 3) foot-sphere centres
+        self._com0 = data.xpos[self._trunk].copy()
+        self._yaw0 = float(self._angles(data)[2])
+        self._t0 = float(data.time)
+        self._half = -1  # index of the current half period; -1 = not started
+        self._lift = np.zeros((4, 3))  # lift-off positions in {B}
+        self._lift_vx = np.zeros(4)  # foot x velocity in {B} at lift-off
+        self._land_x = self._nominal[:, 0].copy()  # landing points in {B}
+        self.telemetry = None
+        self._ready = True
+
+    # ---- state readers ---------------------------------------------------------------
+
+    def _angles(self, data: mujoco.MjData) -> np.ndarray:
+        return body_angles_from_quat(data.sensordata[self._quat_adr : self._quat_adr + 4])
+
+    def _rotation(self, data: mujoco.MjData) -> np.ndarray:
+        return data.xmat[self._trunk].reshape(3, 3)
+
+    def _angular_velocity(self, data: mujoco.MjData) -> np.ndarray:
+        gyro = data.sensordata[self._gyro_adr : self._gyro_adr + 3]
+        return self._rotation(data) @ gyro  # world axes
+
+    def _com_velocity(self, data: mujoco.MjData) -> np.ndarray:
+        return data.qvel[0:3].copy()  # free joint: world-frame linear velocity of the trunk
+
+    def feet_in_body(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Foot-sphere centres (4, 3), their velocities (4, 3) in {B}, and world-axis leg
+        Jacobians (4, 3, 3), from the joint angles via eq. 7-8."""
+        r = self._rotation(data)
+        w = self._angular_velocity(data)
+        pos = np.zeros((4, 3))
+        vel = np.zeros((4, 3))
+        jac = np.zeros((4, 3, 3))
+        for leg in range(4):
+            q = data.qpos[self._qadr[leg]]
+            qd = data.qvel[self._dadr[leg]]
+            jac[leg] = r @ foot_jacobian(q, leg, self.geometry)
+            pos[leg] = r @ foot_position(q, leg, self.geometry)
+            vel[leg] = jac[leg] @ qd + np.cross(w, pos[leg])
+        return pos, vel, jac
+
+    # ---- control ---------------------------------------------------------------------
+
+    def step(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+        """One control period: actuator torques (nu,) [N m]; sets ``self.telemetry``.
+
+        Raises:
+            ValueError: called before ``reset``.
+        """
+        if not self._ready:
+            raise ValueError("call reset(model, data) before step(model, data)")
+        g, k, gp = self.geometry, self.gains, self.gait
+        t = float(data.time) - self._t0
+        t_half = gp.stance_s
+        half = int(np.floor(t / t_half + 1e-9))
+        stance = half % 2
+        swing = 1 - stance
+        com = data.xpos[self._trunk].copy()
+        vel = self._com_velocity(data)
+        angles = self._angles(data)
+        omega = self._angular_velocity(data)
+        feet, feet_vel, jac = self.feet_in_body(data)
+        contact = feet - np.array([0.0, 0.0, g.foot_radius_m])  # ground contact points
+
+        if half != self._half:  # leg switch: the new swing legs lift off (eq. 25-27)
+            self._half = half
+            for leg in DIAGONALS[swing]:
+                self._lift[leg] = feet[leg]
+                self._lift_vx[leg] = -float(vel[0])  # a standing foot moves at -V_CoM in {B}
+        # Eq. 24 with the present ^B V_XCoM (Raibert's rule): the landing point follows the
+        # speed until touch-down, so the CoM-MP offset at the next switch matches it.
+        v_now = float(vel[0])
+        s = gait.distance_factor(v_now, self.speed_m_s, gp.distance_factors, gp.slow_fraction)
+        x_offset = gait.landing_offset(v_now, t_half, s)
+        for leg in DIAGONALS[swing]:
+            self._land_x[leg] = self._nominal[leg, 0] + x_offset
+
+        tau = np.zeros((4, 3))
+        # Stance: eq. 3 -> eq. 9-11 (or 31) -> eq. 12.
+        i, j = DIAGONALS[stance]
+        desired_pos = np.array([com[0], self._com0[1], self._com0[2]])
+        wrench = dc.com_vmc_wrench(
+            com, vel, angles, omega,
+            desired_pos, np.array([self.speed_m_s, 0.0, 0.0]),
+            np.array([0.0, 0.0, self._yaw0]), np.zeros(3),
+            k, g.total_mass_kg,
+        )  # fmt: skip
+        intervening = self.ric and gait.in_region(
+            np.zeros(3), contact[i], contact[j], gp.region_dy_m, gp.region_dy_prime_m
+        )
+        passive = "y" if intervening else "x"
+        grf = dc.ground_reaction_forces(contact[i], contact[j], wrench, passive)
+        tau[i] = dc.stance_torques(jac[i], grf[0:3])
+        tau[j] = dc.stance_torques(jac[j], grf[3:6])
+
+        # Swing: eq. 25-27 -> eq. 28 -> eq. 29.
+        ts = t - half * t_half
+        # Touch-down height: the ground under the stance feet, pressed in by
+        # TOUCHDOWN_PRESS_M, so the foot is down at Q T_fly even when the body rides off
+        # its nominal height (eq. 27 lands at ^B O_fz, which assumes the body at it).
+        z_land = 0.5 * (feet[i, 2] + feet[j, 2]) - TOUCHDOWN_PRESS_M
+        targets = np.zeros((2, 3))
+        for n, leg in enumerate(DIAGONALS[swing]):
+            x_d, vx_d = gait.swing_x(
+                ts, t_half, self._lift[leg, 0], self._lift_vx[leg], self._land_x[leg]
+            )
+            z_d, vz_d = gait.swing_z(
+                ts, t_half, self._lift[leg, 2], self._nominal[leg, 2] + gp.lift_height_m,
+                z_land, gp.time_factor_q,
+            )  # fmt: skip
+            target = np.array([x_d, self._nominal[leg, 1], z_d])
+            targets[n] = target
+            force = gait.foot_vmc_force(
+                target, np.array([vx_d, 0.0, vz_d]), feet[leg], feet_vel[leg], k
+            )
+            tau[leg] = dc.swing_torques(jac[leg], force)
+
+        qd = np.array([data.qvel[self._dadr[leg]] for leg in range(4)])
+        tau = limit_torques(tau, qd, g.torque_limit_n_m, g.speed_limit_rad_s)
+        ctrl = np.zeros(model.nu)
+        ctrl[self._act.reshape(-1)] = tau.reshape(-1)
+        self.telemetry = TrotTelemetry(
+            time_s=float(data.time),
+            com_m=com,
+            com_velocity_m_s=vel,
+            angles_rad=angles,
+            angular_velocity_rad_s=omega,
+            wrench_desired=wrench,
+            wrench_realised=dc.wrench_of_forces(contact[i], contact[j], grf),
+            stance=stance,
+            intervening=bool(intervening),
+            grf_n=grf,
+            torque_n_m=tau.reshape(-1),
+            swing_target_m=targets,
+            swing_actual_m=feet[list(DIAGONALS[swing])],
+        )
+        return ctrl

@@ -1,0 +1,446 @@
+"""Paper 000: the Table I robot, the equations as pure functions, and the trot."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+
+import mujoco
+import numpy as np
+import pytest
+
+from optobal.controllers.quadruped_decoupling import decoupling as dc
+from optobal.controllers.quadruped_decoupling import gait, kinematics, params, trot
+from optobal.controllers.quadruped_decoupling.controller import (
+    DecouplingTrotController,
+    limit_torques,
+)
+
+GEOM = params.RobotGeometry()
+GAINS = params.VmcGains()
+RNG_SEED = 0  # paper 000; any seed works
+# Symmetric diagonal stance of the balanced posture (legs 1-3): feet at (+-a, +-b, -h).
+A, B, H = 0.3359, 0.17, 0.599
+FOOT_1 = np.array([A, B, -H])
+FOOT_3 = np.array([-A, -B, -H])
+WEIGHT_N = GEOM.total_mass_kg * params.GRAVITY_M_S2
+
+
+@pytest.fixture(scope="module")
+def model() -> mujoco.MjModel:
+    return mujoco.MjModel.from_xml_path(str(trot.SCENE_XML))
+
+
+def _key_data(model: mujoco.MjModel, key: str) -> mujoco.MjData:
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(key).id)
+    mujoco.mj_forward(model, data)
+    return data
+
+
+def _foot_sites(model, data) -> np.ndarray:
+    return np.array([data.site_xpos[model.site(params.foot_site_name(i)).id] for i in range(4)])
+
+
+# --------------------------------------------------------------------------------------
+# The scene (Table I)
+
+
+@pytest.mark.parametrize("xml", [trot.SCENE_XML, trot.SCENE_PENDULUM_XML], ids=lambda p: p.name)
+def test_scene_compiles_and_steps_under_bounded_random_torques_without_warnings(xml):
+    model = mujoco.MjModel.from_xml_path(str(xml))
+    data = _key_data(model, params.HOME_KEY)
+    rng = np.random.default_rng(RNG_SEED)
+    lo, hi = model.actuator_ctrlrange.T
+    for _ in range(300):
+        data.ctrl[:] = 0.05 * rng.uniform(lo, hi)
+        mujoco.mj_step(model, data)
+    assert all(w.number == 0 for w in data.warning)
+    assert np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))
+
+
+def test_every_body_joint_actuator_sensor_and_site_is_named(model):
+    kinds = {
+        mujoco.mjtObj.mjOBJ_BODY: model.nbody,
+        mujoco.mjtObj.mjOBJ_JOINT: model.njnt,
+        mujoco.mjtObj.mjOBJ_ACTUATOR: model.nu,
+        mujoco.mjtObj.mjOBJ_SENSOR: model.nsensor,
+        mujoco.mjtObj.mjOBJ_SITE: model.nsite,
+    }
+    for obj, count in kinds.items():
+        start = 1 if obj == mujoco.mjtObj.mjOBJ_BODY else 0  # the world body
+        assert all(mujoco.mj_id2name(model, obj, i) for i in range(start, count)), obj
+
+
+def test_twelve_hinges_hip_roll_pitch_knee_each_driven_by_a_230_n_m_motor_of_its_name(model):
+    for name in params.JOINT_NAMES:
+        joint = model.joint(name)
+        assert joint.type[0] == mujoco.mjtJoint.mjJNT_HINGE
+        act = model.actuator(name)
+        assert model.actuator_trnid[act.id, 0] == joint.id
+        np.testing.assert_allclose(model.actuator_ctrlrange[act.id], [-230.0, 230.0])
+        np.testing.assert_allclose(model.actuator_forcerange[act.id], [-230.0, 230.0])
+    axes = {"hip_roll": [1, 0, 0], "hip_pitch": [0, 1, 0], "knee": [0, 1, 0]}
+    for leg in range(4):
+        for role, axis in axes.items():
+            np.testing.assert_allclose(
+                model.jnt_axis[model.joint(params.joint_name(leg, role)).id], axis
+            )
+    assert model.nu == 12
+
+
+def test_masses_and_foot_radius_are_table_one(model):
+    assert mujoco.mj_getTotalmass(model) == pytest.approx(45.0, abs=1e-9)
+    for leg in range(4):
+        name = params.LEG_NAMES[leg]
+        assert model.body_mass[model.body(f"{name}_hip").id] == pytest.approx(0.5)
+        assert model.body_mass[model.body(f"{name}_upper_leg").id] == pytest.approx(0.3)
+        assert model.body_mass[model.body(f"{name}_lower_leg").id] == pytest.approx(0.137)
+        foot = model.geom(params.foot_geom_name(leg))
+        assert foot.size[0] == pytest.approx(0.0351)
+    assert model.opt.timestep == pytest.approx(0.001)  # Table III control period
+
+
+def test_home_keyframe_has_the_com_at_table_one_height_and_feet_on_the_floor(model):
+    data = _key_data(model, params.HOME_KEY)
+    trunk = data.xpos[model.body(params.TRUNK_BODY).id]
+    assert trunk[2] == pytest.approx(0.599, abs=1e-9)
+    feet = _foot_sites(model, data)
+    np.testing.assert_allclose(feet[:, 2], 0.0351, atol=1e-6)  # sphere resting on z = 0
+    mp_13 = 0.5 * (feet[0] + feet[2])
+    np.testing.assert_allclose(mp_13[:2], trunk[:2], atol=1e-6)  # CMPG over MP
+
+
+def test_trot_start_keyframe_puts_the_cmpg_three_centimetres_ahead_of_mp(model):
+    data = _key_data(model, params.START_KEY)
+    trunk = data.xpos[model.body(params.TRUNK_BODY).id]
+    feet = _foot_sites(model, data)
+    for i, j in params.DIAGONALS:
+        mp = 0.5 * (feet[i] + feet[j])
+        assert trunk[0] - mp[0] == pytest.approx(0.03, abs=1e-6)
+
+
+# --------------------------------------------------------------------------------------
+# Leg kinematics (eq. 7-8) and Jacobians (eq. 12, 29)
+
+
+def test_leg_kinematics_matches_the_mujoco_foot_sites_at_random_angles(model):
+    rng = np.random.default_rng(RNG_SEED)
+    data = mujoco.MjData(model)
+    qadr = [[model.joint(params.joint_name(leg, r)).qposadr[0] for r in params.JOINT_ROLES]
+            for leg in range(4)]  # fmt: skip
+    for _ in range(5):
+        mujoco.mj_resetData(model, data)
+        angles = rng.uniform([-0.5, -0.8, -2.2], [0.5, 1.5, -0.2], size=(4, 3))
+        for leg in range(4):
+            data.qpos[qadr[leg]] = angles[leg]
+        mujoco.mj_forward(model, data)
+        trunk = data.xpos[model.body(params.TRUNK_BODY).id]
+        for leg in range(4):
+            ours = trunk + kinematics.foot_position(angles[leg], leg, GEOM)
+            np.testing.assert_allclose(ours, _foot_sites(model, data)[leg], atol=1e-9)
+
+
+@pytest.mark.parametrize("leg", range(4))
+def test_leg_jacobian_is_the_derivative_of_the_kinematics(leg):
+    rng = np.random.default_rng(leg)
+    theta = rng.uniform([-0.5, -0.8, -2.2], [0.5, 1.5, -0.2])
+    eps = 1e-6
+    numeric = np.column_stack(
+        [
+            (kinematics.foot_position(theta + eps * e, leg, GEOM)
+             - kinematics.foot_position(theta - eps * e, leg, GEOM)) / (2 * eps)
+            for e in np.eye(3)
+        ]
+    )  # fmt: skip
+    np.testing.assert_allclose(kinematics.foot_jacobian(theta, leg, GEOM), numeric, atol=1e-8)
+
+
+def test_inverse_kinematics_returns_the_angles_that_reach_the_point():
+    for leg in range(4):
+        target = kinematics.hip_position(leg, GEOM) + np.array(
+            [0.05, params.LEG_SIDE[leg] * 0.14, -0.5]
+        )
+        theta = kinematics.leg_inverse_kinematics(target, leg, GEOM)
+        np.testing.assert_allclose(kinematics.foot_position(theta, leg, GEOM), target, atol=1e-10)
+        assert theta[2] < 0.0  # knee bent backward
+
+
+def test_inverse_kinematics_refuses_a_point_out_of_reach():
+    with pytest.raises(ValueError, match="out of reach"):
+        kinematics.leg_inverse_kinematics(np.array([0.3359, 0.17, -1.5]), 0, GEOM)
+
+
+# --------------------------------------------------------------------------------------
+# Decoupling (eq. 3, 6, 9-17, 31)
+
+
+def test_m1_has_rank_five_for_a_symmetric_diagonal_stance_and_six_after_the_amendment():
+    m1 = dc.decoupling_matrix(FOOT_1, FOOT_3)
+    assert np.linalg.matrix_rank(m1) == 5
+    assert np.linalg.matrix_rank(dc.amended_matrix(m1, "x")) == 6
+    assert np.linalg.matrix_rank(dc.amended_matrix(m1, "y")) == 6
+
+
+def test_m1_null_space_is_the_squeeze_along_the_line_between_the_feet():
+    m1 = dc.decoupling_matrix(FOOT_1, FOOT_3)
+    u = FOOT_3 - FOOT_1
+    np.testing.assert_allclose(m1 @ np.concatenate([u, -u]), 0.0, atol=1e-12)
+
+
+def test_m1_maps_foot_forces_to_their_sum_and_moment_about_the_com():
+    rng = np.random.default_rng(RNG_SEED)
+    f = rng.normal(size=6)
+    wrench = dc.wrench_of_forces(FOOT_1, FOOT_3, f)
+    np.testing.assert_allclose(wrench[:3], f[:3] + f[3:])
+    np.testing.assert_allclose(wrench[3:], np.cross(FOOT_1, f[:3]) + np.cross(FOOT_3, f[3:]))
+
+
+@pytest.mark.parametrize("passive", ["x", "y"])
+def test_grfs_reproduce_the_commanded_wrench_except_the_passive_force(passive):
+    rng = np.random.default_rng(RNG_SEED)
+    axis = "xy".index(passive)
+    for _ in range(20):
+        fi = FOOT_1 + rng.uniform(-0.05, 0.05, 3)
+        fj = FOOT_3 + rng.uniform(-0.05, 0.05, 3)
+        wrench = np.array([0.0, 0.0, WEIGHT_N, 0.0, 0.0, 0.0]) + rng.normal(0, 20, 6)
+        grf = dc.ground_reaction_forces(fi, fj, wrench, passive)
+        realised = dc.wrench_of_forces(fi, fj, grf)
+        keep = [k for k in range(6) if k != axis]
+        np.testing.assert_allclose(realised[keep], wrench[keep], atol=1e-9)
+        assert grf[axis] == pytest.approx(grf[3 + axis])  # eq. 11: F_i = F_i+2 along it
+        assert realised[axis] == pytest.approx(2 * grf[axis])  # eq. 13
+
+
+def test_eq17_zero_x_forces_when_the_cmpg_coincides_with_mp():
+    wrench = np.array([123.0, 0.0, WEIGHT_N, 0.0, 0.0, 0.0])  # eq. 15 (x ignored: passive)
+    grf = dc.ground_reaction_forces(FOOT_1, FOOT_3, wrench, "x")
+    assert grf[0] == pytest.approx(0.0, abs=1e-9)
+    assert grf[3] == pytest.approx(0.0, abs=1e-9)
+    np.testing.assert_allclose(grf[[2, 5]], WEIGHT_N / 2)
+
+
+@pytest.mark.parametrize("shift, sign", [(-0.03, 1.0), (0.03, -1.0)])
+def test_eq20_and_23_cmpg_ahead_of_mp_pushes_forward_and_behind_pushes_back(shift, sign):
+    # Feet shifted back (CMPG ahead, eq. 19) or forward (MP ahead, eq. 22) in {B}.
+    d = np.array([shift, 0.0, 0.0])
+    grf = dc.ground_reaction_forces(FOOT_1 + d, FOOT_3 + d, [0, 0, WEIGHT_N, 0, 0, 0], "x")
+    assert sign * (grf[0] + grf[3]) > 0.0
+    # The passive force points from the support line toward the CoM (an inverted pendulum).
+    assert grf[0] + grf[3] == pytest.approx(-WEIGHT_N * shift / H, rel=1e-9)
+
+
+def test_com_vmc_is_table_two_springs_and_dampers_plus_the_weight():
+    w = dc.com_vmc_wrench(
+        np.array([1.0, 0.01, 0.59]), np.array([0.4, 0.0, 0.1]),
+        np.array([0.01, -0.02, 0.03]), np.array([0.1, 0.2, -0.1]),
+        np.array([0.0, 0.0, 0.6]), np.array([0.5, 0.0, 0.0]), np.zeros(3), np.zeros(3),
+        GAINS, 45.0,
+    )  # fmt: skip
+    expected = [
+        0.0 * -1.0 + 500 * 0.1,
+        100 * -0.01 + 50 * 0.0,
+        550 * 0.01 + 450 * -0.1 + 45.0 * 9.81,
+        500 * -0.01 + 100 * -0.1,
+        300 * 0.02 + 50 * -0.2,
+        300 * -0.03 + 80 * 0.1,
+    ]
+    np.testing.assert_allclose(w, expected)
+
+
+def test_stance_and_swing_torques_are_jacobian_transposes_with_opposite_signs():
+    jac = kinematics.foot_jacobian(np.array([0.1, 0.6, -1.3]), 0, GEOM)
+    f = np.array([10.0, -5.0, 200.0])
+    np.testing.assert_allclose(dc.stance_torques(jac, f), -jac.T @ f)
+    np.testing.assert_allclose(dc.swing_torques(jac, f), jac.T @ f)
+
+
+def test_an_unknown_passive_axis_is_refused():
+    with pytest.raises(ValueError, match="passive"):
+        dc.amended_matrix(np.eye(6), "z")
+
+
+# --------------------------------------------------------------------------------------
+# Landing point, swing trajectories, region N (eq. 24-32)
+
+
+def test_landing_offset_is_eq24_and_s_falls_with_speed():
+    assert gait.landing_offset(0.5, 0.5, 0.75) == pytest.approx(0.75 * 0.5 * 0.5 / 2)
+    factors = [gait.distance_factor(v, 0.5) for v in (0.1, 0.3, 0.5, 0.8)]
+    assert factors == [0.55, 0.75, 0.85, 0.85]
+
+
+def _pieces_continuous(fn, t_fly: float, knots: list[float], expect: dict[float, tuple]):
+    eps = 1e-9
+    for k in knots:
+        before, after = fn(k - eps), fn(k + eps)
+        np.testing.assert_allclose(before, after, atol=1e-6)  # position and velocity
+    for k, (pos, vel) in expect.items():
+        p, v = fn(k)
+        assert p == pytest.approx(pos, abs=1e-9)
+        assert v == pytest.approx(vel, abs=1e-9)
+    # Velocity is the derivative of position everywhere.
+    for t in np.linspace(0.01, t_fly - 0.01, 37):
+        h = 1e-6
+        numeric = (fn(t + h)[0] - fn(t - h)[0]) / (2 * h)
+        assert fn(t)[1] == pytest.approx(numeric, abs=1e-5)
+
+
+def test_swing_x_is_continuous_and_meets_its_end_points_and_velocities():
+    t_fly, x0, v0, x1 = 0.5, -0.45, -0.5, 0.39
+
+    def fn(t):
+        return gait.swing_x(t, t_fly, x0, v0, x1)
+
+    _pieces_continuous(
+        fn, t_fly, [t_fly / 4, 3 * t_fly / 4],
+        {0.0: (x0, v0), t_fly / 4: (x0, -v0), 3 * t_fly / 4: (x1, 0.0), t_fly: (x1, 0.0)},
+    )  # fmt: skip
+
+
+def test_swing_x_middle_piece_has_the_printed_eq25_coefficients():
+    # Printed middle cubic (x from the lift-off point, t from the swing start):
+    # a3 = (-4 T V - 16 X) / T^3, a2 = (7 T V + 24 X) / T^2, a1 = (-15 T V - 36 X) / (4 T),
+    # a0 = (9 T V + 16 X) / 16, with V the foot's velocity at the switch.
+    t_fly, v, x = 0.5, -0.4, 0.3
+    a3 = (-4 * t_fly * v - 16 * x) / t_fly**3
+    a2 = (7 * t_fly * v + 24 * x) / t_fly**2
+    a1 = (-15 * t_fly * v - 36 * x) / (4 * t_fly)
+    a0 = (9 * t_fly * v + 16 * x) / 16
+    for t in np.linspace(t_fly / 4, 3 * t_fly / 4 - 1e-6, 9):
+        printed = a3 * t**3 + a2 * t**2 + a1 * t + a0
+        assert gait.swing_x(t, t_fly, 0.0, v, x)[0] == pytest.approx(printed, abs=1e-12)
+
+
+def test_swing_z_is_continuous_reaches_the_lift_height_and_lands_at_q_t():
+    t_fly, z0, zt, z1, q = 0.5, -0.56, -0.50, -0.565, 0.94
+
+    def fn(t):
+        return gait.swing_z(t, t_fly, z0, zt, z1, q)
+
+    _pieces_continuous(
+        fn, t_fly, [t_fly / 2, q * t_fly],
+        {0.0: (z0, 0.0), t_fly / 2: (zt, 0.0), q * t_fly: (z1, 0.0), t_fly: (z1, 0.0)},
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("diagonal", [(0, 2), (1, 3)])
+def test_region_n_holds_points_on_the_diagonal_near_mp_and_nothing_else(diagonal):
+    feet = np.array([[A, B, -H], [A, -B, -H], [-A, -B, -H], [-A, B, -H]])
+    fi, fj = feet[diagonal[0]], feet[diagonal[1]]
+    dy, dy2 = 0.02, 0.05
+
+    def inside(x, y):
+        return gait.in_region(np.array([x, y, -H]), fi, fj, dy, dy2)
+
+    slope = (fj[1] - fi[1]) / (fj[0] - fi[0])
+    assert inside(0.0, 0.0)  # CMPG on MP
+    assert inside(0.0, 0.009) and inside(0.0, -0.009)  # the band is dy wide at MP
+    assert not inside(0.0, 0.011) and not inside(0.0, -0.011)
+    assert inside(0.03, slope * 0.03)  # further along the diagonal, still in N1 and N2
+    assert not inside(0.05, 0.0)  # 5 cm ahead of MP: off the diagonal band
+    assert not inside(0.2, slope * 0.2)  # on the diagonal, but |y| > dy'
+    assert not inside(0.5, slope * 0.5)  # beyond the feet
+
+
+# --------------------------------------------------------------------------------------
+# Evaluation index (eq. 33) and configuration
+
+
+def test_evaluation_index_reproduces_the_papers_numbers():
+    assert trot.evaluation_index(0.5, 0.005, 0.5) == pytest.approx(0.9929, abs=5e-5)
+    assert trot.evaluation_index(0.43, 0.0012, 0.5) == pytest.approx(0.9010, abs=5e-5)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"speed_m_s": -0.1}, "speed_m_s"),
+        ({"speed_m_s": 3.0}, "speed_m_s"),
+        ({"robot": "spot"}, "robot"),
+        ({"duration_s": 0.0}, "duration_s"),
+        ({"seed": -1}, "seed"),
+        ({"disturbance": "kick"}, "disturbance"),
+        ({"disturbance": "lateral", "disturbance_magnitude": -1.0}, "disturbance_magnitude"),
+        ({"disturbance": "ball_lateral", "disturbance_magnitude": 2.0}, "disturbance_magnitude"),
+        ({"disturbance": "frontal", "disturbance_time_s": 30.0}, "disturbance_time_s"),
+        ({"joint_noise_rad": 1.0}, "joint_noise_rad"),
+    ],
+)
+def test_bad_parameters_are_refused_with_their_name_and_range(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        trot.TrotConfig(**kwargs)
+
+
+def test_unknown_scenario_keys_are_refused_by_name():
+    with pytest.raises(ValueError, match="gait"):
+        trot.TrotConfig.from_dict({"gait": "pace"})
+
+
+def test_controller_refuses_a_negative_speed_and_a_step_before_reset(model):
+    with pytest.raises(ValueError, match="speed_m_s"):
+        DecouplingTrotController(speed_m_s=-0.5)
+    with pytest.raises(ValueError, match="reset"):
+        DecouplingTrotController().step(model, mujoco.MjData(model))
+
+
+def test_config_hash_is_stable_and_is_the_jobs_scenario_hash_algorithm():
+    config = trot.TrotConfig(speed_m_s=0.5, ric=False, seed=3)
+    text = json.dumps(config.to_dict(), sort_keys=True, separators=(",", ":"))
+    assert config.hash() == hashlib.sha256(text.encode()).hexdigest()[:16]
+    assert config.hash() == trot.TrotConfig(speed_m_s=0.5, ric=False, seed=3).hash()
+    assert config.hash() != trot.TrotConfig(speed_m_s=0.5, ric=True, seed=3).hash()
+    assert trot.TrotConfig.from_dict(config.to_dict()) == config
+
+
+def test_torque_limits_clip_at_230_and_stop_pushing_a_joint_past_21_rad_s():
+    tau = limit_torques(np.array([300.0, -300.0, 50.0, 50.0]), np.array([0, 0, 25.0, -25.0]),
+                        230.0, 21.0)  # fmt: skip
+    np.testing.assert_allclose(tau, [230.0, -230.0, 0.0, 50.0])
+
+
+# --------------------------------------------------------------------------------------
+# The trot
+
+
+@pytest.fixture(scope="module")
+def ten_second_trot() -> trot.TrotResult:
+    return trot.run_trot(trot.TrotConfig(duration_s=10.0, ric=True, seed=RNG_SEED))
+
+
+def test_a_ten_second_trot_with_ric_survives_and_moves_forward(ten_second_trot):
+    r = ten_second_trot
+    assert r.outcome == "survived", r.reason
+    m = r.metrics
+    assert 0.3 < m["average_speed_m_s"] < 0.8
+    assert m["height_range_m"] < 0.01
+    assert m["roll_range_rad"] < 0.01 and m["yaw_range_rad"] < 0.02
+    assert 0.0 < m["intervention_fraction"] < 0.5  # RIC acts, briefly, around MP
+    assert np.all(np.abs(r.trace["torque_n_m"]) <= 230.0)
+    assert np.all(np.isfinite(r.trace["com_m"]))
+
+
+def test_the_summary_has_the_jobs_row_shape(ten_second_trot):
+    s = ten_second_trot.summary()
+    assert {"robot", "controller", "scenario", "scenario_hash", "outcome", "reason",
+            "metrics", "wall_time_s", "sim_time_s"} <= set(s)  # fmt: skip
+    assert s["robot"] == "quadruped_decoupling" and s["controller"] == "decoupling_ric"
+    assert s["outcome"] in ("survived", "fell", "diverged")
+    assert all(isinstance(v, float) for v in s["metrics"].values())
+    json.dumps(s)  # plain JSON types
+
+
+def test_same_seed_same_trajectory_and_another_seed_another():
+    runs = [trot.run_trot(trot.TrotConfig(duration_s=0.6, seed=s)) for s in (1, 1, 2)]
+    a, b, c = (r.trace["com_m"] for r in runs)
+    np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(a, c)
+
+
+def test_a_lateral_push_mid_trot_is_reported_with_its_peak_deviation():
+    config = trot.TrotConfig(
+        duration_s=3.0, disturbance="lateral", disturbance_time_s=2.0, disturbance_magnitude=10.0
+    )
+    r = trot.run_trot(config)
+    assert r.outcome in ("survived", "fell")
+    assert r.metrics["peak_lateral_deviation_m"] > 0.005  # 10 N s moved it sideways
