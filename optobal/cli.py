@@ -156,6 +156,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     for module in (sweep, report, compare):  # sweep, report, compare
         module.add_parser(sub)
+    from optobal.controllers.quadruped_decoupling.command import add_trot_parser
+
+    add_trot_parser(sub)  # trot (paper 000 quadruped)
     return parser
 
 
