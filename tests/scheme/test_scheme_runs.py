@@ -143,3 +143,44 @@ def test_calibrated_t_res_grows_with_the_lean_distance_and_is_cached():
     assert 0.0 < near < far < 1.0
     again = TresTable(auto=False)  # read back from the cache, no simulation
     assert again(np.array([0.08, 0.0])) == pytest.approx(far)
+
+
+def _estimate(position, velocity, stamp=1.0):
+    from perception.tracker import BallEstimate
+
+    return BallEstimate(
+        np.asarray(position, float),
+        np.asarray(velocity, float),
+        np.zeros(3),
+        np.eye(9) * 1e-6,
+        stamp,
+        5,
+    )
+
+
+def test_the_scheme_tracks_a_ball_coming_at_it_but_not_one_passing_beside_it():
+    from optobal.balance.scheme import ImpactGeometry, ObjectModel
+    from optobal.balance.supervisor import Mode
+
+    world = World.pendulum_impact(PendulumConfig(0.13))
+    g = world.pendulum
+
+    def fresh():
+        ctl = OpticalImpedanceController("vision", vision=True, t_res=lambda d: 0.3)
+        ctl.configure(
+            ImpactGeometry(g.approach_direction, g.rest_ball_center_world), ObjectModel(6.0, 0.1)
+        )
+        state = world.state()
+        ctl.reset(state, robot_model())
+        ctl.reference(state)
+        return ctl
+
+    z = g.rest_ball_center_world[2]
+    beside = fresh()
+    beside.observe(1.0, _estimate([1.0, 0.7, z], [-1.5, 0.0, 0.0]))  # 0.7 m to the side
+    assert beside.supervisor.mode is Mode.IDLE
+    coming = fresh()
+    coming.observe(1.0, _estimate([1.0, 0.0, z], [-1.5, 0.0, 0.0]))  # t_B ~ 0.53 s
+    assert coming.supervisor.mode is Mode.TRACKING
+    coming.observe(1.2, _estimate([0.6, 0.0, z], [-1.5, 0.0, 0.0], stamp=1.2))  # t_B ~ 0.27 s
+    assert coming.supervisor.mode is Mode.LEANING
