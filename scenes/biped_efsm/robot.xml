@@ -71,7 +71,7 @@
       <geom class="visual" type="box" size="0.12 0.17 0.06" pos="0 0 0.0"/>
       <geom class="visual" type="box" size="0.14 0.19 0.15" pos="0 0 0.22"/>
       <geom class="visual" type="box" size="0.08 0.08 0.025" pos="0 0 0.395"/>
-      <geom name="upper_body_collision" class="collision" type="box" size="0.15 0.19 0.21" pos="0 0 0.21"/>
+      <geom name="upper_body_collision" class="collision" type="box" size="0.15 0.19 0.26" pos="0 0 0.16"/>
       <site name="imu" pos="0 0 0.25"/>
 
       <body name="right_hip_yaw_link" pos="0 -0.105 -0.05">

@@ -14,6 +14,6 @@
     <geom name="floor" type="plane" size="0 0 0.05" rgba="0.8 0.8 0.8 1"
           contype="1" conaffinity="1" friction="1.0 0.02 0.001"/>
     <geom name="obstacle" type="box" size="0.10 0.085 0.05" pos="0.38 -0.115 0.05"
-          rgba="0.3 0.3 0.35 1" contype="1" conaffinity="1" friction="0.6 0.02 0.001"/>
+          rgba="0.3 0.3 0.35 1" contype="1" conaffinity="1" friction="0.05 0.02 0.001" priority="1"/>
   </worldbody>
 </mujoco>

@@ -3,6 +3,7 @@ OS-WBC algebra (appendix A-D) and short closed-loop walks."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import mujoco
@@ -356,3 +357,71 @@ def test_balancing_force_moves_the_expected_cop_to_the_polygon_edge(scene_model,
     f_bal = wbc.balancing_force(kg[3:5] @ proj3, f3, target, w_sigma)
     w = w_sigma + kg @ (proj3 @ (f3 + f_bal))
     assert wbc.cop_from_wrench(w) == pytest.approx(target, abs=2e-3)
+
+
+# --- closed loop -----------------------------------------------------------------------
+from optobal.controllers.biped_efsm.walk import WalkConfig, run_walk  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def five_steps():
+    return run_walk(WalkConfig(scenario="forward", steps=5, seed=1))
+
+
+def test_five_forward_steps_without_a_fall(five_steps) -> None:
+    r = five_steps
+    assert str(r.outcome) == "survived", r.reason
+    assert r.metrics["steps_landed"] == 5
+    assert r.metrics["walk_distance_m"] > 0.25  # 5 x 0.1 m planned, relative footsteps
+    assert r.metrics["ssd_omitted"] >= 1  # the first SSD (Fig. 8)
+    s = r.series
+    assert np.all(np.isfinite(s["torque"]))
+    assert set(np.unique(s["state"])) == {"SSD", "SSA", "DS", "STAND"}
+    assert np.all((s["epsilon"] >= 0.0) & (s["epsilon"] <= 1.0))
+
+
+def test_expected_cop_follows_the_measured_one_mostly_within_2_cm(five_steps) -> None:
+    """Fig. 15: expected CoP (eq. 18, 22, reference torques) vs the ankle F/T sensors."""
+    assert five_steps.metrics["cop_error_within_0_02_fraction"] > 0.8
+
+
+def test_same_seed_same_run_different_seed_different_run(five_steps) -> None:
+    cfg = WalkConfig(scenario="forward", steps=1, seed=1, duration_s=0.6)
+    a, b = run_walk(cfg), run_walk(cfg)
+    c = run_walk(dataclasses.replace(cfg, seed=2))
+    assert np.array_equal(a.series["torque"], b.series["torque"])
+    assert np.array_equal(a.series["com"], b.series["com"])
+    assert not np.array_equal(a.series["com"], c.series["com"])
+    assert a.summary()["scenario_hash"] == b.summary()["scenario_hash"]
+    assert a.summary()["scenario_hash"] != c.summary()["scenario_hash"]
+
+
+def test_summary_has_the_common_runner_row_shape(five_steps) -> None:
+    row = five_steps.summary()
+    assert set(row) == {
+        "robot", "controller", "scenario", "scenario_hash", "outcome", "reason", "metrics",
+        "wall_time_s", "sim_time_s",
+    }  # fmt: skip
+    assert row["robot"] == "biped_efsm" and row["outcome"] in {"survived", "fell", "diverged"}
+    assert len(row["scenario_hash"]) == 16
+    assert all(isinstance(v, float) for v in row["metrics"].values())
+    assert WalkConfig.from_dict(row["scenario"]) == five_steps.config
+
+
+@pytest.mark.parametrize(
+    ("field", "value"),
+    [("scenario", "moonwalk"), ("disturbance", "earthquake"), ("steps", -1), ("seed", -3),
+     ("duration_s", 0.0), ("pendulum_drop_m", 2.0), ("r_m", 0.0)],
+)  # fmt: skip
+def test_bad_walk_config_raises_naming_the_field(field: str, value) -> None:
+    with pytest.raises(ValueError, match=field):
+        WalkConfig(**{field: value})
+
+
+def test_config_defaults_resolve_per_scenario_and_hash_is_stable() -> None:
+    push = WalkConfig(scenario="push")
+    assert push.disturbance == "push" and push.steps > 0
+    assert WalkConfig(scenario="stand").steps == 0
+    assert WalkConfig().hash() == WalkConfig(scenario="forward", disturbance="none").hash()
+    with pytest.raises(ValueError, match="unknown WalkConfig fields"):
+        WalkConfig.from_dict({"speed": 1.0})

@@ -15,6 +15,10 @@ from enum import StrEnum
 
 from optobal.controllers.biped_efsm.params import SIDES, EfsmParams, other_side
 
+#: STAND keeps the CoP this fraction of the foot distance away from either sole centre
+#: (ours): ~10 % of the weight stays on each foot.
+STAND_CLIP_FRACTION = 0.1
+
 
 class WalkState(StrEnum):
     """E-FSM states. STAND is ours: double support after the last planned step."""
@@ -170,10 +174,12 @@ class EventFsm:
     def _target(self, inputs: FsmInputs, x_cp: float) -> float:
         """Where the DS moves the CoP: the next support foot (eq. 4). In STAND (ours) a
         capture-point regulator toward the midpoint of the feet, x_CP + (x_CP - x_s / 2),
-        clipped to the segment between the sole centres."""
+        kept STAND_CLIP_FRACTION inside the segment between the sole centres so that
+        neither foot is unloaded (an unloaded foot is not held down by the WBC)."""
         if self.state is not WalkState.STAND:
             return inputs.x_s
-        return min(max(2.0 * x_cp - 0.5 * inputs.x_s, 0.0), inputs.x_s)
+        lo, hi = STAND_CLIP_FRACTION * inputs.x_s, (1.0 - STAND_CLIP_FRACTION) * inputs.x_s
+        return min(max(2.0 * x_cp - 0.5 * inputs.x_s, lo), hi)
 
     def step(self, inputs_by_support: Mapping[str, FsmInputs]) -> FsmOutput:
         p = self.params

@@ -187,13 +187,28 @@ def redistribution_torque(v2: Array, g_map: Array, select: Array, f_cor: Array) 
 def min_tangential_distribution(
     wrenches: Array, k_world: Array, normal_weight: float, contact_length_m: float
 ) -> Array:
-    """The foot wrenches of least weighted tangential force and moment that keep the
-    resultant k_world @ wrenches (the objective of [35] used for f_c^cor). (c,) -> (c,)."""
+    """The foot wrenches of least tangential force and moment that keep the resultant
+    k_world @ wrenches (the objective of [35] used for f_c^cor). (c,) -> (c,).
+
+    Two weighted least-norm passes: the first splits the load; the second weighs each
+    foot's tangential force and moment per unit of its own normal force (friction and
+    CoP use, ours), so a lightly loaded foot is not asked for half the friction.
+    """
     c = wrenches.shape[0]
-    diag = np.tile([1.0, 1.0, normal_weight] + [1.0 / contact_length_m**2] * 3, c // 6)
-    d_inv = 1.0 / diag
-    kd = k_world * d_inv
-    return kd.T @ np.linalg.solve(kd @ k_world.T, k_world @ wrenches)
+    n_feet = c // 6
+
+    def solve(scale: Array) -> Array:
+        diag = np.concatenate(
+            [[sc, sc, normal_weight] + [sc / contact_length_m**2] * 3 for sc in scale]
+        )
+        kd = k_world / diag
+        return kd.T @ np.linalg.solve(kd @ k_world.T, k_world @ wrenches)
+
+    first = solve(np.ones(n_feet))
+    fz = np.array([first[6 * i + 2] for i in range(n_feet)])
+    total = max(float(fz.sum()), 1e-6)
+    share = np.clip(fz / total, 0.02, 1.0)
+    return solve(1.0 / share**2)
 
 
 def orientation_error(r_des: Array, r: Array) -> Array:
