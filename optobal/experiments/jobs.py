@@ -60,6 +60,7 @@ OUTCOMES = ("survived", "fell", "diverged", "error")
 VOLATILE_COLUMNS = ("wall_time_s", "finished_at_utc", "host")
 #: Environment for sweep workers: one thread each for OpenMP, the BLAS libraries and
 #: numexpr. Set before the worker process starts (the libraries read it when loaded).
+#: The GL backend variables (`GL_ENV_KEYS`) are passed on too once chosen.
 THREAD_ENV = {
     "OMP_NUM_THREADS": "1",
     "OPENBLAS_NUM_THREADS": "1",
@@ -68,6 +69,8 @@ THREAD_ENV = {
     "VECLIB_MAXIMUM_THREADS": "1",
     "NUMEXPR_NUM_THREADS": "1",
 }
+
+GL_ENV_KEYS = ("MUJOCO_GL", "PYOPENGL_PLATFORM")
 
 Row = dict[str, Any]
 
@@ -83,6 +86,9 @@ class Job:
     parameters: the scenario field names this job accepts (called: it may import).
     controllers: the controller names this job accepts (called, so late registrations
         are seen).
+    prepare: optional; called in the sweep's process with the scenarios about to run,
+        before any worker starts (e.g. choose the GL backend once, fail early). It must
+        not create GL contexts or other state that workers would need.
     """
 
     robot: str
@@ -90,6 +96,7 @@ class Job:
     scenario: Callable[[dict], dict]
     parameters: Callable[[], Sequence[str]]
     controllers: Callable[[], Sequence[str]]
+    prepare: Callable[[Sequence[dict]], None] | None = None
 
     def __call__(self, scenario: dict) -> Row:
         """Run one scenario (partial dicts are completed first) and return its flat row."""
@@ -324,6 +331,18 @@ def coman_scenario(partial: dict) -> dict:
     return Scenario(**d).to_dict()
 
 
+def coman_prepare(scenarios: Sequence[dict]) -> None:
+    """Choose the headless GL backend once (probed in subprocesses, exported in
+    ``MUJOCO_GL`` for the workers) when a run renders; fails before any run if none works.
+    No GL context is created here: each worker creates its own."""
+    from optobal.experiments.controllers import NEEDS_CAMERA
+
+    if any(s.get("controller") in NEEDS_CAMERA for s in scenarios):
+        from optobal.sim.gl import select_backend
+
+        select_backend()
+
+
 def coman_run(scenario: dict) -> dict:
     """`run_impact(Scenario(**scenario)).summary()`."""
     from optobal.experiments.runner import run_impact
@@ -339,5 +358,6 @@ register_job(
         scenario=coman_scenario,
         parameters=coman_parameters,
         controllers=coman_controllers,
+        prepare=coman_prepare,
     )
 )

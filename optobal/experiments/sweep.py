@@ -373,7 +373,10 @@ def run_ray(
             ray_constants.ENABLE_RAY_CLUSTER = False
         if not ray.is_initialized():
             started = True
-            runtime_env = {"env_vars": dict(jobs.THREAD_ENV)}
+            env = dict(jobs.THREAD_ENV)
+            if not address:  # the same machine: the GL backend chosen here works there
+                env.update({k: os.environ[k] for k in jobs.GL_ENV_KEYS if k in os.environ})
+            runtime_env = {"env_vars": env}
             try:
                 if address:
                     ray.init(address=address, runtime_env=runtime_env, log_to_driver=False)
@@ -465,11 +468,13 @@ def run_sweep(
         raise ConfigError(f"workers={workers!r}: must be an integer >= 1")
     if not scenarios:
         raise ConfigError("scenarios: the product is empty (no runs); give at least one value")
+    prepare = None
     if run is None:
         robots = sorted({str(s.get("robot", "")) for s in scenarios})
         if len(robots) != 1:
             raise ConfigError(f"robot: one robot per sweep, got {', '.join(robots)}")
-        run = get_job(robots[0]).run
+        job = get_job(robots[0])
+        run, prepare = job.run, job.prepare
     if backend == "ray":
         _import_ray()  # fail before creating anything
     store = ResultStore.create(out)
@@ -484,6 +489,8 @@ def run_sweep(
         result = SweepResult(store=store.root, total=len(scenarios), skipped=bar.skipped)
         status = "done"
         try:
+            if todo and prepare is not None:
+                prepare(todo)
             if todo:
                 rows = (
                     run_ray(run, todo, workers, ray_address)

@@ -294,3 +294,28 @@ def test_an_unknown_backend_and_a_bad_worker_count_are_refused(tmp_path):
     with pytest.raises(ConfigError, match=r"product is empty"):
         run_sweep([], tmp_path)
     assert sweep_mod.BACKENDS == ("local", "ray")
+
+
+def test_the_jobs_prepare_hook_runs_once_before_the_workers_and_can_refuse_early(
+    fake_job, tmp_path
+):
+    import dataclasses
+
+    from optobal.experiments import jobs
+
+    seen = []
+    jobs.register_job(dataclasses.replace(fake_job, prepare=lambda todo: seen.append(len(todo))))
+    scenarios = expand_grid("fake", {"controller": ["a"], "x": [0, 1, 2]})
+    run_sweep(scenarios[:1], tmp_path / "s", **_quiet())
+    run_sweep(scenarios, tmp_path / "s", **_quiet())
+    run_sweep(scenarios, tmp_path / "s", **_quiet())
+    assert seen == [1, 2]  # only the runs still to do; not at all when none is left
+
+    def no_gl(todo):
+        raise ConfigError("no headless OpenGL backend works (test)")
+
+    jobs.register_job(dataclasses.replace(fake_job, prepare=no_gl))
+    more = expand_grid("fake", {"controller": ["b"], "x": [0]})
+    with pytest.raises(ConfigError, match="no headless OpenGL"):
+        run_sweep(more, tmp_path / "s", **_quiet())
+    assert ResultStore(tmp_path / "s").count() == 3
