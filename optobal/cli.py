@@ -159,6 +159,9 @@ def build_parser() -> argparse.ArgumentParser:
     from optobal.controllers.quadruped_decoupling.command import add_trot_parser
 
     add_trot_parser(sub)  # trot (paper 000 quadruped)
+    from optobal.controllers.biped_efsm.cli import add_walk_subcommand
+
+    add_walk_subcommand(sub)  # walk (paper 001 biped)
     return parser
 
 
