@@ -78,6 +78,14 @@ class DetectorConfig:
     ball has left shows the real background and is not), but only in frames where a
     ball-coloured foreground of at least min_area_px appears outside that region (the ball
     has started to move), so a static ball-coloured object stays background.
+    convex_hull: the blob's moments (eq. 11) and area are those of the convex hull of its
+    largest contour (the image of a sphere is convex, so a concavity is an occlusion by
+    something thin in front of it: the pendulum's rod notches the top of the ball's image).
+    ``Detection.mask`` stays the blob itself; the outline fit keeps only its points on the
+    hull (``geometry.silhouette_measurement``). Evidence on rendered frames (dev seeds
+    0-2, all drop heights): without it the notch put the centroid 1.0 px low and the
+    outline fit 2.3 % too far; with it -0.2 px and 0.5 % (docs/perception.md). Off: the
+    filled contour AND-ed with the mask, holes included.
     """
 
     hsv_lower: tuple[int, int, int] = (0, 120, 60)
@@ -102,6 +110,7 @@ class DetectorConfig:
     relearn_frames: int = 5
     mask_held_ball: bool = True
     held_ball_dilate_px: int = 2
+    convex_hull: bool = True
 
     def __post_init__(self) -> None:
         for name in ("hsv_lower", "hsv_upper"):
@@ -152,7 +161,8 @@ class Detection:
     """A detected blob.
 
     centroid_px: (2,) continuous pixel coordinates (pixel centres at +0.5) of eq. 11;
-    area_px: blob pixels (M00); mask: (H, W) uint8 full-frame blob mask (255 = ball);
+    area_px: blob pixels (M00; of its convex hull with ``DetectorConfig.convex_hull``);
+    mask: (H, W) uint8 full-frame blob mask (255 = ball);
     bbox: (x, y, w, h) of the blob; roi: (x0, y0, x1, y1) searched; mode: foreground source.
     """
 
@@ -386,8 +396,14 @@ class BallDetector:
         bx, by, bw, bh = cv2.boundingRect(best)
         blob = np.zeros((bh, bw), dtype=np.uint8)
         cv2.drawContours(blob, [best], -1, 255, thickness=cv2.FILLED, offset=(-bx, -by))
+        if self.config.convex_hull:  # moments of the hull (holes and notches filled)
+            hull = np.zeros_like(blob)
+            cv2.drawContours(hull, [cv2.convexHull(best)], -1, 255, thickness=cv2.FILLED,
+                             offset=(-bx, -by))
+            m = cv2.moments(hull, binaryImage=True)
         blob = cv2.bitwise_and(blob, mask[by : by + bh, bx : bx + bw])
-        m = cv2.moments(blob, binaryImage=True)
+        if not self.config.convex_hull:
+            m = cv2.moments(blob, binaryImage=True)
         area = int(round(m["m00"]))
         if area < self.config.min_area_px:
             return None

@@ -268,6 +268,7 @@ def silhouette_measurement(
     min_visible_fraction: float = 0.4,
     range_sigma_fraction: float = 0.0,
     max_sigma_fraction: float = 0.03,
+    hull_tolerance_px: float | None = 1.0,
 ) -> Measurement | None:
     """Ball centre from the outline of its image alone (no depth): the sphere's silhouette
     is a cone of rays at angle alpha around the centre ray c, r_i . c = cos(alpha), with
@@ -285,14 +286,34 @@ def silhouette_measurement(
     outline biases the fit cannot see (a tessellated, antialiased render draws the ball's
     edge 1-3 px inside the true silhouette: docs/perception.md). max_sigma_fraction: a fit
     whose own largest position sigma exceeds this fraction of the range (a short arc of a
-    ball mostly out of view) gives None.
+    ball mostly out of view) gives None. hull_tolerance_px: only outline points within this
+    distance of the outline's convex hull are fitted (a sphere's image is convex: points
+    inside the hull are a notch cut by something thin in front of the ball, such as the
+    pendulum's rod, which put rendered fits 2.3 % too far); None fits every point.
     """
     h, w = mask.shape
     contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
     if not contours:
         return None
-    pts = max(contours, key=cv2.contourArea).reshape(-1, 2).astype(np.float64)
+    contour = max(contours, key=cv2.contourArea)
+    pts = contour.reshape(-1, 2).astype(np.float64)
     total = len(pts)
+    if hull_tolerance_px is not None and total >= 4:
+        hull_idx = cv2.convexHull(contour, returnPoints=False)
+        try:
+            defects = cv2.convexityDefects(contour, hull_idx)
+        except cv2.error:  # self-intersecting contour: fit every point
+            defects = None
+        if defects is not None:
+            keep_hull = np.ones(total, dtype=bool)
+            for start, end, _, depth in defects.reshape(-1, 4):
+                if depth / 256.0 > hull_tolerance_px:  # a notch: drop the arc inside it
+                    if start < end:
+                        keep_hull[start + 1 : end] = False
+                    else:
+                        keep_hull[start + 1 :] = False
+                        keep_hull[:end] = False
+            pts = pts[keep_hull]
     keep = ((pts[:, 0] >= border_px) & (pts[:, 0] < w - border_px)
             & (pts[:, 1] >= border_px) & (pts[:, 1] < h - border_px))
     pts = pts[keep]

@@ -8,6 +8,7 @@ frame's own pose, so the ROI follows ego-motion).
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Literal
@@ -43,7 +44,14 @@ class PipelineConfig:
     the blob is cut by the image border or has no valid depth (closer than the sensor's
     0.4 m minimum), measure the ball from its outline instead
     (``geometry.silhouette_measurement``), with a range sigma of at least
-    silhouette_range_sigma_fraction of the range."""
+    silhouette_range_sigma_fraction of the range. calibrate_outline: on frames where the
+    whole ball is in view with valid depth, also fit the outline and keep the ratio of the
+    depth range to the outline range (median of the last outline_calibration_frames);
+    outline measurements are then scaled by it along the ray. The outline's range bias is
+    a property of the sensor and the ball's edge (on MuJoCo renders +0.5 % from the
+    antialiased, tessellated edge, constant within 0.03 %), and without the calibration
+    it is a step in range where the measurements change from depth to outline, which the
+    filter reads as velocity (docs/perception.md)."""
 
     detector: DetectorConfig = field(default_factory=DetectorConfig)
     measurement: MeasurementConfig = field(default_factory=MeasurementConfig)
@@ -55,7 +63,9 @@ class PipelineConfig:
     min_completeness: float = 0.6
     max_completeness: float = 1.6
     silhouette_fallback: bool = True
-    silhouette_range_sigma_fraction: float = 0.03
+    silhouette_range_sigma_fraction: float = 0.005
+    calibrate_outline: bool = True
+    outline_calibration_frames: int = 3
 
     def __post_init__(self) -> None:
         if not (0.0 <= self.min_completeness < 1.0):
@@ -68,6 +78,9 @@ class PipelineConfig:
         if not (0.0 <= self.silhouette_range_sigma_fraction < 1.0):
             raise ValueError(f"silhouette_range_sigma_fraction="
                              f"{self.silhouette_range_sigma_fraction}: allowed range is [0, 1)")
+        if self.outline_calibration_frames < 1:
+            raise ValueError(f"outline_calibration_frames={self.outline_calibration_frames}: "
+                             "allowed range is >= 1")
         if self.roi_sigma_gain < 0.0:
             raise ValueError(f"roi_sigma_gain={self.roi_sigma_gain}: allowed range is >= 0")
 
@@ -96,6 +109,7 @@ class PerceptionPipeline:
         self.detector = BallDetector(config.detector)
         est_cfg = config.tracker if config.estimator == "kf" else config.finite_difference
         self.estimator = make_estimator(config.estimator, est_cfg)
+        self._outline_ratios: deque[float] = deque(maxlen=config.outline_calibration_frames)
 
     def learn_background(self, frames: Iterable[Frame]) -> int:
         """Learn the detector's background from frames before the ball moves."""
@@ -104,6 +118,25 @@ class PerceptionPipeline:
     def reset(self) -> None:
         self.detector.reset()
         self.estimator.reset()
+        self._outline_ratios.clear()
+
+    @property
+    def outline_range_scale(self) -> float | None:
+        """Depth range over outline range from recent whole-ball frames (None: none yet)."""
+        return float(np.median(self._outline_ratios)) if self._outline_ratios else None
+
+    def _calibrate_outline(self, frame: Frame, detection: Detection, depth: Measurement) -> None:
+        outline = silhouette_measurement(
+            frame, detection.mask, self.config.measurement,
+            hull_tolerance_px=1.0 if self.config.detector.convex_hull else None,
+        )
+        if outline is None:
+            return
+        cam = frame.camera_to_world[:3, 3]
+        ratio = float(np.linalg.norm(depth.position_world - cam)
+                      / np.linalg.norm(outline.position_world - cam))
+        if 0.9 < ratio < 1.1:  # a wild ratio is a bad fit, not a calibration
+            self._outline_ratios.append(ratio)
 
     def completeness(self, frame: Frame, detection: Detection, measurement: Measurement) -> float:
         """Blob area over the area of the sphere's image at the measured position."""
@@ -138,9 +171,21 @@ class PerceptionPipeline:
         return uv[0], radius_px + margin_px / self.config.detector.roi_margin
 
     def _silhouette(self, frame: Frame, detection: Detection) -> Measurement | None:
-        return silhouette_measurement(
+        m = silhouette_measurement(
             frame, detection.mask, self.config.measurement,
             range_sigma_fraction=self.config.silhouette_range_sigma_fraction,
+            hull_tolerance_px=1.0 if self.config.detector.convex_hull else None,
+        )
+        scale = self.outline_range_scale if self.config.calibrate_outline else None
+        if m is None or scale is None:
+            return m
+        cam = frame.camera_to_world[:3, 3]
+        return Measurement(
+            position_world=cam + scale * (m.position_world - cam),
+            covariance_world=scale * scale * m.covariance_world,
+            surface_depth_m=m.surface_depth_m,
+            n_depth_pixels=0,
+            stamp_s=m.stamp_s,
         )
 
     def process(self, frame: Frame) -> PerceptionResult:
@@ -164,6 +209,8 @@ class PerceptionPipeline:
                     if not (self.config.min_completeness <= ratio
                             <= self.config.max_completeness):
                         measurement = None
+                    elif silhouette and self.config.calibrate_outline and not cut:
+                        self._calibrate_outline(frame, detection, measurement)
                 elif silhouette and not cut:  # no valid depth (inside the minimum range)
                     measurement = self._silhouette(frame, detection)
         estimate = self.estimator.update(frame.stamp_s, measurement)
