@@ -8,7 +8,8 @@ import numpy as np
 
 from .trot import TrotResult, steady_window
 
-DPI = 70  # small PNGs: the reproduction doc commits them
+DPI = 60  # small PNGs: the reproduction doc commits them
+EVERY = 5  # plot every 5th control period (5 ms): the figures stay small
 
 
 def _axes(rows: int, cols: int, title: str):
@@ -34,12 +35,17 @@ def _finish(plt, fig, axes, result: TrotResult, path: Path) -> Path:
     path = Path(path)
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
+    from PIL import Image  # matplotlib's own dependency
+
+    with Image.open(path) as img:  # 64-colour palette: a quarter of the size, same look
+        small = img.convert("RGB").convert("P", palette=Image.Palette.ADAPTIVE, colors=64)
+    small.save(path, optimize=True)
     return path
 
 
 def plot_states(result: TrotResult, path: Path) -> Path:
     """Fig. 12 / 15 and 13 / 16: CoM displacement and velocity; angles and rates."""
-    tr = result.trace
+    tr = {k: v[::EVERY] for k, v in result.trace.items()}
     t = tr["time_s"]
     com = tr["com_m"] - tr["com_m"][0]
     vel, ang, om = tr["com_velocity_m_s"], tr["angles_rad"], tr["angular_velocity_rad_s"]
@@ -60,7 +66,7 @@ def plot_states(result: TrotResult, path: Path) -> Path:
 
 def plot_forces(result: TrotResult, path: Path) -> Path:
     """Fig. 14 / 17: virtual forces and torques realised by the GRFs, and Fig. 11: RIC."""
-    tr = result.trace
+    tr = {k: v[::EVERY] for k, v in result.trace.items()}
     t = tr["time_s"]
     w = tr["wrench_realised"]
     ric = "with" if result.config.ric else "without"
