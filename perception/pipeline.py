@@ -13,6 +13,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Literal
 
+import cv2
 import numpy as np
 
 from perception.detector import BallDetector, Detection, DetectorConfig
@@ -110,10 +111,45 @@ class PerceptionPipeline:
         est_cfg = config.tracker if config.estimator == "kf" else config.finite_difference
         self.estimator = make_estimator(config.estimator, est_cfg)
         self._outline_ratios: deque[float] = deque(maxlen=config.outline_calibration_frames)
+        self.release_point: np.ndarray | None = None
 
     def learn_background(self, frames: Iterable[Frame]) -> int:
-        """Learn the detector's background from frames before the ball moves."""
-        return self.detector.learn_background(frames)
+        """Learn the detector's background from frames before the ball moves; where the
+        background shows a held ball, its 3D position becomes the tracker's release point
+        (``TrackerConfig.release_confirm_hits``)."""
+        frames = list(frames)
+        n = self.detector.learn_background(frames)
+        self.release_point = self._held_ball_position(frames[-1])
+        setter = getattr(self.estimator, "set_release_point", None)
+        if setter is not None:
+            setter(self.release_point)
+        return n
+
+    def _held_ball_position(self, frame: Frame) -> np.ndarray | None:
+        """World centre of the held ball of the learned background (None: no held ball)."""
+        held = self.detector.held_ball_mask
+        if held is None:
+            return None
+        contours, _ = cv2.findContours(held, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+        if not contours:
+            return None
+        best = max(contours, key=cv2.contourArea)
+        hull = np.zeros_like(held)
+        cv2.drawContours(hull, [cv2.convexHull(best)], -1, 255, thickness=cv2.FILLED)
+        m = cv2.moments(hull, binaryImage=True)
+        if m["m00"] <= 0:
+            return None
+        centroid = np.array([m["m10"] / m["m00"] + 0.5, m["m01"] / m["m00"] + 0.5])
+        x, y, w, h = cv2.boundingRect(best)
+        det = Detection(centroid, int(m["m00"]), held, (x, y, w, h),
+                        (0, 0, frame.intrinsics.width, frame.intrinsics.height),
+                        self.detector.mode, 0.0)
+        measurement = None
+        if _touches_border(det, frame.intrinsics.width, frame.intrinsics.height):
+            measurement = self._silhouette(frame, det)
+        if measurement is None:
+            measurement = ball_measurement(frame, centroid, self.config.measurement, held)
+        return None if measurement is None else measurement.position_world
 
     def reset(self) -> None:
         self.detector.reset()

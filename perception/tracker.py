@@ -111,8 +111,12 @@ def _extrapolate(est: BallEstimate, stamp_s: float, q: NDArray | None) -> BallEs
 class TrackerConfig:
     """Kalman tracker tuning.
 
-    jerk_psd: white-jerk spectral density [m^2/s^5] (400: tuned on the 1 m pendulum of
-    benchmarks/perception_accuracy.py, whose acceleration changes fast over ~12 frames);
+    jerk_psd: white-jerk spectral density [m^2/s^5]. 150 from the physics of the 1 m
+    pendulum impactor: its jerk is about g omega (tangential g cos(phi) phi', normal
+    2 g sin(phi) phi'), up to 9.81 x 2.03 = 20 m/s^3 at the highest paper level, and it is
+    smooth, so over the filter's memory T (~0.4 s, 10 frames) the acceleration drifts
+    coherently by j T, matched by white jerk of PSD j^2 T = 160 (the former 400 was a fit;
+    on dev seeds 50-400 all keep the pendulum time-to-impact within 10 ms for dh >= 0.13);
     init_velocity_sigma_mps and init_acceleration_sigma_mps2: prior sigmas at track start;
     gate_chi2: Mahalanobis gate on the 3-D innovation (16.27 = 99.9 % for 3 dof);
     confirm_hits: consistent detections to
@@ -121,9 +125,15 @@ class TrackerConfig:
     max_gap_s: a gap between stamps longer than this restarts the track;
     reinit_after_rejections: gated-out measurements in a row after which the track restarts
     from the newest one (the filter, not the ball, is wrong then).
+    release_confirm_hits: with a release point set (``set_release_point``: where the ball
+    was held while the background was learned), a track whose first detection lies within
+    release_gate_m of it and whose later detections move away from it (each farther than
+    the one before, by more than release_min_step_m) is confirmed after this many hits
+    instead of confirm_hits: a ball leaving its hold is what the robot waits for, and a
+    second object elsewhere still needs confirm_hits.
     """
 
-    jerk_psd: float = 400.0
+    jerk_psd: float = 150.0
     init_velocity_sigma_mps: float = 3.0
     init_acceleration_sigma_mps2: float = 15.0
     gate_chi2: float = 16.27
@@ -132,9 +142,15 @@ class TrackerConfig:
     max_position_sigma_m: float = 0.3
     max_gap_s: float = 1.0
     reinit_after_rejections: int = 3
+    release_confirm_hits: int = 2
+    release_gate_m: float = 0.05
+    release_min_step_m: float = 0.001
 
     def __post_init__(self) -> None:
         checks: list[tuple[str, bool, str]] = [
+            ("release_confirm_hits", self.release_confirm_hits >= 1, ">= 1"),
+            ("release_gate_m", self.release_gate_m > 0.0, "> 0"),
+            ("release_min_step_m", self.release_min_step_m >= 0.0, ">= 0"),
             ("reinit_after_rejections", self.reinit_after_rejections >= 1, ">= 1"),
             ("jerk_psd", self.jerk_psd > 0.0, "> 0"),
             ("init_velocity_sigma_mps", self.init_velocity_sigma_mps > 0.0, "> 0"),
@@ -170,7 +186,24 @@ class KalmanBallTracker:
     def __init__(self, config: TrackerConfig = TrackerConfig()) -> None:
         self.config = config
         self._clock: float | None = None  # last stamp seen, kept across resets
+        self._release_point: NDArray[np.float64] | None = None
         self.reset()
+
+    def set_release_point(self, position_world: NDArray[np.float64] | None) -> None:
+        """Where the ball is held before its release (None: unknown); see TrackerConfig."""
+        self._release_point = (None if position_world is None
+                               else np.asarray(position_world, dtype=np.float64).copy())
+
+    def _leaving_release(self, position: NDArray[np.float64]) -> bool:
+        """Whether this tentative track, with this new position, is leaving the hold."""
+        c = self.config
+        if self._release_point is None or not self._tentative:
+            return False
+        d = float(np.linalg.norm(position - self._release_point))
+        last = self._tentative[-1]
+        if len(self._tentative) == 1 and last > c.release_gate_m:
+            return False
+        return d > last + c.release_min_step_m
 
     def reset(self) -> None:
         self._kf: KalmanFilter | None = None
@@ -182,6 +215,8 @@ class KalmanBallTracker:
         self.last_nis: float | None = None
         self.rejected = 0
         self._rejected_in_row = 0
+        self._tentative: list[float] = []  # distances from the release point while tentative
+        self._leaving = True
 
     @property
     def is_tracking(self) -> bool:
@@ -205,6 +240,10 @@ class KalmanBallTracker:
         self._misses = 0
         self._used = 1
         self._confirmed = self._hits >= c.confirm_hits
+        self._tentative = []
+        self._leaving = self._release_point is not None
+        if self._release_point is not None:
+            self._tentative.append(float(np.linalg.norm(m.position_world - self._release_point)))
 
     def _estimate(self) -> BallEstimate:
         assert self._kf is not None and self._stamp is not None
@@ -250,13 +289,18 @@ class KalmanBallTracker:
             nis = float(innovation @ np.linalg.solve(s, innovation))
             self.last_nis = nis
             if nis <= c.gate_chi2:
+                if not self._confirmed and self._leaving:
+                    self._leaving = self._leaving_release(z)
+                    self._tentative.append(float(np.linalg.norm(z - self._release_point)))
                 kf.update(z, R=r)
                 accepted = True
                 self._used += 1
                 self._hits += 1
                 self._misses = 0
                 self._rejected_in_row = 0
-                if self._hits >= c.confirm_hits:
+                if self._hits >= c.confirm_hits or (
+                    self._leaving and self._hits >= c.release_confirm_hits
+                ):
                     self._confirmed = True
             else:
                 self.rejected += 1

@@ -234,3 +234,19 @@ def test_look_at_builds_an_optical_frame_camera():
     assert np.allclose(pose[:3, 2], [1, 0, 0])  # z forward
     assert np.allclose(pose[:3, 0], [0, -1, 0])  # x right (world -y when facing +x)
     assert np.allclose(pose[:3, 1], [0, 0, -1])  # y down
+
+
+def test_a_held_ball_gives_the_release_point_and_its_track_starts_after_two_hits(noisy_scene):
+    held = np.array([1.4, 0.0, 0.7])
+    release = LEARN * DT
+
+    def swing(t):  # held still, then falling away from the hold
+        dt = max(t - release, 0.0)
+        return held + np.array([-0.6, 0.0, -1.5]) * dt * dt
+
+    src = SyntheticFrameSource(STAMPS, SyntheticBall(swing), camera_pose(), noisy_scene)
+    pipeline, results = run(list(src.frames()))
+    assert np.linalg.norm(pipeline.release_point - held) < 0.01
+    measured = [k for k, r in enumerate(results) if r.measurement is not None]
+    first_estimate = next(k for k, r in enumerate(results) if r.estimate is not None)
+    assert first_estimate == measured[1]

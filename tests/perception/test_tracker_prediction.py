@@ -180,3 +180,31 @@ def test_replay_summary_scores_a_known_offset():
     assert s.tti_true_s == pytest.approx(0.3, abs=0.03)
     assert s.latency_median_s == pytest.approx(0.001)
     assert "position RMSE" in s.to_markdown()
+
+
+def _release_track(release_point, start, step, hits=4):
+    tracker = KalmanBallTracker()
+    tracker.set_release_point(None if release_point is None else np.array(release_point))
+    confirmed_at = None
+    for k in range(hits):
+        p = np.array(start) + k * np.array(step)
+        m = Measurement(p, np.eye(3) * 1e-6, 0.5, 25, 0.04 * k)
+        if tracker.update(0.04 * k, m) is not None and confirmed_at is None:
+            confirmed_at = k + 1
+    return confirmed_at
+
+
+def test_a_ball_leaving_its_hold_is_confirmed_after_two_hits():
+    assert _release_track([0.5, 0.0, 0.7], [0.49, 0.0, 0.7], [-0.02, 0.0, -0.005]) == 2
+
+
+def test_without_a_release_point_a_track_needs_three_hits():
+    assert _release_track(None, [0.49, 0.0, 0.7], [-0.02, 0.0, -0.005]) == 3
+
+
+def test_a_track_starting_far_from_the_hold_needs_three_hits():
+    assert _release_track([0.5, 0.0, 0.7], [0.9, 0.3, 0.7], [-0.02, 0.0, -0.005]) == 3
+
+
+def test_a_track_moving_toward_the_hold_needs_three_hits():
+    assert _release_track([0.5, 0.0, 0.7], [0.54, 0.0, 0.7], [-0.02, 0.0, 0.0]) == 3
