@@ -71,13 +71,16 @@ def sim_main(seeds: range) -> None:
     from perception.prediction import time_to_plane_pendulum
 
     print("| dh [m] | estimator | pos RMSE beyond 0.5 m [mm] | vel RMSE beyond 0.5 m "
-          "[% v_impact] | vel RMSE all before impact [% v_impact] | TTI err @0.3 s, "
-          "const. accel. [ms] mean / max abs | TTI err "
-          "@0.3 s, pendulum [ms] mean / max abs | NEES pos | frames tracked |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "[% v_impact] | vel RMSE beyond 0.5 m, common frames [% v_impact] | vel RMSE all "
+          "before impact [% v_impact] | TTI err @0.3 s, const. accel. [ms] mean / max abs | "
+          "TTI err @0.3 s, pendulum [ms] mean / max abs | NEES pos | frames tracked | "
+          "first estimate after release [ms] |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    common_totals: dict[str, list[float]] = {"kf": [], "finite-diff": []}
     totals: dict[str, list[float]] = {"kf": [], "finite-diff": []}
     for dh in DROPS:
-        per = {k: {key: [] for key in ("pos", "vel", "velfar", "ca", "pend", "nees", "n", "of")}
+        per = {k: {key: [] for key in ("pos", "vel", "velfar", "velc", "ca", "pend", "nees",
+                                       "n", "of", "first")}
                for k in totals}
         v_imp = math.sqrt(2 * 9.81 * dh)
         for seed in seeds:
@@ -98,10 +101,18 @@ def sim_main(seeds: range) -> None:
             far = np.array([np.linalg.norm(s.ball_centre_world - s.frame.camera_to_world[:3, 3])
                             > NEAR_RANGE_M for s in run])
             before = np.array([s.frame.stamp_s <= t_hit for s in run])
+            runs = {}
             for kind in totals:
                 pipe = PerceptionPipeline(PipelineConfig(estimator=kind))
                 pipe.learn_background(learn)
-                ests = [pipe.process(s.frame).estimate for s in run]
+                runs[kind] = [pipe.process(s.frame).estimate for s in run]
+            # frames where both estimators have an estimate: the fair velocity comparison
+            common = np.array([all(runs[k][i] is not None for k in totals)
+                               for i in range(len(run))])
+            for kind in totals:
+                ests = runs[kind]
+                s_common = replay_summary(ests, (gt_t, gt_p), include=far & common)
+                stamps = [e.stamp_s for e in ests if e is not None]
                 s_far = replay_summary(ests, (gt_t, gt_p), include=far)
                 s_all = replay_summary(ests, (gt_t, gt_p), impact_plane=plane, include=before)
                 s_pend = replay_summary(
@@ -112,6 +123,8 @@ def sim_main(seeds: range) -> None:
                 m["pos"].append(s_far.position_rmse_m)
                 m["vel"].append(s_all.velocity_rmse_mps / v_imp)
                 m["velfar"].append(s_far.velocity_rmse_mps / v_imp)
+                m["velc"].append(s_common.velocity_rmse_mps / v_imp)
+                m["first"].append(stamps[0] - source.release_time_s if stamps else math.nan)
                 m["ca"].append(s_all.tti_error_s)
                 m["pend"].append(s_pend.tti_error_s)
                 m["nees"].append(s_all.nees_position)
@@ -121,6 +134,8 @@ def sim_main(seeds: range) -> None:
             vel = float(np.sqrt(np.nanmean(np.square(m["vel"]))))
             velfar = float(np.sqrt(np.nanmean(np.square(m["velfar"]))))
             totals[kind].append(velfar)
+            velc = float(np.sqrt(np.nanmean(np.square(m["velc"]))))
+            common_totals[kind].append(velc)
             ca, pend = np.array(m["ca"]), np.array(m["pend"])
 
             def tti(x: np.ndarray) -> str:
@@ -130,13 +145,17 @@ def sim_main(seeds: range) -> None:
                         f"({np.count_nonzero(np.isfinite(x))}/{len(x)})")
 
             print(f"| {dh:.2f} | {kind} | {1e3 * np.sqrt(np.nanmean(np.square(m['pos']))):.2f} "
-                  f"| {100 * velfar:.2f} | {100 * vel:.2f} | {tti(ca)} | {tti(pend)} "
-                  f"| {np.nanmean(m['nees']):.2f} "
-                  f"| {np.mean(m['n']):.1f}/{np.mean(m['of']):.1f} |")
+                  f"| {100 * velfar:.2f} | {100 * velc:.2f} | {100 * vel:.2f} | {tti(ca)} "
+                  f"| {tti(pend)} | {np.nanmean(m['nees']):.2f} "
+                  f"| {np.mean(m['n']):.1f}/{np.mean(m['of']):.1f} "
+                  f"| {1e3 * np.nanmean(m['first']):.0f} |")
     ratio = np.array(totals["finite-diff"]) / np.array(totals["kf"])
     print()
     print("finite-diff / kf velocity RMSE (beyond 0.5 m) ratio per drop height: "
           + ", ".join(f"{r:.2f}" for r in ratio) + " (target >= 2)")
+    ratio_c = np.array(common_totals["finite-diff"]) / np.array(common_totals["kf"])
+    print("same ratio on the frames where both have an estimate: "
+          + ", ".join(f"{r:.2f}" for r in ratio_c) + " (target >= 2)")
 
 
 def main() -> None:
