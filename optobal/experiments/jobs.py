@@ -361,3 +361,56 @@ register_job(
         prepare=coman_prepare,
     )
 )
+
+
+# --- paper 000: the quadruped decoupling trot -------------------------------------------
+#: Controller names of the quadruped job: the paper's method with and without region
+#: intervention control (TrotConfig.ric).
+QUADRUPED_DECOUPLING_CONTROLLERS = {"decoupling-ric": True, "decoupling": False}
+
+
+def _trot_config(partial: dict):
+    from optobal.controllers.quadruped_decoupling.trot import TrotConfig
+
+    d = dict(partial)
+    controller = d.pop("controller", "decoupling-ric")
+    if controller not in QUADRUPED_DECOUPLING_CONTROLLERS:
+        raise ConfigError(
+            f"controller={controller!r}: allowed values are "
+            f"{', '.join(QUADRUPED_DECOUPLING_CONTROLLERS)}"
+        )
+    d["ric"] = QUADRUPED_DECOUPLING_CONTROLLERS[controller]
+    return controller, TrotConfig.from_dict(d)
+
+
+def quadruped_decoupling_scenario(partial: dict) -> dict:
+    controller, config = _trot_config(partial)
+    return {"controller": controller, **config.to_dict()}
+
+
+def quadruped_decoupling_run(scenario: dict) -> dict:
+    from optobal.controllers.quadruped_decoupling.trot import run_trot
+
+    controller, config = _trot_config(scenario)
+    summary = run_trot(config).summary()
+    summary["controller"] = controller
+    return summary
+
+
+def quadruped_decoupling_parameters() -> tuple[str, ...]:
+    from optobal.controllers.quadruped_decoupling.trot import TrotConfig
+
+    return ("controller",) + tuple(
+        f.name for f in dataclasses.fields(TrotConfig) if f.name != "ric"
+    )
+
+
+register_job(
+    Job(
+        robot="quadruped_decoupling",
+        run=quadruped_decoupling_run,
+        scenario=quadruped_decoupling_scenario,
+        parameters=quadruped_decoupling_parameters,
+        controllers=lambda: tuple(QUADRUPED_DECOUPLING_CONTROLLERS),
+    )
+)
