@@ -292,7 +292,14 @@ def silhouette_measurement(
     pendulum's rod, which put rendered fits 2.3 % too far); None fits every point.
     """
     h, w = mask.shape
-    contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
+    bx, by, bw, bh = cv2.boundingRect(mask)  # trace the outline inside the blob's box only
+    if bw == 0 or bh == 0:
+        return None
+    x0, y0 = max(bx - 1, 0), max(by - 1, 0)
+    contours, _ = cv2.findContours(
+        np.ascontiguousarray(mask[y0 : min(by + bh + 1, h), x0 : min(bx + bw + 1, w)]),
+        cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE, offset=(x0, y0),
+    )
     if not contours:
         return None
     contour = max(contours, key=cv2.contourArea)

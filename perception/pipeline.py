@@ -47,7 +47,9 @@ class PipelineConfig:
     (``geometry.silhouette_measurement``), with a range sigma of at least
     silhouette_range_sigma_fraction of the range. calibrate_outline: on frames where the
     whole ball is in view with valid depth, also fit the outline and keep the ratio of the
-    depth range to the outline range (median of the last outline_calibration_frames);
+    depth range to the outline range (median of the first outline_calibration_frames
+    since the last reset: on renders the ratio is constant within 0.03 %, and fitting
+    every frame costs ~0.3 ms);
     outline measurements are then scaled by it along the ray. The outline's range bias is
     a property of the sensor and the ball's edge (on MuJoCo renders +0.5 % from the
     antialiased, tessellated edge, constant within 0.03 %), and without the calibration
@@ -245,7 +247,8 @@ class PerceptionPipeline:
                     if not (self.config.min_completeness <= ratio
                             <= self.config.max_completeness):
                         measurement = None
-                    elif silhouette and self.config.calibrate_outline and not cut:
+                    elif (silhouette and self.config.calibrate_outline and not cut
+                          and len(self._outline_ratios) < self.config.outline_calibration_frames):
                         self._calibrate_outline(frame, detection, measurement)
                 elif silhouette and not cut:  # no valid depth (inside the minimum range)
                     measurement = self._silhouette(frame, detection)
