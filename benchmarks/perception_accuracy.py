@@ -23,6 +23,8 @@ plane through the ball's rest position at the bottom of the swing, normal +x. Bo
 time-to-impact predictors are scored: the filter's constant-acceleration path and the
 pendulum prior (``prediction.time_to_plane_pendulum``, rod length 1 m). Seeds start at
 --seed-offset (default 100: held out from the seeds 0-9 the fixes were developed on).
+Also printed: the velocity RMSE on the frames where both estimators have an estimate (the
+fair KF / finite-difference comparison) and the first estimate's delay after the release.
 
     /work/venv/bin/python benchmarks/perception_accuracy.py --source sim [--seeds 10]
 """
