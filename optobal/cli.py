@@ -162,6 +162,9 @@ def build_parser() -> argparse.ArgumentParser:
     from optobal.controllers.biped_efsm.cli import add_walk_subcommand
 
     add_walk_subcommand(sub)  # walk (paper 001 biped)
+    from optobal.controllers.biped_force_distribution_stand import add_stand_parser
+
+    add_stand_parser(sub)  # stand (paper 004 biped)
     return parser
 
 
