@@ -136,6 +136,7 @@ def test_first_footstep_starts_in_ds_and_moves_the_cop_onto_the_support_foot() -
 def test_ssd_is_omitted_when_the_com_is_already_at_rest() -> None:
     m = EventFsm(EfsmParams(), 0.001, first_swing="right", n_steps=3)
     m.state, m.support, m.x_p_des = WalkState.DS, "right", 0.2
+    m._x_p_target = 0.2  # the previous DS period snapped x_p^des onto x_s (eq. 4)
     out = m.step(_both(0.1, 0.0))  # DS terminates: x_p_des == x_s
     assert out.state is WalkState.SSD
     out = m.step(_both(0.1, 0.0))  # CoM at rest: SSD's criterion holds at once
@@ -173,6 +174,17 @@ def test_after_the_last_step_the_machine_stands() -> None:
     out = m.step({"left": FsmInputs(0.05, 1.0, 0.2, Z0), "right": _both(0, 0)["right"]})
     assert out.state is WalkState.STAND
     assert EventFsm(EfsmParams(), 0.001, "left", n_steps=0).state is WalkState.STAND
+
+
+def test_double_support_ends_only_after_eq_4_snapped_the_cop_so_epsilon_was_zero() -> None:
+    """Table I's x_p^des ~ x_s: the last DS period has x_p^des = x_s (d = 0, epsilon = 0);
+    the contact switches in the next period, never while epsilon > 0."""
+    m = EventFsm(EfsmParams(), 0.001, first_swing="right", n_steps=3)
+    outs = [m.step(_both(0.1, 0.0)) for _ in range(200)]
+    i = next(k for k, o in enumerate(outs) if o.state is WalkState.SSD)
+    assert outs[i - 1].state is WalkState.DS
+    assert outs[i - 1].x_p_des == 0.2 and outs[i - 1].epsilon == 0.0
+    assert outs[i - 2].epsilon > 0.0  # the ramp before it (d < d_thr)
 
 
 def test_without_epsilon_it_is_always_one() -> None:
@@ -406,6 +418,45 @@ def test_summary_has_the_common_runner_row_shape(five_steps) -> None:
     assert len(row["scenario_hash"]) == 16
     assert all(isinstance(v, float) for v in row["metrics"].values())
     assert WalkConfig.from_dict(row["scenario"]) == five_steps.config
+
+
+def test_epsilon_unloads_the_foot_before_the_contact_switch_and_without_it_not() -> None:
+    """Section IV-B / appendix C with the paper's f_c^cor objective: at the last DS period
+    the expected force on the foot being unloaded is ~0 with epsilon and tens of N without
+    (the least-tangential split still gives that foot part of the friction and yaw)."""
+    cfg = WalkConfig(scenario="forward", steps=2, seed=1, duration_s=0.9)
+    with_eps = run_walk(cfg).metrics["unloading_force_at_switch_max_n"]
+    without = run_walk(dataclasses.replace(cfg, epsilon=False)).metrics
+    assert with_eps < 1.0
+    assert without["unloading_force_at_switch_max_n"] > 20.0
+
+
+def test_the_friction_weighted_split_already_unloads_the_foot_so_epsilon_adds_nothing() -> None:
+    """Why the two runs looked the same before: the per-normal-force objective (ours, now
+    only in STAND) drives the unloading foot's wrench to zero by itself."""
+    from optobal.controllers.biped_efsm.params import WbcParams
+
+    cfg = WalkConfig(scenario="forward", steps=2, seed=1, epsilon=False, duration_s=0.9)
+    m = run_walk(cfg, wbc_params=WbcParams(ds_distribution="friction")).metrics
+    assert m["unloading_force_at_switch_max_n"] < 10.0
+
+
+def test_common_runner_scenario_is_validated_flat_and_run_job_returns_the_summary() -> None:
+    from optobal.controllers.biped_efsm import walk
+
+    assert walk.CONTROLLERS == ("efsm_oswbc", "efsm_oswbc_no_epsilon")
+    full = walk.scenario_from_dict({"controller": "efsm_oswbc_no_epsilon", "scenario": "push"})
+    assert full["epsilon"] is False and full["disturbance"] == "push" and full["steps"] == 14
+    assert walk.scenario_from_dict(full) == full
+    with pytest.raises(ValueError, match="controller"):
+        walk.scenario_from_dict({"controller": "mpc"})
+    with pytest.raises(ValueError, match="epsilon"):
+        walk.scenario_from_dict({"controller": "efsm_oswbc", "epsilon": False})
+    with pytest.raises(ValueError, match="speed"):
+        walk.scenario_from_dict({"speed": 1.0})
+    row = walk.run_job(walk.scenario_from_dict({"scenario": "stand", "duration_s": 0.05}))
+    assert row["controller"] == "efsm_oswbc" and row["scenario"]["scenario"] == "stand"
+    assert row["outcome"] == "survived"
 
 
 @pytest.mark.parametrize(

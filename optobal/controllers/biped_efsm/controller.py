@@ -119,6 +119,8 @@ class Telemetry(NamedTuple):
     cop_desired: Array  # (2,) x_p^des in world xy [m]
     balancing: bool  # F_3^bal applied this period
     torque: Array  # (12,) reference torque Gamma (before the actuator clip) [N m]
+    torque_swing: Array  # (12,) the swing-foot task's part of Gamma_2 (eq. 11) [N m]
+    unloading_force_n: float  # DS: |expected force| on the foot being unloaded (eq. 8) [N]
     swing_force: Array  # (6,) epsilon F_s after saturation
     wbc_time_s: float  # wall time of this control step [s]
 
@@ -270,6 +272,8 @@ class EfsmWalkingController:
             swing_force = out.epsilon * np.clip(f2[3:], -lim, lim)
             f2[3:] = swing_force
         gamma2 = m1.n_tilde_t @ (m2.jt_tilde_t @ f2)
+        # the swing-foot part of Gamma_2 (eq. 11), kept apart for the transition metrics
+        gamma_swing = m1.n_tilde_t @ (m2.jt_tilde_t[:, 3:] @ f2[3:]) if single else np.zeros(dyn.k)
         # --- task 3: upper-body roll and pitch
         a3_ref = p.kp * rot_err[:2] - p.kv * kin.ub_omega[:2]
         f3 = m3.lam @ (a3_ref - bias(j3, kin.ub_bias[:2]))
@@ -311,8 +315,9 @@ class EfsmWalkingController:
         if not single and cd.v2.shape[1] == 6:
             lam_pred = cd.lambda_0 - cd.g_map @ (gamma_t + cd.gamma_gc)
             k_world = wbc.grasp_map(points, np.zeros(3), np.eye(3))
+            per_fz = out.state is WalkState.STAND or p.ds_distribution == "friction"
             lam_opt = wbc.min_tangential_distribution(
-                lam_pred, k_world, p.normal_force_weight, p.contact_length_m
+                lam_pred, k_world, p.normal_force_weight, p.contact_length_m, per_fz
             )
             eps = out.epsilon if out.state is WalkState.DS else 1.0
             f_cor = eps * lam_opt[:6] - lam_pred[:6]  # the unloading foot: contacts[0]
@@ -341,6 +346,8 @@ class EfsmWalkingController:
             cop_desired=cop_des,
             balancing=balancing,
             torque=gamma,
+            torque_swing=gamma_swing,
+            unloading_force_n=float(np.linalg.norm(lam_exp[:3])) if not single else math.nan,
             swing_force=swing_force,
             wbc_time_s=time.perf_counter() - t0,
         )

@@ -109,10 +109,14 @@ def ssa_terminated(x_cp: float, x_s: float, r_m: float) -> bool:
     return x_cp >= x_s - r_m
 
 
-def ds_terminated(x_p_des: float, x_s: float, delta_m: float) -> bool:
-    """DS ends when x_p^des ~ x_s: within the step Delta x_p^des of eq. 4 (eq. 4 snaps it to
-    x_s there; x_s is measured and moves by micrometres, so "==" would never hold)."""
-    return abs(x_s - x_p_des) <= delta_m
+def ds_terminated(x_p_des: float, x_p_target: float) -> bool:
+    """DS ends when x_p^des ~ x_s (Table I): when eq. 4 has snapped x_p^des onto its target
+    x_s in the previous period (|delta| <= Delta x_p^des), i.e. when d = 0 and epsilon = 0
+    there. Ending one period earlier, at |x_s - x_p^des| <= Delta x_p^des before the snap,
+    would switch the contact while epsilon is still up to Delta / d_thr = 0.14 at 1 kHz
+    (the unloading foot's target wrench not yet zero). x_s is measured and moves by
+    micrometres between periods, so the test is against the target of the snap."""
+    return abs(x_p_target - x_p_des) <= 1e-12
 
 
 # --- the machine -----------------------------------------------------------------------
@@ -170,6 +174,7 @@ class EventFsm:
         self.support = first_swing
         self.steps_landed = 0
         self.x_p_des: float | None = None  # set from the CoM at the first period
+        self._x_p_target = math.nan  # eq. 4's target in the previous DS period
 
     def _target(self, inputs: FsmInputs, x_cp: float) -> float:
         """Where the DS moves the CoP: the next support foot (eq. 4). In STAND (ours) a
@@ -195,7 +200,7 @@ class EventFsm:
             self.state, transitioned = WalkState.DS, True
             if self.steps_landed >= self.n_steps:
                 self.state = WalkState.STAND
-        elif self.state is WalkState.DS and ds_terminated(self.x_p_des, inp.x_s, self.delta_m):
+        elif self.state is WalkState.DS and ds_terminated(self.x_p_des, self._x_p_target):
             self.support = other_side(self.support)
             self.state, transitioned, footstep = WalkState.SSD, True, True
             inp = inputs_by_support[self.support]
@@ -204,9 +209,8 @@ class EventFsm:
         if self.state in (WalkState.SSD, WalkState.SSA):
             self.x_p_des = desired_cop_single_support(inp.x_m, p.zeta_m)
         else:
-            self.x_p_des = desired_cop_double_support(
-                self.x_p_des, self._target(inp, x_cp), self.delta_m
-            )
+            self._x_p_target = self._target(inp, x_cp)
+            self.x_p_des = desired_cop_double_support(self.x_p_des, self._x_p_target, self.delta_m)
         if p.use_epsilon:
             d = transition_distance(self.state, inp.x_s, self.x_p_des, x_cp, p.r_m)
             epsilon = transition_parameter(d, p.d_thr_m)

@@ -51,6 +51,9 @@ PENDULUM_BODY = "pendulum"
 OBSTACLE_GEOM = "obstacle"
 
 
+DS_DISTRIBUTIONS = ("paper", "friction")
+
+
 def sole_site(side: str) -> str:
     return f"{side}_sole"
 
@@ -136,12 +139,21 @@ class WbcParams:
     # Relative eigenvalue below which W (appendix C) counts as rank deficient.
     rank_tolerance: float = 1e-9
     balancing: bool = True
+    # f_c^cor's target distribution in DS (appendix C): "paper" = [35]'s least tangential
+    # force and moment, the same weights for both feet (epsilon then unloads the foot);
+    # "friction" (ours) = per unit of each foot's normal force. STAND always uses
+    # "friction" (a long double support: a lightly loaded foot must not slide).
+    ds_distribution: str = "paper"
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            if f.name == "balancing":
+            if f.name in ("balancing", "ds_distribution"):
                 continue
             _finite_positive(f.name, getattr(self, f.name))
+        if self.ds_distribution not in DS_DISTRIBUTIONS:
+            raise ValueError(
+                f"ds_distribution must be one of {DS_DISTRIBUTIONS}, got {self.ds_distribution!r}"
+            )
         if self.swing_land_m >= self.swing_raise_m:
             raise ValueError(
                 f"swing_land_m must be < swing_raise_m ({self.swing_raise_m}), "

@@ -228,7 +228,8 @@ def run_walk(
 
     rec: dict[str, list] = {k: [] for k in (
         "t", "state", "support", "x_p_des", "x_cp", "x_m", "xd_m", "x_s", "epsilon", "com",
-        "cop_expected", "cop_measured", "cop_desired", "torque", "sole_r", "sole_l",
+        "cop_expected", "cop_measured", "cop_desired", "torque", "torque_swing",
+        "unloading_force_n", "sole_r", "sole_l",
         "swing_target", "balancing", "wbc_s", "push_n", "obstacle_force_n", "ball_force_n",
     )}  # fmt: skip
     landings: list[dict[str, Any]] = []
@@ -299,6 +300,7 @@ def run_walk(
             ("x_cp", tl.x_cp), ("x_m", tl.x_m), ("xd_m", tl.xd_m), ("x_s", tl.x_s),
             ("epsilon", tl.epsilon), ("com", tl.com), ("cop_expected", tl.cop_expected),
             ("cop_measured", cop_meas), ("cop_desired", tl.cop_desired), ("torque", tl.torque),
+            ("torque_swing", tl.torque_swing), ("unloading_force_n", tl.unloading_force_n),
             ("sole_r", data.site_xpos[sole_ids["right"]].copy()),
             ("sole_l", data.site_xpos[sole_ids["left"]].copy()),
             ("swing_target", tl.swing_target), ("balancing", tl.balancing),
@@ -405,12 +407,30 @@ def _metrics(
         near = [jumps[max(0, c - w) : c + w].max() for c in change if c < jumps.size]
         m["transition_torque_jump_max_n_m"] = float(np.max(near)) if near else nan
         m["transition_torque_jump_median_n_m"] = float(np.median(near)) if near else nan
+        # per kind of contact switch: the jump in the period of the switch
+        for kind, (a, b) in (("ds_to_ssd", ("DS", "SSD")), ("ssa_to_ds", ("SSA", "DS"))):
+            at = [jumps[c - 1] for c in change if s["state"][c - 1] == a and s["state"][c] == b]
+            m[f"{kind}_torque_jump_max_n_m"] = float(np.max(at)) if at else nan
         m["torque_jump_max_n_m"] = float(jumps.max())
         m["peak_torque_n_m"] = float(np.abs(tau).max())
+    # what epsilon removes (section IV-B, appendix C): the expected force on the foot that
+    # is unloaded, in the last DS period before the contact switch
+    ends = [
+        s["unloading_force_n"][c - 1]
+        for c in np.flatnonzero(s["state"][1:] != s["state"][:-1]) + 1
+        if s["state"][c - 1] == "DS" and s["state"][c] == "SSD"
+    ]
+    m["unloading_force_at_switch_max_n"] = float(np.max(ends)) if ends else nan
     m["balancing_fraction"] = float(np.mean(s["balancing"])) if t.size else nan
     m["wbc_step_ms_mean"] = float(np.mean(s["wbc_s"]) * 1e3) if t.size else nan
     m["physics_step_ms_mean"] = physics_s / max(t.size, 1) * 1e3
     m["obstacle_force_max_n"] = float(s["obstacle_force_n"].max()) if t.size else 0.0
+    # the sustained push of a blocked swing foot (what the swing-force bound limits; the
+    # max is the impact when the foot meets the face): median over the samples in contact
+    touching = s["obstacle_force_n"] > 1.0
+    m["obstacle_force_median_n"] = (
+        float(np.median(s["obstacle_force_n"][touching])) if touching.any() else 0.0
+    )
     m["ball_force_max_n"] = float(s["ball_force_n"].max()) if t.size else 0.0
     m["right_foot_max_x_m"] = float(s["sole_r"][:, 0].max()) if t.size else nan
     m["com_final_x_m"] = float(s["com"][-1, 0]) if t.size else nan
@@ -424,3 +444,42 @@ def _metrics(
                 default=nan,
             )  # fmt: skip
     return m
+
+
+# --- common runner ------------------------------------------------------------------------
+#: Controller names for the common runner: the paper's E-FSM + OS-WBC with the
+#: state-transition parameter epsilon (section IV-B) and without it (section VI-D-1).
+CONTROLLERS = (CONTROLLER_NAME, f"{CONTROLLER_NAME}_no_epsilon")
+_CONTROLLER_EPSILON = {CONTROLLERS[0]: True, CONTROLLERS[1]: False}
+
+
+def _config_from_flat(flat: dict[str, Any]) -> tuple[str, WalkConfig]:
+    d = dict(flat)
+    controller = d.pop("controller", CONTROLLERS[0])
+    if controller not in _CONTROLLER_EPSILON:
+        raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
+    epsilon = _CONTROLLER_EPSILON[controller]
+    if "epsilon" in d and bool(d["epsilon"]) != epsilon:
+        raise ValueError(
+            f"epsilon={d['epsilon']!r} contradicts controller={controller!r} "
+            f"(which sets epsilon={epsilon})"
+        )
+    d["epsilon"] = epsilon
+    return controller, WalkConfig.from_dict(d)
+
+
+def scenario_from_dict(partial: dict[str, Any]) -> dict[str, Any]:
+    """A validated full flat scenario from a partial one: {"controller": one of
+    CONTROLLERS, **WalkConfig fields}, defaults resolved (per-scenario steps, disturbance).
+    Raises ValueError naming the offending field."""
+    controller, config = _config_from_flat(partial)
+    return {"controller": controller, **config.as_dict()}
+
+
+def run_job(scenario: dict[str, Any]) -> dict[str, Any]:
+    """Common-runner entry: a full flat scenario (see scenario_from_dict) ->
+    run_walk(...).summary() with its "controller" set to the scenario's controller."""
+    controller, config = _config_from_flat(scenario)
+    summary = run_walk(config).summary()
+    summary["controller"] = controller
+    return summary

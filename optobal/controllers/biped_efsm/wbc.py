@@ -185,14 +185,22 @@ def redistribution_torque(v2: Array, g_map: Array, select: Array, f_cor: Array) 
 
 
 def min_tangential_distribution(
-    wrenches: Array, k_world: Array, normal_weight: float, contact_length_m: float
+    wrenches: Array,
+    k_world: Array,
+    normal_weight: float,
+    contact_length_m: float,
+    per_normal_force: bool = True,
 ) -> Array:
     """The foot wrenches of least tangential force and moment that keep the resultant
-    k_world @ wrenches (the objective of [35] used for f_c^cor). (c,) -> (c,).
+    k_world @ wrenches (the objective of [35] used for f_c^cor, appendix C). (c,) -> (c,).
 
-    Two weighted least-norm passes: the first splits the load; the second weighs each
-    foot's tangential force and moment per unit of its own normal force (friction and
-    CoP use, ours), so a lightly loaded foot is not asked for half the friction.
+    per_normal_force False: the paper's objective, one weighted least-norm pass with the
+    same weights for both feet. Its unloading foot keeps a share of the tangential force
+    and yaw moment up to the contact switch; epsilon (section IV-B) is what drives that
+    foot's target wrench to zero. per_normal_force True (ours, STAND): a second pass weighs
+    each foot's tangential force and moment per unit of its own normal force (friction
+    and CoP use), so a lightly loaded foot is not asked for half the friction; it already
+    unloads the foot as the CoP reaches the other one, leaving epsilon nothing to do.
     """
     c = wrenches.shape[0]
     n_feet = c // 6
@@ -205,6 +213,8 @@ def min_tangential_distribution(
         return kd.T @ np.linalg.solve(kd @ k_world.T, k_world @ wrenches)
 
     first = solve(np.ones(n_feet))
+    if not per_normal_force:
+        return first
     fz = np.array([first[6 * i + 2] for i in range(n_feet)])
     total = max(float(fz.sum()), 1e-6)
     share = np.clip(fz / total, 0.02, 1.0)
