@@ -483,3 +483,148 @@ def test_feed_forward_trot_on_flat_ground_walks_one_metre_without_falling():
     assert travelled >= 1.0
     assert abs(run.base_pos_m[-1, 1]) < 0.05
     assert run.tilt_rad.max() < 0.1
+
+
+# --- step traversal fixes, zmp-ground, moments, reductions, experiment ----------------
+
+
+def test_footholds_with_an_edge_margin_keep_off_the_step_edge():
+    from optobal.controllers.quadruped_zmp3d.gait import foothold_on_edge
+
+    terrain = make_terrain("step")
+    assert foothold_on_edge(terrain, 0.48, 0.15, 0.06)
+    assert not foothold_on_edge(terrain, 0.40, 0.15, 0.06)
+    plan = plan_trot_footholds(terrain, GEOMETRY, GaitParams(n_steps=16, edge_margin_m=0.06))
+    x = plan.footholds[1:, :, 0]
+    assert np.min(np.abs(x - terrain.edge_x_m)) >= 0.06 - 1e-9
+    regular = plan_trot_footholds(terrain, GEOMETRY, GaitParams(n_steps=16))
+    assert np.min(np.abs(regular.footholds[1:, :, 0] - terrain.edge_x_m)) < 0.06
+
+
+def test_vertical_landing_puts_the_last_waypoint_straight_above_the_foothold():
+    p0, p1 = np.array([0.0, 0.1, 0.0]), np.array([0.16, 0.1, 0.1])
+    wps = swing_waypoints(p0, p1, 0.1, vertical_landing=True)
+    np.testing.assert_allclose(wps[3, :2], p1[:2])
+    assert wps[3, 2] > p1[2] + 0.01
+    np.testing.assert_allclose(wps[[0, 1, 2, 4]], swing_waypoints(p0, p1, 0.1)[[0, 1, 2, 4]])
+
+
+def test_constant_velocity_swing_keeps_its_ends_and_has_constant_phase_speed_mid_swing():
+    from optobal.controllers.quadruped_zmp3d.swing import constant_velocity_warp
+
+    tau = np.linspace(0.0, 1.0, 401)
+    s, ds, dds = constant_velocity_warp(tau)
+    assert s[0] == 0.0 and abs(s[-1] - 1.0) < 1e-12 and ds[0] == 0.0 and ds[-1] == 0.0
+    mid = (tau > 0.26) & (tau < 0.74)
+    np.testing.assert_allclose(ds[mid], 4.0 / 3.0)
+    np.testing.assert_allclose(dds[mid], 0.0)
+    path = plan_swing(
+        np.zeros(3), np.array([0.16, 0.0, 0.0]), 0.0, 0.4, make_terrain("flat"),
+        profile="constant_velocity",
+    )  # fmt: skip
+    t = np.linspace(0.01, 0.39, 50)
+    fd = (path(t + 1e-6) - path(t - 1e-6)) / 2e-6
+    np.testing.assert_allclose(path(t, 1), fd, atol=1e-5)
+    np.testing.assert_allclose(path(0.4), [0.16, 0.0, 0.0], atol=1e-12)
+
+
+def test_joint_targets_do_not_jump_when_a_foot_passes_over_the_step_edge():
+    plan = plan_trot(make_terrain("step"), GEOMETRY, GaitParams(n_steps=16, edge_margin_m=0.06))
+    t = np.arange(0.0, plan.timeline.duration_s, 0.002)
+    q = np.array([plan.joint_targets(float(ti)) for ti in t])
+    assert np.max(np.abs(np.diff(q, axis=0))) < 0.01  # < 5 rad/s at every sample
+
+
+def test_zmp_ground_plans_the_zmp_on_z0_and_tumbles_more_than_zmp3d_on_the_step():
+    from optobal.controllers.quadruped_zmp3d.moments import point_mass_moments
+
+    terrain = make_terrain("step")
+    gait = GaitParams(n_steps=16, edge_margin_m=0.06)
+    p3 = plan_trot(terrain, GEOMETRY, gait)
+    pg = plan_trot(terrain, GEOMETRY, gait, method="zmp-ground")
+    assert np.all(pg.cog.zmp_reference_m[:, 2] == 0.0)
+    np.testing.assert_allclose(pg.cog.zmp_reference_m[:, :2], p3.cog.zmp_reference_m[:, :2])
+    s3, sg = point_mass_moments(p3).stats(), point_mass_moments(pg).stats()
+    assert sg["m13_rms_nm"] + sg["m24_rms_nm"] > 1.5 * (s3["m13_rms_nm"] + s3["m24_rms_nm"])
+
+
+def test_multibody_moment_of_the_planned_trot_is_small_and_larger_than_the_point_mass_one():
+    from optobal.controllers.quadruped_zmp3d.moments import multibody_moments, point_mass_moments
+
+    plan = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=4))
+    mb, pm = multibody_moments(plan).stats(), point_mass_moments(plan).stats()
+    assert pm["m13_max_abs_nm"] < 0.15
+    assert 0.2 < mb["m13_max_abs_nm"] < 3.0
+
+
+def test_doubling_the_step_time_reduces_the_planned_multibody_moment():
+    from optobal.controllers.quadruped_zmp3d.moments import multibody_moments
+
+    fast = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=4))
+    slow = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=4, step_time_s=0.8))
+    f, s = multibody_moments(fast).stats(), multibody_moments(slow).stats()
+    # The swing-driven (dynamic) part: std. The mean is the static offset of the legs'
+    # CoM from the planned point mass, the same at any speed.
+    assert s["m13_std_nm"] < 0.6 * f["m13_std_nm"]
+
+
+def test_roll_adjustment_does_not_increase_the_planned_multibody_moment():
+    from optobal.controllers.quadruped_zmp3d.moments import (
+        multibody_moments,
+        plan_with_roll_adjustment,
+    )
+
+    plan = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=2, dwell_s=0.2))
+    rolled = plan_with_roll_adjustment(plan)
+    assert any(abs(r) > 1e-3 for r in rolled.roll_rad)
+    m0, m1 = multibody_moments(plan), multibody_moments(rolled)
+    before = np.nansum(m0.m13_nm**2) + np.nansum(m0.m24_nm**2)
+    after = np.nansum(m1.m13_nm**2) + np.nansum(m1.m24_nm**2)
+    assert after <= 1.01 * before
+
+
+def test_sag_compensation_removes_the_knee_deflection_of_a_standing_robot():
+    from optobal.controllers.quadruped_zmp3d.simulate import run_trot
+
+    plan = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=2, dwell_s=0.5))
+    plain = run_trot(plan, extra_time_s=0.0, record_every=100)
+    comp = run_trot(plan, extra_time_s=0.0, record_every=100, sag_compensation=True)
+    i = np.searchsorted(plain.t_s, 0.4)
+    sag_plain = plain.planned_base_pos_m[i, 2] - plain.base_pos_m[i, 2]
+    sag_comp = comp.planned_base_pos_m[i, 2] - comp.base_pos_m[i, 2]
+    assert sag_comp < 0.6 * sag_plain
+
+
+def test_trot_config_names_a_bad_field_and_hashes_stably():
+    from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, scenario_from_dict
+
+    with pytest.raises(ValueError, match="terrain"):
+        TrotConfig(terrain="moon")
+    with pytest.raises(ValueError, match="method"):
+        TrotConfig(method="zmp2d")
+    with pytest.raises(ValueError, match="body_feedback_gain"):
+        TrotConfig(body_feedback_gain=2.0)
+    with pytest.raises(ValueError, match="unknown parameter"):
+        scenario_from_dict({"speed": 1})
+    assert TrotConfig().hash() == TrotConfig.from_dict(TrotConfig().to_dict()).hash()
+    assert TrotConfig().hash() != TrotConfig(method="zmp-ground").hash()
+
+
+def test_run_job_returns_the_common_summary_row_for_a_short_flat_trot():
+    from optobal.controllers.quadruped_zmp3d.experiment import run_job
+
+    row = run_job({"terrain": "flat", "n_steps": 2})
+    assert set(row) >= {"robot", "controller", "scenario", "scenario_hash", "outcome",
+                        "reason", "metrics", "wall_time_s", "sim_time_s"}  # fmt: skip
+    assert row["robot"] == "quadruped_zmp3d" and row["outcome"] == "survived"
+    assert all(isinstance(v, float) for v in row["metrics"].values())
+
+
+def test_a_lateral_impulse_pushes_the_trotting_body_sideways():
+    from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, run_experiment
+
+    quiet = run_experiment(TrotConfig(terrain="flat", n_steps=4))
+    pushed = run_experiment(
+        TrotConfig(terrain="flat", n_steps=4, disturbance="lateral", disturbance_time_s=1.2)
+    )
+    assert pushed.run.base_pos_m[-1, 1] - quiet.run.base_pos_m[-1, 1] > 0.01

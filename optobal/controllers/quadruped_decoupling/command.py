@@ -16,7 +16,11 @@ from .trot import DISTURBANCES, ROBOT, TrotConfig, run_trot
 def add_trot_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``trot`` on the run_experiment subparsers."""
     p = sub.add_parser("trot", help="a quadruped trot (paper 000: decoupling + RIC)")
-    p.add_argument("--robot", default=ROBOT, help=f"robot (only {ROBOT!r} trots)")
+    p.add_argument("--robot", default=ROBOT, choices=[ROBOT, "quadruped_zmp3d"],
+                   help=f"robot (default {ROBOT!r})")  # fmt: skip
+    from optobal.controllers.quadruped_zmp3d.command import add_arguments
+
+    add_arguments(p)  # --terrain, --method, ... (paper 002)
     p.add_argument("--no-ric", action="store_true", help="without region intervention")
     p.add_argument("--speed", type=float, default=0.5, metavar="M_S",
                    help="commanded average speed [m/s] (default 0.5)")  # fmt: skip
@@ -35,6 +39,10 @@ def add_trot_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def cmd_trot(args: argparse.Namespace) -> int:
+    if args.robot == "quadruped_zmp3d":
+        from optobal.controllers.quadruped_zmp3d.command import cmd_trot as cmd_zmp3d
+
+        return cmd_zmp3d(args)
     from optobal.experiments.output import prepare_out_dir, write_json_atomic
 
     from .figures import plot_forces, plot_states

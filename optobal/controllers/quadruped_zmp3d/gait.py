@@ -19,6 +19,14 @@ from .zmp import cart_table_matrices, optimal_zmp_tracking
 # intersecting 3D lines [m] (well below any terrain feature we model).
 SKEW_TOLERANCE_M = 1e-9
 
+# A foothold is "on an edge" when the terrain within edge_margin_m deviates from the
+# plane through the foothold (its local gradient) by more than this [m]: a third of the
+# 2 cm foot radius, so the sphere rests on one planar patch.
+EDGE_TOLERANCE_M = 0.007
+# Footholds on an edge are moved along x by up to this much, in 1 cm steps [m].
+EDGE_SEARCH_M = 0.12
+EDGE_SEARCH_STEP_M = 0.01
+
 # Largest hip-to-foot-centre distance the planner allows, as a fraction of the
 # straight leg: keeps the knee off its singular straight pose.
 REACH_FRACTION = 0.95
@@ -98,6 +106,58 @@ def validate_footstep_plan(plan: FootstepPlan, geometry: RobotGeometry, gait: Ga
                 )
 
 
+def foothold_on_edge(terrain: Terrain, x_m: float, y_m: float, margin_m: float) -> bool:
+    """Whether the terrain within margin_m of (x_m, y_m) leaves the tangent plane at the
+    foothold by more than EDGE_TOLERANCE_M (a step edge, a kink or a sharp ripple)."""
+    if margin_m <= 0.0:
+        return False
+    r = np.linspace(0.0, margin_m, 7)[1:]
+    ang = np.linspace(0.0, 2.0 * np.pi, 12, endpoint=False)
+    dx = (r[:, None] * np.cos(ang)[None, :]).ravel()
+    dy = (r[:, None] * np.sin(ang)[None, :]).ravel()
+    z0 = float(terrain.height(x_m, y_m))
+    # The plane's slope from a coarse central difference (a finer one at a kink would
+    # see one side only).
+    g = terrain.gradient(x_m, y_m, dx_m=0.5 * margin_m)
+    plane = z0 + g[0] * dx + g[1] * dy
+    dev = np.abs(terrain.height(x_m + dx, y_m + dy) - plane)
+    return bool(dev.max() > EDGE_TOLERANCE_M)
+
+
+def keep_off_edges(
+    footholds: np.ndarray, terrain: Terrain, margin_m: float, moved_legs: np.ndarray
+) -> np.ndarray:
+    """Footholds (n + 1, 4, 3) with every foothold of a swinging leg that lies on an edge
+    (``foothold_on_edge``) moved along x to the nearest position off it, trying
+    +-1 cm, +-2 cm, ... up to EDGE_SEARCH_M, nearer-to-the-hip-start first (backward
+    first). moved_legs (n, 4) bool: which legs land in each step; stance feet keep
+    their footholds. Heights are re-read from the terrain. Raises ValueError if no
+    position within the search range is off the edge.
+    """
+    f = np.array(footholds, dtype=float)
+    n = f.shape[0] - 1
+    offsets = [0.0]
+    for k in range(1, int(round(EDGE_SEARCH_M / EDGE_SEARCH_STEP_M)) + 1):
+        offsets += [-k * EDGE_SEARCH_STEP_M, k * EDGE_SEARCH_STEP_M]
+    for k in range(1, n + 1):
+        for leg in range(4):
+            if not moved_legs[k - 1, leg]:
+                f[k, leg] = f[k - 1, leg]
+                continue
+            x, y = f[k, leg, 0], f[k, leg, 1]
+            for off in offsets:
+                if not foothold_on_edge(terrain, x + off, y, margin_m):
+                    f[k, leg, 0] = x + off
+                    break
+            else:
+                raise ValueError(
+                    f"infeasible footstep plan: no foothold within {EDGE_SEARCH_M} m of "
+                    f"x = {x:.3f} m for leg {leg + 1} in step {k} is {margin_m} m off an edge"
+                )
+            f[k, leg, 2] = float(terrain.height(f[k, leg, 0], y))
+    return f
+
+
 def plan_trot_footholds(
     terrain: Terrain,
     geometry: RobotGeometry,
@@ -112,7 +172,8 @@ def plan_trot_footholds(
     stride_m, and the last step moves the trailing diagonal by d so that the robot ends
     square. Foothold heights come from the terrain (the paper's "expert" footstep
     choice is replaced by this regular pattern). Raises ValueError if a step is longer
-    than the leg reach (``validate_footstep_plan``).
+    than the leg reach (``validate_footstep_plan``). With gait.edge_margin_m > 0 the
+    landing footholds are moved off edges (``keep_off_edges``; ours, not the paper's).
     """
     hips = geometry.hip_offsets_m()
     d = 0.5 * gait.stride_m
@@ -129,6 +190,11 @@ def plan_trot_footholds(
         for leg in swing:
             f[k, leg, 0] = start_xy_m[0] + hips[leg, 0] + advance
     f[..., 2] = terrain.height(f[..., 0], f[..., 1])
+    if gait.edge_margin_m > 0.0:
+        moved = np.zeros((n, 4), dtype=bool)
+        for k, pair in enumerate(pairs):
+            moved[k, list(pair)] = True
+        f = keep_off_edges(f, terrain, gait.edge_margin_m, moved)
     plan = FootstepPlan(f, tuple(pairs))
     validate_footstep_plan(plan, geometry, gait)
     return plan
@@ -355,4 +421,70 @@ def plan_cog(
         acc[:, axis] = sol.states[:, 2]
         jerk[:, axis] = sol.jerk
         zmp[:, axis] = sol.output
+    return CogPlan(t, pos, vel, acc, jerk, ref, zmp, omega, t_step)
+
+
+def _smoothstep5(s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Quintic 10 s^3 - 15 s^4 + 6 s^5 on [0, 1] and its first two derivatives in s."""
+    s = np.clip(s, 0.0, 1.0)
+    return (
+        s**3 * (10.0 - 15.0 * s + 6.0 * s * s),
+        30.0 * s * s * (1.0 - s) ** 2,
+        60.0 * s * (1.0 - s) * (1.0 - 2.0 * s),
+    )
+
+
+def plan_cog_ground(
+    plan: FootstepPlan, gait: GaitParams, cog_start_m: np.ndarray | None = None
+) -> CogPlan:
+    """CoG path of the zero-height-ZMP method (Kalakrishnan et al., paper ref. 13).
+
+    The ZMP is assumed on the ground plane z = 0 (P_zmp,z = 0): x and y track the
+    x-y part of the same diagonal reference (eq. 20-24) on the cart-table model of
+    eq. 15 with the same omega; the CoG height is prescribed, not planned: cog_height_m
+    above the mean of the four footholds, blended between the stances before and after
+    each step by a quintic smoothstep (continuous to the acceleration). zmp_m is the
+    point mass's real ZMP on z = 0 (where its gravito-inertial line meets the plane);
+    zmp_reference_m has z = 0.
+    """
+    timeline = Timeline(gait.dwell_s, gait.step_time_s, plan.n_steps)
+    ref_path = zmp_reference(plan, timeline)
+    t_step = gait.sample_time_s
+    n = int(round(timeline.duration_s / t_step)) + 1
+    t = np.arange(n) * t_step
+    ref = ref_path.sample(t)
+    ref[:, 2] = 0.0
+    omega = gait.omega_s2
+    g = gait.gravity_m_s2
+    h = gait.cog_height_m
+    mean_z = plan.footholds[:, :, 2].mean(axis=1)  # (n_steps + 1,)
+    if cog_start_m is None:
+        cog_start_m = np.array([ref[0, 0], ref[0, 1], h + mean_z[0]])
+    a_d, b_d, c_d = cart_table_matrices(t_step, omega)
+    pos = np.zeros((n, 3))
+    vel = np.zeros((n, 3))
+    acc = np.zeros((n, 3))
+    jerk = np.zeros((n, 3))
+    for axis in range(2):
+        x0 = np.array([cog_start_m[axis], 0.0, 0.0])
+        sol = optimal_zmp_tracking(
+            x0, ref[:, axis], ref[-1, axis], a_d, b_d, c_d, gait.q_weight, gait.r_weight
+        )
+        pos[:, axis], vel[:, axis], acc[:, axis] = sol.states.T
+        jerk[:, axis] = sol.jerk
+    z0 = float(cog_start_m[2]) - h - mean_z[0]
+    pos[:, 2] = h + mean_z[0] + z0
+    for k in range(1, plan.n_steps + 1):
+        t0 = timeline.step_start_s(k)
+        s = (t - t0) / gait.step_time_s
+        w, dw, ddw = _smoothstep5(s)
+        dz = mean_z[k] - mean_z[k - 1]
+        pos[:, 2] += dz * w
+        inside = (s > 0.0) & (s < 1.0)
+        vel[inside, 2] += dz * dw[inside] / gait.step_time_s
+        acc[inside, 2] += dz * ddw[inside] / gait.step_time_s**2
+    jerk[:-1, 2] = np.diff(acc[:, 2]) / t_step
+    lam = pos[:, 2] / (g + acc[:, 2])
+    zmp = pos - lam[:, None] * acc
+    zmp[:, 2] = 0.0
     return CogPlan(t, pos, vel, acc, jerk, ref, zmp, omega, t_step)

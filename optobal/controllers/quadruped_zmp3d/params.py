@@ -51,6 +51,9 @@ def shank_body_name(leg: int) -> str:
 JOINT_NAMES: tuple[str, ...] = tuple(joint_name(leg, r) for leg in range(4) for r in JOINT_ROLES)
 
 
+SWING_PROFILES: tuple[str, str] = ("spline", "constant_velocity")
+
+
 def _positive(name: str, value: float) -> None:
     if not (math.isfinite(value) and value > 0.0):
         raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
@@ -143,6 +146,16 @@ class GaitParams:
     cog_height_m: float = 0.7
     min_clearance_m: float = 0.02
     gravity_m_s2: float = GRAVITY_M_S2
+    # Options beyond the paper's regular plan (all off by default = the paper's scheme):
+    # edge_margin_m: footholds are moved (by up to EDGE_SEARCH_M, gait.py) until the
+    # terrain within this horizontal distance is planar (no step edge, no kink).
+    edge_margin_m: float = 0.0
+    # vertical_landing: the last swing waypoint before touch-down sits straight above
+    # the foothold, so that a foot arriving early still lands on its foothold.
+    vertical_landing: bool = False
+    # swing_profile: "spline" (eq. 29-34) or "constant_velocity" (Table 2, method 2:
+    # the same path, traversed at constant speed between the first and last quarter).
+    swing_profile: str = "spline"
 
     def __post_init__(self) -> None:
         for name in (
@@ -161,6 +174,16 @@ class GaitParams:
         if not (math.isfinite(self.min_clearance_m) and self.min_clearance_m >= 0.0):
             raise ValueError(
                 f"min_clearance_m must be a finite number >= 0, got {self.min_clearance_m!r}"
+            )
+        if not (math.isfinite(self.edge_margin_m) and 0.0 <= self.edge_margin_m <= 0.2):
+            raise ValueError(f"edge_margin_m must lie in [0, 0.2] m, got {self.edge_margin_m!r}")
+        if not isinstance(self.vertical_landing, bool):
+            raise ValueError(
+                f"vertical_landing must be True or False, got {self.vertical_landing!r}"
+            )
+        if self.swing_profile not in SWING_PROFILES:
+            raise ValueError(
+                f"swing_profile must be one of {SWING_PROFILES}, got {self.swing_profile!r}"
             )
         if not (isinstance(self.n_steps, int) and self.n_steps >= 2):
             raise ValueError(f"n_steps must be an integer >= 2, got {self.n_steps!r}")

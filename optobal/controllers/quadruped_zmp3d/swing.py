@@ -34,7 +34,9 @@ def clamped_spline(times_s: np.ndarray, waypoints_m: np.ndarray) -> CubicSpline:
     )
 
 
-def swing_waypoints(p_start: np.ndarray, p_end: np.ndarray, height_m: float) -> np.ndarray:
+def swing_waypoints(
+    p_start: np.ndarray, p_end: np.ndarray, height_m: float, vertical_landing: bool = False
+) -> np.ndarray:
     """The five waypoints [P_i, P_midi, P_mid, P_midf, P_f] (5, 3) of eq. 29-32.
 
     P_mid = (P_i + P_f) / 2 + h n, n the unit normal of the chord in the vertical plane
@@ -54,7 +56,30 @@ def swing_waypoints(p_start: np.ndarray, p_end: np.ndarray, height_m: float) -> 
         nn = float(np.linalg.norm(normal))
         normal = ez if nn < 1e-9 else normal / nn
     mid = 0.5 * (p0 + p1) + height_m * normal
-    return np.array([p0, 0.5 * (p0 + mid), mid, 0.5 * (mid + p1), p1])
+    mid_f = 0.5 * (mid + p1)
+    if vertical_landing:
+        # Ours (not the paper's): P_midf straight above P_f, so the last quarter of the
+        # swing comes down nearly vertically and an early touch-down lands on target.
+        mid_f[:2] = p1[:2]
+    return np.array([p0, 0.5 * (p0 + mid), mid, mid_f, p1])
+
+
+def constant_velocity_warp(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Time warp s(tau) on [0, 1] of Table 2's method 2 ("a constant velocity path"):
+    constant acceleration over the first quarter, constant speed 4/3 over the middle
+    half, constant deceleration over the last quarter; s(0) = 0, s(1) = 1, s'(0) =
+    s'(1) = 0. Returns s, ds/dtau, d2s/dtau2."""
+    tau = np.clip(np.asarray(tau, dtype=float), 0.0, 1.0)
+    b, v = 0.25, 1.0 / 0.75
+    a = v / b
+    s = np.where(
+        tau < b,
+        0.5 * a * tau**2,
+        np.where(tau <= 1.0 - b, 0.5 * a * b * b + v * (tau - b), 1.0 - 0.5 * a * (1.0 - tau) ** 2),
+    )
+    ds = np.where(tau < b, a * tau, np.where(tau <= 1.0 - b, v, a * (1.0 - tau)))
+    dds = np.where(tau < b, a, np.where(tau <= 1.0 - b, 0.0, -a))
+    return s, ds, dds
 
 
 @dataclass(frozen=True)
@@ -66,14 +91,32 @@ class SwingPath:
     waypoints_m: np.ndarray
     height_m: float
     spline: CubicSpline
+    profile: str = "spline"
 
     @property
     def waypoint_times_s(self) -> np.ndarray:
         return np.linspace(self.t_start_s, self.t_end_s, 5)
 
     def __call__(self, t: float | np.ndarray, nu: int = 0) -> np.ndarray:
-        """Position (nu=0), velocity (1) or acceleration (2) at t, clipped to the swing."""
-        return self.spline(np.clip(t, self.t_start_s, self.t_end_s), nu)
+        """Position (nu=0), velocity (1) or acceleration (2) at t, clipped to the swing.
+
+        profile "constant_velocity": the spline's path at time t0 + s(tau) (t1 - t0),
+        tau the swing phase, s from ``constant_velocity_warp`` (chain rule for nu > 0).
+        """
+        tc = np.clip(t, self.t_start_s, self.t_end_s)
+        if self.profile == "spline":
+            return self.spline(tc, nu)
+        dur = self.t_end_s - self.t_start_s
+        s, ds, dds = constant_velocity_warp((tc - self.t_start_s) / dur)
+        tw = self.t_start_s + s * dur
+        if nu == 0:
+            return self.spline(tw)
+        d1 = self.spline(tw, 1)
+        ds_ = np.asarray(ds)[..., None] if np.ndim(tw) else ds
+        if nu == 1:
+            return d1 * ds_
+        dds_ = np.asarray(dds)[..., None] if np.ndim(tw) else dds
+        return self.spline(tw, 2) * ds_**2 + d1 * dds_ / dur
 
 
 def plan_swing(
@@ -85,6 +128,8 @@ def plan_swing(
     swing_height_m: float = 0.1,
     clearance_m: float = 0.02,
     foot_radius_m: float = 0.0,
+    vertical_landing: bool = False,
+    profile: str = "spline",
 ) -> SwingPath:
     """Swing path from p_start to p_end (contact points on the terrain) over
     [t_start_s, t_end_s], clearing the terrain.
@@ -105,16 +150,20 @@ def plan_swing(
         raise ValueError(f"t_end_s must exceed t_start_s, got {t_start_s}, {t_end_s}")
     times = np.linspace(t_start_s, t_end_s, 5)
     ts = np.linspace(t_start_s, t_end_s, CLEARANCE_SAMPLES)[1:-1]
-    required = required_clearance_m(ts, t_start_s, t_end_s, clearance_m)
+    tr = ts
+    if profile == "constant_velocity":  # the clearance rule follows the path, not the clock
+        s, _, _ = constant_velocity_warp((ts - t_start_s) / (t_end_s - t_start_s))
+        tr = t_start_s + s * (t_end_s - t_start_s)
+    required = required_clearance_m(tr, t_start_s, t_end_s, clearance_m)
     h = swing_height_m
     for _ in range(MAX_LIFT_ITERATIONS):
-        wps = swing_waypoints(p_start, p_end, h)
+        wps = swing_waypoints(p_start, p_end, h, vertical_landing)
         spline = clamped_spline(times, wps)
-        path = spline(ts)
+        path = SwingPath(t_start_s, t_end_s, wps, h, spline, profile)(ts)
         gap = path[:, 2] - dilated_height_m(terrain, path[:, 0], path[:, 1], foot_radius_m)
         deficit = float(np.max(required - gap))
         if deficit <= 0.0:
-            return SwingPath(t_start_s, t_end_s, wps, h, spline)
+            return SwingPath(t_start_s, t_end_s, wps, h, spline, profile)
         h += max(2.0 * deficit, LIFT_STEP_M)
         if h > 1.0:
             break

@@ -1,0 +1,281 @@
+"""The paper-002 trot as one run: config, plan, feed-forward simulation, outcome, metrics.
+
+``run_experiment(TrotConfig(...))`` plans a trot over the chosen terrain with the
+chosen CoG method, simulates it in MuJoCo and returns a ``TrotResult`` whose
+``summary()`` is the flat row of ``optobal.experiments.jobs`` (robot, controller,
+scenario, scenario_hash, outcome, reason, metrics, wall_time_s, sim_time_s).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from optobal.errors import ConfigError
+
+from .gait import FootstepPlan
+from .moments import multibody_moments, plan_with_roll_adjustment, point_mass_moments
+from .params import BASE_BODY, GaitParams
+from .simulate import TrotRun, run_trot
+from .terrain import make_terrain
+from .trot import METHODS, TrotPlan, plan_trot
+
+ROBOT = "quadruped_zmp3d"
+#: Controller names (= CoG methods) of this robot's job.
+CONTROLLERS: dict[str, str] = {
+    "zmp3d": "3D ZMP on the supporting diagonal (paper 002, eq. 12-28)",
+    "zmp-ground": "ZMP on the ground plane z = 0, prescribed CoG height (Kalakrishnan et al.)",
+}
+#: Command-line terrain names -> terrain module names ("profile" = eq. 35, Fig. 6(a)).
+TERRAIN_NAMES: dict[str, str] = {
+    "profile": "eq35",
+    "rough": "rough",
+    "step": "step",
+    "flat": "flat",
+}
+REDUCTIONS = ("none", "double_step_time", "constant_velocity_swing", "roll_adjustment")
+DISTURBANCES = ("none", "lateral")
+#: A lateral impulse is a constant force on the base over this long [s].
+IMPULSE_DURATION_S = 0.1
+#: Default lateral impulse [N s]: the humanoid's ~9 N s limit scaled by mass
+#: (10.8 / 31.2) -> 3 N s, i.e. 0.28 m/s for the 10.8 kg robot.
+DEFAULT_IMPULSE_N_S = 3.0
+MAX_STEPS = 40
+
+
+def _fail(name: str, value: Any, allowed: str) -> ConfigError:
+    return ConfigError(f"{name}={value!r}: {allowed}")
+
+
+@dataclass(frozen=True)
+class TrotConfig:
+    """One paper-002 trot (SI units). Frozen and validated; ``hash()`` is stable.
+
+    terrain: "profile" (eq. 35), "rough", "step" or "flat".
+    method: "zmp3d" or "zmp-ground" (``CONTROLLERS``).
+    n_steps: trot steps, [2, 40]. step_time_s: (0.1, 2] s (paper 0.4).
+    reduction: Table 2 method ("none", "double_step_time", "constant_velocity_swing",
+        "roll_adjustment").
+    edge_margin_m: footholds kept this far off edges, [0, 0.2] m (ours; 0.06 default).
+    vertical_landing: last swing waypoint above the foothold (ours).
+    sag_compensation: servo pre-deflection by the planned load (ours; default off: it
+        removes the early touch-downs that also steady the diagonal stance, see docs).
+    body_feedback_gain: beyond the paper, [0, 1]; 0 = the paper's feed-forward.
+    disturbance: "none" or "lateral" (impulse toward +y on the base).
+    disturbance_magnitude: impulse [N s] (None: DEFAULT_IMPULSE_N_S), >= 0.
+    disturbance_time_s: start of the disturbance [s], >= 0.
+    """
+
+    terrain: str = "step"
+    method: str = "zmp3d"
+    n_steps: int = 16
+    step_time_s: float = 0.4
+    reduction: str = "none"
+    edge_margin_m: float = 0.06
+    vertical_landing: bool = True
+    sag_compensation: bool = False
+    body_feedback_gain: float = 0.0
+    disturbance: str = "none"
+    disturbance_magnitude: float | None = None
+    disturbance_time_s: float = 3.0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.terrain not in TERRAIN_NAMES:
+            raise _fail("terrain", self.terrain, f"allowed values are {', '.join(TERRAIN_NAMES)}")
+        if self.method not in METHODS:
+            raise _fail("method", self.method, f"allowed values are {', '.join(METHODS)}")
+        if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int):
+            raise _fail("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
+        if not 2 <= self.n_steps <= MAX_STEPS:
+            raise _fail("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
+        if not (math.isfinite(self.step_time_s) and 0.1 < self.step_time_s <= 2.0):
+            raise _fail("step_time_s", self.step_time_s, "allowed range (0.1, 2] s")
+        if self.reduction not in REDUCTIONS:
+            raise _fail("reduction", self.reduction, f"allowed values are {', '.join(REDUCTIONS)}")
+        if not (math.isfinite(self.edge_margin_m) and 0.0 <= self.edge_margin_m <= 0.2):
+            raise _fail("edge_margin_m", self.edge_margin_m, "allowed range [0, 0.2] m")
+        for name in ("vertical_landing", "sag_compensation"):
+            if not isinstance(getattr(self, name), bool):
+                raise _fail(name, getattr(self, name), "must be True or False")
+        g = self.body_feedback_gain
+        if not (math.isfinite(g) and 0.0 <= g <= 1.0):
+            raise _fail("body_feedback_gain", g, "allowed range [0, 1]")
+        if self.disturbance not in DISTURBANCES:
+            raise _fail("disturbance", self.disturbance, f"allowed values are {DISTURBANCES}")
+        mag = self.disturbance_magnitude
+        if mag is None:
+            mag = DEFAULT_IMPULSE_N_S if self.disturbance == "lateral" else 0.0
+            object.__setattr__(self, "disturbance_magnitude", float(mag))
+        if not (math.isfinite(mag) and mag >= 0.0):
+            raise _fail("disturbance_magnitude", mag, "must be finite and >= 0")
+        if not (math.isfinite(self.disturbance_time_s) and self.disturbance_time_s >= 0.0):
+            raise _fail("disturbance_time_s", self.disturbance_time_s, "must be >= 0")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise _fail("seed", self.seed, "must be an integer >= 0")
+
+    @property
+    def controller(self) -> str:
+        return self.method
+
+    def gait(self) -> GaitParams:
+        step = self.step_time_s * (2.0 if self.reduction == "double_step_time" else 1.0)
+        return GaitParams(
+            step_time_s=step,
+            n_steps=self.n_steps,
+            edge_margin_m=self.edge_margin_m,
+            vertical_landing=self.vertical_landing,
+            swing_profile=(
+                "constant_velocity" if self.reduction == "constant_velocity_swing" else "spline"
+            ),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    def hash(self) -> str:
+        """16 hex digits: SHA-256 of the sorted-key JSON of ``to_dict()`` (the algorithm
+        of ``optobal.experiments.jobs.scenario_hash``)."""
+        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> TrotConfig:
+        names = [f.name for f in dataclasses.fields(cls)]
+        unknown = sorted(set(values) - set(names))
+        if unknown:
+            raise ConfigError(f"unknown parameter(s) {unknown}: allowed are {', '.join(names)}")
+        return cls(**values)
+
+
+def hand_footholds(config: TrotConfig, gait: GaitParams) -> FootstepPlan | None:
+    """Footholds for terrains the regular planner cannot handle (None: use it)."""
+    return None
+
+
+def make_plan(config: TrotConfig) -> TrotPlan:
+    """The trot plan of ``config`` (raises ValueError if infeasible)."""
+    terrain = make_terrain(TERRAIN_NAMES[config.terrain])
+    gait = config.gait()
+    plan = plan_trot(
+        terrain, gait=gait, footsteps=hand_footholds(config, gait), method=config.method
+    )
+    if config.reduction == "roll_adjustment":
+        plan = plan_with_roll_adjustment(plan)
+    return plan
+
+
+@dataclass
+class TrotResult:
+    config: TrotConfig
+    plan: TrotPlan
+    run: TrotRun
+    outcome: str
+    reason: str
+    metrics: dict[str, float]
+    wall_time_s: float
+
+    @property
+    def sim_time_s(self) -> float:
+        return float(self.run.t_s[-1]) if self.run.t_s.size else 0.0
+
+    def summary(self) -> dict[str, Any]:
+        return {
+            "robot": ROBOT,
+            "controller": self.config.controller,
+            "scenario": self.config.to_dict(),
+            "scenario_hash": self.config.hash(),
+            "outcome": self.outcome,
+            "reason": self.reason,
+            "metrics": {k: float(v) for k, v in self.metrics.items()},
+            "wall_time_s": float(self.wall_time_s),
+            "sim_time_s": self.sim_time_s,
+        }
+
+
+def _impulse_hook(config: TrotConfig):
+    if config.disturbance != "lateral":
+        return None
+    force = np.array([0.0, config.disturbance_magnitude / IMPULSE_DURATION_S, 0.0])
+    state: dict[str, int] = {}
+
+    def hook(model: mujoco.MjModel, data: mujoco.MjData, t: float) -> None:
+        base = state.setdefault("base", model.body(BASE_BODY).id)
+        on = 0.0 <= t - config.disturbance_time_s < IMPULSE_DURATION_S
+        data.xfrc_applied[base, :3] = force if on else 0.0
+
+    return hook
+
+
+def run_experiment(config: TrotConfig) -> TrotResult:
+    """Plan and simulate ``config``; deterministic."""
+    wall0 = time.perf_counter()
+    plan = make_plan(config)
+    run = run_trot(
+        plan,
+        record_every=10,
+        sag_compensation=config.sag_compensation,
+        body_feedback_gain=config.body_feedback_gain,
+        hook=_impulse_hook(config),
+    )
+    if run.warnings or not np.all(np.isfinite(run.base_pos_m)):
+        outcome, reason = "diverged", f"MuJoCo warnings x{run.warnings} or non-finite state"
+    elif run.fell:
+        outcome, reason = "fell", run.reason
+    else:
+        outcome, reason = "survived", "trotting to the end of the plan"
+    metrics = trot_metrics(plan, run)
+    return TrotResult(config, plan, run, outcome, reason, metrics, time.perf_counter() - wall0)
+
+
+def trot_metrics(plan: TrotPlan, run: TrotRun) -> dict[str, float]:
+    """The issue's metrics: point-mass ZMP tracking error, planned point-mass and
+    multibody |M13|, |M24| (peak, RMS), simulated moments, body height over terrain,
+    distance travelled against planned."""
+    cog = plan.cog
+    err = np.linalg.norm(cog.zmp_m - cog.zmp_reference_m, axis=1)
+    out: dict[str, float] = {
+        "zmp_tracking_error_rms_m": float(np.sqrt(np.mean(err**2))),
+        "zmp_tracking_error_max_m": float(err.max()),
+    }
+    for prefix, mom in (("pm", point_mass_moments(plan)), ("mb", multibody_moments(plan))):
+        st = mom.stats()
+        for key in ("m13_max_abs_nm", "m24_max_abs_nm", "m13_rms_nm", "m24_rms_nm",
+                    "m13_std_nm", "m24_std_nm", "m13_mean_nm", "m24_mean_nm"):  # fmt: skip
+            out[f"{prefix}_{key}"] = st[key]
+    for d in (13, 24):
+        m = run.moment_nm[run.moment_diagonal == d] if run.moment_diagonal.size else np.zeros(0)
+        m = m if m.size else np.zeros(1)
+        out[f"sim_m{d}_max_abs_nm"] = float(np.max(np.abs(m)))
+        out[f"sim_m{d}_rms_nm"] = float(np.sqrt(np.mean(m * m)))
+    if run.t_s.size:
+        h = run.base_pos_m[:, 2] - run.terrain_under_base_m
+        out["body_height_over_terrain_min_m"] = float(h.min())
+        out["body_height_over_terrain_max_m"] = float(h.max())
+        out["travelled_x_m"] = float(run.base_pos_m[-1, 0] - run.base_pos_m[0, 0])
+        out["planned_x_m"] = float(plan.cog.position_m[-1, 0] - plan.cog.position_m[0, 0])
+        out["climbed_z_m"] = float(run.base_pos_m[-1, 2] - run.base_pos_m[0, 2])
+        out["max_tilt_rad"] = float(run.tilt_rad.max())
+    if run.touchdown_error_m.size:
+        out["touchdown_error_rms_m"] = float(
+            np.sqrt(np.mean(np.sum(run.touchdown_error_m**2, axis=1)))
+        )
+    return out
+
+
+def run_job(scenario: dict[str, Any]) -> dict[str, Any]:
+    """For ``optobal.experiments.jobs``: flat scenario dict -> summary dict."""
+    return run_experiment(TrotConfig.from_dict(scenario)).summary()
+
+
+def scenario_from_dict(values: dict[str, Any]) -> dict[str, Any]:
+    """For ``optobal.experiments.jobs``: partial flat dict -> full validated flat dict."""
+    return TrotConfig.from_dict(values).to_dict()
