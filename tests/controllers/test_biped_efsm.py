@@ -424,16 +424,19 @@ def test_epsilon_unloads_the_foot_before_the_contact_switch_and_without_it_not()
     """Section IV-B / appendix C with the paper's f_c^cor objective: at the last DS period
     the expected force on the foot being unloaded is ~0 with epsilon and tens of N without
     (the least-tangential split still gives that foot part of the friction and yaw)."""
+    from optobal.controllers.biped_efsm.params import WbcParams
+
+    paper = WbcParams(ds_distribution="paper")
     cfg = WalkConfig(scenario="forward", steps=2, seed=1, duration_s=0.9)
-    with_eps = run_walk(cfg).metrics["unloading_force_at_switch_max_n"]
-    without = run_walk(dataclasses.replace(cfg, epsilon=False)).metrics
+    with_eps = run_walk(cfg, wbc_params=paper).metrics["unloading_force_at_switch_max_n"]
+    without = run_walk(dataclasses.replace(cfg, epsilon=False), wbc_params=paper).metrics
     assert with_eps < 1.0
     assert without["unloading_force_at_switch_max_n"] > 20.0
 
 
 def test_the_friction_weighted_split_already_unloads_the_foot_so_epsilon_adds_nothing() -> None:
-    """Why the two runs looked the same before: the per-normal-force objective (ours, now
-    only in STAND) drives the unloading foot's wrench to zero by itself."""
+    """Why the epsilon / no-epsilon runs look the same with the default split: the
+    per-normal-force objective (ours) drives the unloading foot's wrench to zero itself."""
     from optobal.controllers.biped_efsm.params import WbcParams
 
     cfg = WalkConfig(scenario="forward", steps=2, seed=1, epsilon=False, duration_s=0.9)

@@ -140,10 +140,11 @@ class WbcParams:
     rank_tolerance: float = 1e-9
     balancing: bool = True
     # f_c^cor's target distribution in DS (appendix C): "paper" = [35]'s least tangential
-    # force and moment, the same weights for both feet (epsilon then unloads the foot);
-    # "friction" (ours) = per unit of each foot's normal force. STAND always uses
-    # "friction" (a long double support: a lightly loaded foot must not slide).
-    ds_distribution: str = "paper"
+    # force and moment, the same weights for both feet (epsilon then unloads the foot, but
+    # a lightly loaded foot keeps half the friction: walking in place then falls, see the
+    # docs); "friction" (ours, default) = per unit of each foot's normal force, which
+    # unloads the foot by itself. STAND always uses "friction".
+    ds_distribution: str = "friction"
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
