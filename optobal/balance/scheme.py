@@ -73,8 +73,20 @@ class SchemeConfig:
     k_p_nominal: float = K_P_HIGH
     #: Upper clamp of k_P,max (eq. 20-22, which is unbounded at zero error) [N m/rad].
     k_p_ceiling: float = K_P_HIGH
-    #: Keep the leaned CoM this far inside the toe edge [m] (2 cm of the 13 cm toe).
+    #: Keep the leaned CoM this far inside the toe edge [m] (2 cm of the 13 cm toe). Only a
+    #: strong predicted impact asks for the full lean (`_plan_lean`): along the LIPM-shaped
+    #: reference the closed loop of eq. 5 on the SEAs overshoots a lean by ~60 % (measured
+    #: standing: 1.7 cm for 3 cm, 3.2 cm for 5 cm, over the toe for 6.5 cm; the sway mode is
+    #: damped only through the springs, raising K_D does not help), and only the impact it
+    #: braces for stops it.
     lean_margin_m: float = 0.02
+    #: The post-impact capture point must stay this far inside the back edge [m].
+    capture_margin_m: float = 0.02
+    #: CoP offset behind the start that the lean reference asks for while it accelerates the
+    #: CoM toward the ball [m] (`lipm_lean_fraction`): the start CoP is at the polygon centre,
+    #: 10 cm ahead of the heel; 9 cm, 1 cm inside the heel, is the fastest lean the support
+    #: allows (vision leaves ~0.35 s between the first estimate and the impact).
+    lean_push_m: float = 0.09
     #: Damping ratio xi_d of eq. 20 and 29 (1 in the convergent case).
     xi_d: float = 1.0
     #: "Position error equal to zero" of eq. 19: ||theta - theta_d|| over the six sagittal
@@ -185,6 +197,37 @@ def k_p_min_static(
     return hi
 
 
+def lipm_lean_fraction(t_s: float, distance_m: float, omega: float, push_m: float) -> float:
+    """Share s in [0, 1] of a lean of `distance_m` that the CoM reference has covered `t_s`
+    after the trigger: the time-optimal shape of the linear inverted pendulum with a bounded
+    CoP (x'' = omega^2 (x - p)).
+
+    Phase 1 puts the CoP `push_m` behind the start (x = push (cosh(omega t) - 1)), so the
+    capture point x + x'/omega runs toward the target; when it gets there (t1 =
+    ln(1 + D / push) / omega) phase 2 holds the CoP under the target and the CoM converges
+    to it (x = D + (x1 - D) e^(-omega (t - t1))) without overshoot. Measured standing, a
+    step of the reference instead throws the CoM over the toe for a 5 cm lean.
+    """
+    if t_s <= 0.0 or distance_m <= 0.0:
+        return 0.0
+    t1 = math.log(1.0 + distance_m / push_m) / omega
+    if t_s <= t1:
+        x = push_m * (math.cosh(omega * t_s) - 1.0)
+    else:
+        x1 = push_m * (math.cosh(omega * t1) - 1.0)
+        x = distance_m + (x1 - distance_m) * math.exp(-omega * (t_s - t1))
+    return min(max(x / distance_m, 0.0), 1.0)
+
+
+def lean_error(state: RobotState, target_xy: NDArray[np.float64]) -> float:
+    """max(|CoM - target|, |capture point - target|) on the ground [m]; the capture point
+    x + v / omega, omega = sqrt(g / z_CoM) (LIPM), says where the CoM would come to rest."""
+    omega = math.sqrt(9.81 / max(float(state.com[2]), 1e-3))
+    com = state.com[:2]
+    cp = com + state.com_velocity[:2] / omega
+    return float(max(np.linalg.norm(com - target_xy), np.linalg.norm(cp - target_xy)))
+
+
 @dataclass
 class Telemetry:
     mode: str = "idle"
@@ -192,6 +235,7 @@ class Telemetry:
     v_t_j: float = 0.0
     e_sgn: int = 0
     lean_target_x: float = math.nan
+    eq14_target_x: float = math.nan
     t_b_s: float = math.nan
 
 
@@ -220,6 +264,7 @@ class OpticalImpedanceController(BalanceController):
         self.gain_log: list[tuple[float, str, float]] = []  # (time, mode, mean sagittal K_P)
         self.lean_target_xy: NDArray[np.float64] | None = None
         self._lean_posture = None
+        self._lean_start_s: float | None = None
         self._forced_lean: NDArray[np.float64] | None = None
 
     # --- setup ------------------------------------------------------------------------
@@ -258,10 +303,10 @@ class OpticalImpedanceController(BalanceController):
         self.rise_allowance_j = 0.1 * self.supervisor.config.energy_deadband_j
         self.k_scalar = self.k_scalar_nominal
         self._k_p = self._gains(self.k_scalar)
+        self._v_prev: float | None = None
         self._set_reference(self.ds.home, state)
         self._next_tick = -math.inf
         self._next_energy = -math.inf
-        self._v_prev: float | None = None
         self._last_e_sgn = -1
         return self._tau_hold
 
@@ -270,13 +315,44 @@ class OpticalImpedanceController(BalanceController):
         k_p[DRIVE_INDEX] = k_scalar * self.w_k
         return k_p
 
-    def _set_reference(self, posture, state: RobotState) -> None:
-        """Reference = `posture` (feet at home); gravity compensated there (eq. 5)."""
+    def _hold(self, posture) -> NDArray[np.float64]:
+        return self.model.contact_consistent_gravity(posture.q_pin)[:N_SEA]
+
+    def _set_reference(self, posture, state: RobotState, lean_start_s: float | None = None) -> None:
+        """Reference = `posture` (feet at home), gravity compensated there (eq. 5). A lean
+        posture is approached along `lipm_lean_fraction` from `lean_start_s` on."""
         self._posture = posture
-        self._tau_hold = self.model.contact_consistent_gravity(posture.q_pin)[:N_SEA]
-        self._q_d = posture.q_sea.copy()
+        self._lean_start_s = lean_start_s
+        if lean_start_s is not None:
+            self._lean_hold = self._hold(posture)
+            self._home_hold = self._hold(self.ds.home)
+            self._lean_distance = float(np.linalg.norm(self.lean_target_xy - self.ds.home.com[:2]))
+            self._apply_reference(self.ds.home.q_sea, self._home_hold, state)
+        else:
+            self._apply_reference(posture.q_sea.copy(), self._hold(posture), state)
+
+    def _follow_lean(self, state: RobotState) -> None:
+        """Move the reference along the LIPM lean profile (every tick while leaning)."""
+        omega = math.sqrt(9.81 / float(self.ds.home.com[2]))
+        s = lipm_lean_fraction(
+            state.time_s - self._lean_start_s, self._lean_distance, omega, self.config.lean_push_m
+        )
+        home, lean = self.ds.home, self._posture
+        self._apply_reference(
+            home.q_sea + s * (lean.q_sea - home.q_sea),
+            self._home_hold + s * (self._lean_hold - self._home_hold),
+            state,
+        )
+
+    def _apply_reference(self, q_d, tau_hold, state: RobotState | None) -> None:
+        """Set q_d and the hold torques; V_T is re-referenced (not restarted): its jump from
+        the new reference, at the present state, is booked so E_SGN sees only the dynamics."""
+        before = self._energy(state) if (state is not None and self._v_prev is not None) else None
+        self._q_d = np.asarray(q_d, dtype=np.float64)
+        self._tau_hold = np.asarray(tau_hold, dtype=np.float64)
         self._theta_d = spring_equilibrium_theta(self._q_d, self._tau_hold, self.k_spring)
-        self._v_prev = None  # E_SGN restarts: the energy's reference changed
+        if before is not None:
+            self._v_prev += self._energy(state) - before
 
     # --- inputs -----------------------------------------------------------------------
     def observe(self, time_s: float, estimate: BallEstimate | None) -> None:
@@ -307,40 +383,58 @@ class OpticalImpedanceController(BalanceController):
             time_s, Threat(t_b, t_res, bool(reaches and crossing is not None))
         )
         if before is not Mode.LEANING and self.supervisor.mode is Mode.LEANING:
-            self._set_reference(self._lean_posture, self._state_now)
+            self._set_reference(self._lean_posture, self._state_now, lean_start_s=time_s)
 
     def _plan_lean(self, estimate: BallEstimate, crossing) -> None:
-        """Eq. 12-14 along the approach: the CoM target and its posture."""
+        """The CoM target along the approach from the predicted impact (eq. 12-14 reading).
+
+        Eq. 12-14 as printed (kept in telemetry as `eq14_target`) saturate at the polygon edge
+        for any realistic K_s: a ~20 ms contact gives a_CoM of tens of m/s^2, so the lean would
+        not depend on the impact, and a full lean that no impact stops throws this robot over
+        its toes (see `lean_margin_m`). The target is therefore taken in the capture-point form
+        of the same LIPM balance condition: after the impact the CoM velocity changes by the
+        elastic-collision value dv = 2 m_o v / (m_o + M) (as eq. 12-14 assume), which moves
+        the capture point back by dv / omega; the lean puts the CoM far enough toward the ball
+        that this capture point stays `capture_margin_m` inside the back edge:
+        x_CoM >= back + margin + dv / omega, never behind the balanced posture and at most
+        `lean_margin_m` from the front edge.
+        """
         assert self.geometry is not None and self.object is not None
+        c = self.config
         d = self.geometry.direction
         speed = float(max(0.0, -(crossing.velocity @ d))) if crossing is not None else 0.0
         accel = float(max(0.0, -(estimate.acceleration @ d)))
         home = self.ds.home.com
         polygon = self._polygon_now @ d[:2]
+        back, front = float(polygon.min()), float(polygon.max())
         pred = predict_impact(
             self.object.mass_kg,
             speed,
             accel,
             self.model.total_mass,
-            self.config.impact_stiffness_n_per_m,
+            c.impact_stiffness_n_per_m,
             float(self._cop_now[:2] @ d[:2]),
             float(home[2]),
-            (float(polygon.min()), float(polygon.max())),
-            self.config.lean_margin_m,
+            (back, front),
+            c.lean_margin_m,
         )
+        omega = math.sqrt(9.81 / float(home[2]))
         along_home = float(home[:2] @ d[:2])
-        target = home[:2] + (pred.target.x_com - along_home) * d[:2]
+        needed = back + c.capture_margin_m + pred.com_velocity_mps / omega
+        x_target = min(max(needed, along_home), front - c.lean_margin_m)
+        target = home[:2] + (x_target - along_home) * d[:2]
         if self.lean_target_xy is None or np.linalg.norm(target - self.lean_target_xy) > 2e-3:
             self.lean_target_xy = target
             self._lean_posture = self.ds.lean_posture(target)
         self.telemetry_now.lean_target_x = float(target[0])
+        self.telemetry_now.eq14_target_x = float(home[0] + (pred.target.x_com - along_home) * d[0])
 
     def force_lean(self, target_xy: NDArray[np.float64], state: RobotState) -> None:
         """Calibration: lean now toward `target_xy` with the nominal gains."""
         self.lean_target_xy = np.asarray(target_xy, dtype=np.float64)
         self._forced_lean = self.lean_target_xy
         self._lean_posture = self.ds.lean_posture(self.lean_target_xy)
-        self._set_reference(self._lean_posture, state)
+        self._set_reference(self._lean_posture, state, lean_start_s=state.time_s)
 
     # --- the control step ---------------------------------------------------------------
     def _energy(self, state: RobotState) -> float:
@@ -385,9 +479,7 @@ class OpticalImpedanceController(BalanceController):
             self.telemetry_now.v_t_j = v
             self.telemetry_now.e_sgn = e_sgn
         lean_err = (
-            float(np.linalg.norm(state.com[:2] - self.lean_target_xy))
-            if self.lean_target_xy is not None
-            else math.inf
+            lean_error(state, self.lean_target_xy) if self.lean_target_xy is not None else math.inf
         )
         posture_before = sup.posture
         # restored: back at the standing stiffness (k_P,max at rest is the ceiling)
@@ -397,10 +489,17 @@ class OpticalImpedanceController(BalanceController):
                 t, e_sgn, lean_err, float(np.linalg.norm(state.com_velocity[:2])), k_restored
             )
         if sup.posture is not posture_before:
-            self._set_reference(
-                self._lean_posture if sup.posture is Posture.LEAN else self.ds.home, state
-            )
+            if sup.posture is Posture.LEAN:
+                self._set_reference(self._lean_posture, state, lean_start_s=t)
+            else:
+                self._set_reference(self.ds.home, state)
+        elif self._lean_start_s is not None:
+            self._follow_lean(state)
+        k_before = self._k_p
         self._schedule_stiffness(state, e_sgn)
+        if self._v_prev is not None and not np.array_equal(k_before, self._k_p):
+            e = state.theta - self._theta_d  # V_T's K_P term moved with the gains
+            self._v_prev += 0.5 * float((self._k_p - k_before) @ (e * e))
         self.telemetry_now.mode = str(sup.mode)
         self.telemetry_now.k_p_sagittal_mean = float(np.mean(self._k_p[DRIVE_INDEX]))
         if not self.gain_log or self.gain_log[-1][1] != str(sup.mode):

@@ -69,6 +69,10 @@ class SupervisorConfig:
     settled_speed_mps: float = 0.02
     #: A track that gives no estimate for this long is lost [s] (five camera frames).
     track_timeout_s: float = 0.2
+    #: The lean is over when the predicted impact is this long past without an energy rise
+    #: [s]: a slow ball hitting a robot that moves toward it takes energy out (E_SGN < 0),
+    #: so the impact is not always seen in V_T; the contact itself lasts tens of ms.
+    impact_grace_s: float = 0.15
 
     def __post_init__(self) -> None:
         try:
@@ -112,6 +116,7 @@ class Supervisor:
     transitions: list[Transition] = field(default_factory=list)
     blind_fallback: bool = False
     trigger_time_s: float = math.nan
+    expected_impact_s: float = math.inf
     _converging: int = 0
     _last_estimate_s: float = -math.inf
 
@@ -125,6 +130,12 @@ class Supervisor:
             return
         if threat is not None:
             self._last_estimate_s = time_s
+        if (
+            self.mode in (Mode.LEANING, Mode.BRACED)
+            and threat is not None
+            and math.isfinite(threat.time_to_impact_s)
+        ):
+            self.expected_impact_s = time_s + threat.time_to_impact_s
         if self.mode is Mode.IDLE and threat is not None and threat.reaches_robot:
             self._go(time_s, Mode.TRACKING, "ball on a path that reaches the robot")
         if self.mode is not Mode.TRACKING or threat is None:
@@ -133,6 +144,7 @@ class Supervisor:
             self._go(time_s, Mode.IDLE, "predicted path no longer reaches the robot")
         elif trigger_condition(threat.t_res_s, threat.time_to_impact_s, self.config.gamma_m):
             self.trigger_time_s = time_s
+            self.expected_impact_s = time_s + threat.time_to_impact_s
             self.posture = Posture.LEAN
             self._go(
                 time_s,
@@ -149,14 +161,20 @@ class Supervisor:
         com_speed_mps: float,
         stiffness_restored: bool,
     ) -> None:
-        """One supervisor tick: energy sign (eq. 18), lean error, CoM speed, gain state."""
+        """One supervisor tick: energy sign (eq. 18), lean error, CoM speed, gain state.
+
+        lean_error_m: distance of the CoM *and* of its capture point (CoM + v / omega) from
+        the lean target, the larger of the two: the lean is reached only where the robot can
+        come to rest, not while it still travels toward the toe.
+        """
         c = self.config
         if e_sgn < 0:
             self._converging += 1
         elif e_sgn > 0:
             self._converging = 0
         lost = time_s - self._last_estimate_s > c.track_timeout_s
-        if self.mode in (Mode.TRACKING, Mode.LEANING) and lost and e_sgn <= 0:
+        before_impact = time_s < self.expected_impact_s
+        if self.mode in (Mode.TRACKING, Mode.LEANING) and lost and before_impact and e_sgn <= 0:
             self.blind_fallback = True
             self.posture = Posture.BALANCED
             self.stiffness = Stiffness.NOMINAL
@@ -168,7 +186,14 @@ class Supervisor:
             self.stiffness = Stiffness.LOW
             self._go(time_s, Mode.ABSORBING, "E_SGN > 0: energy rising (impact)")
             return
-        if self.mode is Mode.LEANING and lean_error_m <= c.lean_reached_m:
+        if (
+            self.mode in (Mode.LEANING, Mode.BRACED)
+            and time_s > self.expected_impact_s + c.impact_grace_s
+        ):
+            self.posture = Posture.BALANCED
+            self.stiffness = Stiffness.RISING
+            self._go(time_s, Mode.RECOVERING, "predicted impact passed without an energy rise")
+        elif self.mode is Mode.LEANING and lean_error_m <= c.lean_reached_m:
             self.stiffness = Stiffness.LOW
             self._go(time_s, Mode.BRACED, f"lean reached within {lean_error_m * 1000:.0f} mm")
         elif self.mode is Mode.ABSORBING and self._converging >= c.converging_samples:

@@ -4,7 +4,7 @@
 position ... could be computed beforehand via simulations": for lean displacements of the
 CoM (distances along a direction) the scheme's controller, standing at rest with its
 nominal gains, is switched to the lean posture and the time until its CoM is within the
-supervisor's `lean_reached_m` of the target is measured. Results are cached as JSON keyed
+supervisor's `lean_reached_m` of the target (CoM and capture point, `lean_error`) is measured. Results are cached as JSON keyed
 by a hash of the robot file, the scene file and the gains, one entry per direction, in
 ``$OPTOBAL_CACHE_DIR`` (default ``~/.cache/optobal``). A missing entry is calibrated on
 demand when allowed (it takes a few seconds per direction), otherwise a clear error says
@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from optobal.balance.scheme import OpticalImpedanceController, SchemeConfig
+from optobal.balance.scheme import OpticalImpedanceController, SchemeConfig, lean_error
 from optobal.balance.supervisor import SupervisorConfig
 from optobal.control.sea import SEAController
 from optobal.errors import OptobalError
@@ -35,10 +35,10 @@ from optobal.sim.world import World
 
 log = logging.getLogger(__name__)
 
-CALIBRATION_VERSION = 1
-#: Lean distances calibrated per direction [m]: from a small lean to the largest the toe
-#: allows standing centred (0.13 - 0.03 - 0.02 margin = 0.08 m).
-DISTANCES_M = (0.01, 0.03, 0.05, 0.07, 0.09)
+CALIBRATION_VERSION = 3  # 2: reached = CoM and capture point within the tolerance; 3: 1-5 cm
+#: Lean distances calibrated per direction [m]: up to the largest lean the scheme asks for
+#: standing centred (toe 0.10 m ahead of the CoM less the 0.02 m lean margin = 0.08 m).
+DISTANCES_M = (0.01, 0.02, 0.03, 0.05, 0.08)
 SETTLE_S = 0.2  # at rest before the lean starts [s]
 TIMEOUT_S = 2.0  # a lean not reached by then counts as unreachable (inf) [s]
 
@@ -91,10 +91,7 @@ def measure_t_res(
             controller.force_lean(target, state)
             started = state.time_s
         ref = controller.reference(state)
-        if (
-            started is not None
-            and np.linalg.norm(state.com[:2] - target) <= supervisor.lean_reached_m
-        ):
+        if started is not None and lean_error(state, target) <= supervisor.lean_reached_m:
             return state.time_s - started
         world.step(sea.command(ref, state.theta, state.dtheta))
     return math.inf
@@ -178,7 +175,8 @@ class TresTable:
         direction = math.degrees(math.atan2(d[1], d[0])) if dist > 0 else 0.0
         e = self.entry(direction)
         xs = np.array(e["distances_m"])
-        ys = np.array([math.inf if v is None else v for v in e["t_res_s"]])
+        # not reached within TIMEOUT_S: t_res = TIMEOUT_S, so the lean triggers at once
+        ys = np.array([TIMEOUT_S if v is None else v for v in e["t_res_s"]])
         if dist <= xs[0]:
             return float(ys[0] * dist / xs[0])
         return float(np.interp(dist, xs, ys))

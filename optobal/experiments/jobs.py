@@ -334,13 +334,26 @@ def coman_scenario(partial: dict) -> dict:
 def coman_prepare(scenarios: Sequence[dict]) -> None:
     """Choose the headless GL backend once (probed in subprocesses, exported in
     ``MUJOCO_GL`` for the workers) when a run renders; fails before any run if none works.
-    No GL context is created here: each worker creates its own."""
-    from optobal.experiments.controllers import NEEDS_CAMERA
+    No GL context is created here: each worker creates its own. Calibrates t_res for the
+    lean directions the vision/oracle runs need (no GL: calibration is blind)."""
+    from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
 
     if any(s.get("controller") in NEEDS_CAMERA for s in scenarios):
         from optobal.sim.gl import select_backend
 
         select_backend()
+    # t_res calibration once here, not concurrently in every worker (each direction once)
+    wanted = {
+        (s.get("scene"), float(s.get("azimuth_deg", 0.0)))
+        for s in scenarios
+        if s.get("controller") in NEEDS_ESTIMATES
+    }
+    if wanted:
+        from optobal.experiments.calibration import TresTable
+
+        for scene, azimuth in sorted(wanted, key=str):
+            table = TresTable(scene) if scene else TresTable()
+            table.entry(azimuth)
 
 
 def coman_run(scenario: dict) -> dict:

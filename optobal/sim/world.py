@@ -303,7 +303,8 @@ class World:
         loaded_corners = [corners[s][:, :2] for s in loaded]
         polygon = convex_hull(np.vstack(loaded_corners)) if loaded else np.zeros((0, 2))
         torso_rot = d.xmat[self._torso].reshape(3, 3)
-        com_vel = d.subtree_linvel[self._base] if hasattr(d, "subtree_linvel") else np.zeros(3)
+        mujoco.mj_subtreeVel(self.model, d)  # subtree_linvel is not computed by mj_step
+        com_vel = d.subtree_linvel[self._base]
         bq, bd = self._base_joint_qpos, self._base_joint_dof
         spring = ix.stiffness * (theta - q[:n_sea])
         return RobotState(

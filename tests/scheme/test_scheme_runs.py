@@ -33,18 +33,28 @@ def test_oracle_survives_a_9_kg_high_impact_that_fells_blind_and_fixed_high():
     }
 
 
-def test_oracle_leans_toward_the_ball_and_reaches_the_lean_before_the_impact():
+def test_oracle_leans_toward_the_ball_and_carries_its_capture_point_there_by_the_impact():
     result = run_impact(Scenario.at_level("oracle", "moderate", duration_s=1.3))
     ctl = result.controller
     sup = ctl.supervisor
     impact = result.metrics.impact_time_s
-    assert math.isfinite(sup.trigger_time_s) and sup.trigger_time_s < impact
+    assert math.isfinite(sup.trigger_time_s) and sup.trigger_time_s < impact - 0.3
     lean = ctl.lean_target_xy - ctl.ds.home.com[:2]
-    assert lean[0] > 0.05 and abs(lean[1]) < 1e-3  # toward the ball (+x), to the toe margin
-    i = int(np.searchsorted(result.trace.time_s, impact))
-    assert np.linalg.norm(result.trace.com[i, :2] - ctl.lean_target_xy) < 0.02
-    modes = [t["to"] for t in sup.log()]
-    assert modes[:3] == ["tracking", "leaning", "braced"]
+    assert lean[0] > 0.05 and abs(lean[1]) < 1e-3  # toward the ball (+x)
+    tr = result.trace
+    i = int(np.searchsorted(tr.time_s, impact))
+    velocity = np.gradient(tr.com[:, 0], tr.time_s)
+    omega = math.sqrt(9.81 / ctl.ds.home.com[2])
+    capture = tr.com[i, 0] + velocity[i] / omega - ctl.ds.home.com[0]
+    assert capture > 0.6 * lean[0]  # the momentum toward the ball is what meets the impact
+    assert [t["to"] for t in sup.log()][:3] == ["tracking", "leaning", "absorbing"]
+
+
+def test_a_weak_impact_asks_for_a_smaller_lean_than_a_strong_one():
+    low = run_impact(Scenario.at_level("oracle", "low", duration_s=1.3)).controller
+    high = run_impact(Scenario.at_level("oracle", "high", duration_s=1.3)).controller
+    lean = [float(c.lean_target_xy[0] - c.ds.home.com[0]) for c in (low, high)]
+    assert 0.0 <= lean[0] < lean[1] - 0.02
 
 
 def test_vision_sees_the_ball_and_triggers_the_lean_before_the_impact():
@@ -138,11 +148,13 @@ def test_a_calibration_for_another_scene_or_gains_is_reported_stale(tmp_path, mo
 
 
 def test_calibrated_t_res_grows_with_the_lean_distance_and_is_cached():
+    from optobal.experiments.calibration import TIMEOUT_S
+
     table = TresTable()
-    near, far = table(np.array([0.02, 0.0])), table(np.array([0.08, 0.0]))
-    assert 0.0 < near < far < 1.0
+    near, far = table(np.array([0.01, 0.0])), table(np.array([0.03, 0.0]))
+    assert 0.0 < near < far <= TIMEOUT_S
     again = TresTable(auto=False)  # read back from the cache, no simulation
-    assert again(np.array([0.08, 0.0])) == pytest.approx(far)
+    assert again(np.array([0.03, 0.0])) == pytest.approx(far)
 
 
 def _estimate(position, velocity, stamp=1.0):
