@@ -3,8 +3,9 @@
 "The time (t_res) taken for the humanoid to move its joints from rest to a predefined
 position ... could be computed beforehand via simulations": for lean displacements of the
 CoM (distances along a direction) the scheme's controller, standing at rest with its
-nominal gains, is switched to the lean posture and the time until its CoM is within the
-supervisor's `lean_reached_m` of the target (CoM and capture point, `lean_error`) is measured. Results are cached as JSON keyed
+nominal gains, is switched to the lean posture and the time until its CoM and its capture
+point are within the supervisor's `lean_reached_m` of the target (`lean_error`) is
+measured. Results are cached as JSON keyed
 by a hash of the robot file, the scene file and the gains, one entry per direction, in
 ``$OPTOBAL_CACHE_DIR`` (default ``~/.cache/optobal``). A missing entry is calibrated on
 demand when allowed (it takes a few seconds per direction), otherwise a clear error says
