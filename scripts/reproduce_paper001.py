@@ -19,7 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from optobal.controllers.biped_efsm.params import JOINTS, R_M  # noqa: E402
+from optobal.controllers.biped_efsm.params import JOINTS, R_M, WbcParams  # noqa: E402
 from optobal.controllers.biped_efsm.walk import WalkConfig, WalkResult, run_walk  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -149,7 +149,10 @@ def row(name: str, r: WalkResult) -> str:
         f"{fmt(m['ssa_mean_s'])} / {fmt(m['ds_mean_s'])} | {m['ssd_omitted']:.0f} | "
         f"{fmt(m['landing_error_mean_m'])} | {fmt(m['cop_error_median_m'], 4)} / "
         f"{fmt(m['cop_error_p90_m'])} / {fmt(m['cop_error_within_0_02_fraction'], 2)} | "
-        f"{fmt(m.get('transition_torque_jump_max_n_m', float('nan')), 0)} |"
+        f"{fmt(m.get('transition_torque_jump_max_n_m', float('nan')), 0)} | "
+        f"{fmt(m.get('ds_to_ssd_torque_jump_max_n_m', float('nan')), 0)} / "
+        f"{fmt(m.get('ssa_to_ds_torque_jump_max_n_m', float('nan')), 0)} | "
+        f"{fmt(m.get('unloading_force_at_switch_max_n', float('nan')), 1)} |"
     )
 
 
@@ -165,6 +168,8 @@ def main() -> int:
         ("forward, epsilon", base),
         ("forward, no epsilon", dataclasses.replace(base, epsilon=False)),
         ("forward, paper r = 0.08 m", dataclasses.replace(base, r_m=R_M)),
+        ("forward, paper f_c^cor split, epsilon", base),
+        ("forward, paper f_c^cor split, no epsilon", dataclasses.replace(base, epsilon=False)),
         ("obstacle", WalkConfig(scenario="obstacle", steps=steps)),
     ]
     if not args.quick:
@@ -178,8 +183,9 @@ def main() -> int:
                 scenario="in_place", disturbance="pendulum", pendulum_drop_m=0.05,
                 pendulum_release_s=1.0)),
         ]  # fmt: skip
+    paper_split = WbcParams(ds_distribution="paper")
     for name, cfg in plan:
-        runs[name] = run_walk(cfg)
+        runs[name] = run_walk(cfg, wbc_params=paper_split if "f_c^cor" in name else None)
         print(name, runs[name].outcome, runs[name].reason, flush=True)
     fig_forward(runs["forward, epsilon"])
     fig_epsilon(runs["forward, epsilon"], runs["forward, no epsilon"])
@@ -198,8 +204,9 @@ def main() -> int:
         "",
         "| run | outcome | sim [s] | steps | CoM distance [m] | speed [m/s] "
         "| SSD / SSA / DS mean [s] | SSD omitted | landing error [m] "
-        "| CoP err median / p90 [m] / frac <= 0.02 | max torque jump at transitions [N m] |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| CoP err median / p90 [m] / frac <= 0.02 | max torque jump at transitions [N m] "
+        "| jump at DS->SSD / SSA->DS [N m] | unloading-foot force at the switch [N] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     lines += [row(name, r) for name, r in runs.items()]
     lines += ["", "Reasons: " + "; ".join(f"{n}: {r.reason}" for n, r in runs.items()), ""]
@@ -216,8 +223,9 @@ def main() -> int:
     lines += [
         f"Obstacle: right sole reached x = {fmt(o['right_foot_max_x_m'])} m (blocked at"
         " 0.13 m: toe against the face); peak foot-obstacle force "
-        f"{fmt(o['obstacle_force_max_n'], 0)} N"
-        " (paper: ~32 N).",
+        f"{fmt(o['obstacle_force_max_n'], 0)} N (the impact when the foot meets the face),"
+        f" median while touching {fmt(o['obstacle_force_median_n'], 0)} N (the swing-force"
+        " bound, 60 N per component; paper: ~32 N when blocked).",
         "",
         "Figures: fig07_forward_com_feet.png, fig08_states.png, fig14_epsilon_torque.png,"
         " fig15_cop.png"
