@@ -427,3 +427,58 @@ register_job(
         controllers=lambda: tuple(QUADRUPED_DECOUPLING_CONTROLLERS),
     )
 )
+
+
+# --- comparison controllers that expose run_job / scenario_from_dict / CONTROLLERS --------
+def module_job(robot: str, module: str, controller_field: str | None) -> Job:
+    """A Job for a controller module with ``run_job(dict) -> summary``,
+    ``scenario_from_dict(partial) -> full dict`` and ``CONTROLLERS`` (names). The sweep's
+    ``controller`` value goes into the module's `controller_field` (None: the module's
+    scenario has a ``controller`` field of its own)."""
+    import importlib
+
+    def mod():
+        return importlib.import_module(module)
+
+    def names() -> tuple[str, ...]:
+        return tuple(mod().CONTROLLERS)
+
+    def to_module(partial: dict) -> tuple[str | None, dict]:
+        d = dict(partial)
+        if d.get("robot", robot) != robot:
+            raise ConfigError(f"robot={d['robot']!r}: this job runs robot {robot!r}")
+        if "robot" not in mod().scenario_from_dict({}):
+            d.pop("robot", None)
+        controller = d.pop("controller", None) if controller_field else d.get("controller")
+        if controller is not None and controller not in names():
+            raise ConfigError(
+                f"controller={controller!r}: allowed values for robot {robot!r} are "
+                f"{', '.join(names())}"
+            )
+        if controller_field and controller is not None:
+            d[controller_field] = controller
+        return controller, d
+
+    def scenario(partial: dict) -> dict:
+        _, d = to_module(partial)
+        full = mod().scenario_from_dict(d)
+        controller = full[controller_field] if controller_field else full["controller"]
+        return {**full, "robot": robot, "controller": controller}
+
+    def run(full: dict) -> dict:
+        _, d = to_module(full)
+        summary = mod().run_job(d)
+        summary["controller"] = d[controller_field] if controller_field else d["controller"]
+        return summary
+
+    def parameters() -> tuple[str, ...]:
+        keys = [k for k in mod().scenario_from_dict({}) if k != controller_field]
+        return ("controller", *[k for k in keys if k not in ("controller", "robot")])
+
+    return Job(robot=robot, run=run, scenario=scenario, parameters=parameters, controllers=names)
+
+
+register_job(
+    module_job("quadruped_zmp3d", "optobal.controllers.quadruped_zmp3d.experiment", "method")
+)
+register_job(module_job("biped_efsm", "optobal.controllers.biped_efsm.walk", None))
