@@ -156,6 +156,45 @@ def test_leg_jacobian_is_the_derivative_of_the_kinematics(leg):
     np.testing.assert_allclose(kinematics.foot_jacobian(theta, leg, GEOM), numeric, atol=1e-8)
 
 
+def _random_pose(model, rng):
+    data = _key_data(model, params.HOME_KEY)
+    quat = np.array([1.0, 0.0, 0.0, 0.0]) + 0.1 * rng.standard_normal(4)
+    data.qpos[3:7] = quat / np.linalg.norm(quat)
+    angles = np.array([0.0, 0.7, -1.4]) + 0.2 * rng.standard_normal((4, 3))
+    for leg in range(4):
+        for k, role in enumerate(params.JOINT_ROLES):
+            data.qpos[model.joint(params.joint_name(leg, role)).qposadr[0]] = angles[leg, k]
+    mujoco.mj_forward(model, data)
+    rotation = data.xmat[model.body(params.TRUNK_BODY).id].reshape(3, 3).copy()
+    return data, angles, rotation
+
+
+def _dofs(model, leg):
+    return [model.joint(params.joint_name(leg, r)).dofadr[0] for r in params.JOINT_ROLES]
+
+
+def test_contact_jacobian_is_mujocos_jacobian_of_the_lower_leg_point_at_the_ground(model):
+    data, angles, rotation = _random_pose(model, np.random.default_rng(3))
+    jacp, jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+    for leg in range(4):
+        site = data.site_xpos[model.site(params.foot_site_name(leg)).id]
+        point = site - np.array([0.0, 0.0, GEOM.foot_radius_m])
+        body = model.body(f"{params.LEG_NAMES[leg]}_lower_leg").id
+        mujoco.mj_jac(model, data, jacp, jacr, point, body)
+        ours = kinematics.contact_jacobian(angles[leg], leg, GEOM, rotation)
+        np.testing.assert_allclose(ours, jacp[:, _dofs(model, leg)], atol=1e-9)
+        # ... and differs from the sphere centre's by the foot radius (eq. 12 bug found):
+        centre = rotation @ kinematics.foot_jacobian(angles[leg], leg, GEOM)
+        assert np.abs(ours - centre).max() > 0.02
+
+
+def test_leg_gravity_torques_are_mujocos_gravity_torques_of_each_leg_at_rest(model):
+    data, angles, rotation = _random_pose(model, np.random.default_rng(4))
+    for leg in range(4):
+        ours = kinematics.leg_gravity_torques(angles[leg], leg, GEOM, rotation)
+        np.testing.assert_allclose(ours, data.qfrc_bias[_dofs(model, leg)], atol=1e-9)
+
+
 def test_inverse_kinematics_returns_the_angles_that_reach_the_point():
     for leg in range(4):
         target = kinematics.hip_position(leg, GEOM) + np.array(
@@ -424,7 +463,7 @@ def test_the_summary_has_the_jobs_row_shape(ten_second_trot):
     s = ten_second_trot.summary()
     assert {"robot", "controller", "scenario", "scenario_hash", "outcome", "reason",
             "metrics", "wall_time_s", "sim_time_s"} <= set(s)  # fmt: skip
-    assert s["robot"] == "quadruped_decoupling" and s["controller"] == "decoupling_ric"
+    assert s["robot"] == "quadruped_decoupling" and s["controller"] == "decoupling-ric"
     assert s["outcome"] in ("survived", "fell", "diverged")
     assert all(isinstance(v, float) for v in s["metrics"].values())
     json.dumps(s)  # plain JSON types
@@ -435,6 +474,71 @@ def test_same_seed_same_trajectory_and_another_seed_another():
     a, b, c = (r.trace["com_m"] for r in runs)
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, c)
+
+
+def _contact_wrench_trot(duration_s: float, **options) -> dict[str, np.ndarray]:
+    """A trot without RIC logging, per step, the ground's wrench on the robot about the
+    trunk CoM from MuJoCo's contact forces, beside the controller's M1 [F_i, F_i+2]."""
+    model = mujoco.MjModel.from_xml_path(str(trot.SCENE_XML))
+    data = _key_data(model, params.START_KEY)
+    ctrl = DecouplingTrotController(0.5, ric=False, **options)
+    ctrl.reset(model, data)
+    trunk = model.body(params.TRUNK_BODY).id
+    feet = [model.geom(params.foot_geom_name(leg)).id for leg in range(4)]
+    out = {k: [] for k in ("t", "actual", "model", "touch")}
+    f6 = np.zeros(6)
+    for _ in range(int(duration_s / model.opt.timestep)):
+        mujoco.mj_step1(model, data)
+        data.ctrl[:] = ctrl.step(model, data)
+        com = data.xpos[trunk].copy()
+        mujoco.mj_step2(model, data)  # contacts and their forces now belong together
+        wrench, touch = np.zeros(6), np.zeros(4)
+        for k in range(data.ncon):
+            con = data.contact[k]
+            for leg, geom in enumerate(feet):
+                if geom in (con.geom1, con.geom2):
+                    mujoco.mj_contactForce(model, data, k, f6)
+                    force = con.frame.reshape(3, 3).T @ f6[:3] * (-1 if con.geom1 == geom else 1)
+                    wrench += np.concatenate([force, np.cross(con.pos - com, force)])
+                    touch[leg] += force[2]
+        out["t"].append(ctrl.telemetry.time_s)
+        out["actual"].append(wrench)
+        out["model"].append(ctrl.telemetry.wrench_realised)
+        out["touch"].append(touch)
+    return {k: np.asarray(v) for k, v in out.items()}
+
+
+@pytest.fixture(scope="module")
+def mid_stance_log() -> dict[str, np.ndarray]:
+    from optobal.controllers.quadruped_decoupling.controller import FOOT_SINK_M
+
+    return _contact_wrench_trot(2.5, leg_gravity_compensation=True, touchdown_aim_m=FOOT_SINK_M)
+
+
+def test_mid_stance_contact_forces_realise_the_distributed_wrench(mid_stance_log):
+    """Eq. 12 with the contact-point Jacobian and the legs' own weight: the ground gives
+    what the inverse of eq. 9 asked for. (The sphere-centre Jacobian left F_x ~10 % short,
+    ~5 N m of pitch moment; the uncompensated stance leg weight ~0.7 N m of yaw.)"""
+    log = mid_stance_log
+    phase = np.mod(log["t"], 0.5)
+    mid = (log["t"] > 1.0) & (phase > 0.1) & (phase < 0.4)
+    err = np.abs(log["actual"][mid] - log["model"][mid])
+    assert err[:, 0].max() < 3.0  # F_x [N]
+    assert err[:, 4].max() < 1.5  # T_y [N m]
+    assert err[:, 5].max() < 0.3  # T_z [N m]
+
+
+def test_the_swing_foot_touches_down_close_to_q_t_not_early(mid_stance_log):
+    """Eq. 27 lands at Q T_fly = 0.47 s on the ground surface (stance feet + their sink);
+    aimed 6 mm into the ground, the first version touched down at 0.427 s."""
+    log = mid_stance_log
+    phase = np.mod(log["t"], 0.5)
+    for half in (3, 4):
+        span = (log["t"] > half * 0.5 + 0.05) & (log["t"] < (half + 1) * 0.5)
+        swing = params.DIAGONALS[1 - half % 2]
+        touched = (log["touch"][:, swing] > 1.0).any(axis=1) & span
+        assert touched.any()
+        assert 0.44 < phase[touched][0] < 0.5
 
 
 def test_a_lateral_push_mid_trot_is_reported_with_its_peak_deviation():

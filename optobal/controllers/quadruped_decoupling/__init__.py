@@ -8,6 +8,7 @@ loop on MuJoCo), ``trot`` (config, run, outcome, metrics, disturbances).
 from .controller import DecouplingTrotController, TrotTelemetry
 from .params import GaitParams, RobotGeometry, VmcGains
 from .trot import (
+    CONTROLLERS,
     DISTURBANCES,
     PARAMETERS,
     ROBOT,
@@ -20,6 +21,7 @@ from .trot import (
 )
 
 __all__ = [
+    "CONTROLLERS",
     "DISTURBANCES",
     "PARAMETERS",
     "ROBOT",

@@ -22,7 +22,7 @@ import numpy as np
 
 from . import decoupling as dc
 from . import gait
-from .kinematics import foot_jacobian, foot_position
+from .kinematics import contact_jacobian, foot_jacobian, foot_position, leg_gravity_torques
 from .params import (
     DIAGONALS,
     HOME_KEY,
@@ -56,10 +56,18 @@ def limit_torques(
     return np.where(over, 0.0, tau)
 
 
-#: How far below the stance feet the swing foot aims at touch-down [m]. The stance feet
-#: show where the ground is; 3 mm (a 2.7 N press under K_pfz = 900 N/m) puts the foot
-#: down close to Q T_fly. A deeper aim lands it earlier, and a foot that lands early
-#: slides back in {B} at -V until the switch, eating into the landing offset of eq. 24.
+#: How far a loaded stance foot sinks into the ground [m]: the soft foot contact
+#: (robot.xml solref 0.005) penetrates 1.5 mm under 110 N (measured on the home pose),
+#: ~3 mm under the ~220 N of a trot stance foot. The ground surface is this far above the
+#: stance-foot centres (minus the radius), and the swing foot aims there: eq. 27 lands
+#: it at Q T with zero velocity on the surface. The first version aimed 3 mm *below* the
+#: stance feet (6 mm into the ground): the foot touched down at 0.427 s instead of
+#: Q T = 0.47 s, hit the ground still descending and bounced until the switch.
+FOOT_SINK_M = 0.003
+#: Default touch-down aim: 3 mm *below* the stance feet (the first version's), kept as
+#: the default because the RIC trot needs it: aimed at the surface (FOOT_SINK_M) the
+#: touch-down moves to 0.447-0.468 s and the bounce goes, but with RIC the lateral drift
+#: grows and the 20 s trot falls (docs/controllers/quadruped_decoupling.md, Results).
 TOUCHDOWN_PRESS_M = 0.003
 
 
@@ -97,7 +105,28 @@ class DecouplingTrotController:
         geometry: RobotGeometry | None = None,
         gains: VmcGains | None = None,
         gait_params: GaitParams | None = None,
+        contact_point_jacobian: bool = True,
+        leg_gravity_compensation: bool = False,
+        touchdown_aim_m: float = -TOUCHDOWN_PRESS_M,
     ) -> None:
+        """Args:
+        speed_m_s: commanded average speed V_exp [m/s], in [0, 1.5].
+        ric: region intervention control (sec. 3.4) on.
+        geometry, gains, gait_params: Table I, II, III (defaults: the paper's).
+        contact_point_jacobian: map stance forces with the Jacobian of the ground
+            contact point (eq. 12 for a foot of radius r); False: of the sphere
+            centre, the first version's mapping (ablation only: it is 10 % off in
+            F_x and leaves ~5 N m of pitch moment unrealised in every stance).
+        leg_gravity_compensation: OPTION beyond the paper's equations (a
+            feed-forward, no feedback): add each leg's own gravity torques
+            sum_k J_k^T m_k g to eq. 12 and eq. 29. The paper's rigid-body model
+            neglects the legs (8 % of the mass); without it a stance leg's weight
+            through its hip roll makes ~1.4 N of lateral foot force the inverse did
+            not ask for, opposite in the two diagonal feet: a ~1 N m yaw moment
+            each stance (the yaw swing), and the swing foot sags off its trajectory.
+        touchdown_aim_m: how far above the stance-foot contact points the swing
+            foot aims to land [m] (the ground surface; see FOOT_SINK_M).
+        """
         if not (np.isfinite(speed_m_s) and 0.0 <= speed_m_s <= 1.5):
             raise ValueError(f"speed_m_s must be in [0, 1.5] m/s, got {speed_m_s!r}")
         self.speed_m_s = float(speed_m_s)
@@ -105,6 +134,11 @@ class DecouplingTrotController:
         self.geometry = geometry if geometry is not None else RobotGeometry()
         self.gains = gains if gains is not None else VmcGains()
         self.gait = gait_params if gait_params is not None else GaitParams()
+        self.contact_point_jacobian = bool(contact_point_jacobian)
+        self.leg_gravity_compensation = bool(leg_gravity_compensation)
+        if not (np.isfinite(touchdown_aim_m) and abs(touchdown_aim_m) <= 0.02):
+            raise ValueError(f"touchdown_aim_m must be in [-0.02, 0.02] m, got {touchdown_aim_m!r}")
+        self.touchdown_aim_m = float(touchdown_aim_m)
         self.telemetry: TrotTelemetry | None = None
         self._ready = False
 
@@ -174,6 +208,16 @@ class DecouplingTrotController:
             vel[leg] = jac[leg] @ qd + np.cross(w, pos[leg])
         return pos, vel, jac
 
+    def _stance_jacobian(
+        self, data: mujoco.MjData, leg: int, centre_jacobian: np.ndarray
+    ) -> np.ndarray:
+        """Eq. 12's Jacobian: of the ground contact point, or of the sphere centre when
+        ``contact_point_jacobian`` is off (the first version's mapping)."""
+        if not self.contact_point_jacobian:
+            return centre_jacobian
+        q = data.qpos[self._qadr[leg]]
+        return contact_jacobian(q, leg, self.geometry, self._rotation(data))
+
     # ---- control ---------------------------------------------------------------------
 
     def step(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -195,6 +239,7 @@ class DecouplingTrotController:
         angles = self._angles(data)
         omega = self._angular_velocity(data)
         feet, feet_vel, jac = self.feet_in_body(data)
+        rotation = self._rotation(data)
         contact = feet - np.array([0.0, 0.0, g.foot_radius_m])  # ground contact points
 
         if half != self._half:  # leg switch: the new swing legs lift off (eq. 25-27)
@@ -225,15 +270,17 @@ class DecouplingTrotController:
         )
         passive = "y" if intervening else "x"
         grf = dc.ground_reaction_forces(contact[i], contact[j], wrench, passive)
-        tau[i] = dc.stance_torques(jac[i], grf[0:3])
-        tau[j] = dc.stance_torques(jac[j], grf[3:6])
+        for leg, force in ((i, grf[0:3]), (j, grf[3:6])):
+            tau[leg] = dc.stance_torques(self._stance_jacobian(data, leg, jac[leg]), force)
+            if self.leg_gravity_compensation:
+                tau[leg] += leg_gravity_torques(data.qpos[self._qadr[leg]], leg, g, rotation)
 
         # Swing: eq. 25-27 -> eq. 28 -> eq. 29.
         ts = t - half * t_half
-        # Touch-down height: the ground under the stance feet, pressed in by
-        # TOUCHDOWN_PRESS_M, so the foot is down at Q T_fly even when the body rides off
+        # Touch-down height: the ground surface, touchdown_aim_m (FOOT_SINK_M) above the
+        # loaded stance feet, so the foot is down at Q T_fly even when the body rides off
         # its nominal height (eq. 27 lands at ^B O_fz, which assumes the body at it).
-        z_land = 0.5 * (feet[i, 2] + feet[j, 2]) - TOUCHDOWN_PRESS_M
+        z_land = 0.5 * (feet[i, 2] + feet[j, 2]) + self.touchdown_aim_m
         targets = np.zeros((2, 3))
         for n, leg in enumerate(DIAGONALS[swing]):
             x_d, vx_d = gait.swing_x(
@@ -249,6 +296,8 @@ class DecouplingTrotController:
                 target, np.array([vx_d, 0.0, vz_d]), feet[leg], feet_vel[leg], k
             )
             tau[leg] = dc.swing_torques(jac[leg], force)
+            if self.leg_gravity_compensation:
+                tau[leg] += leg_gravity_torques(data.qpos[self._qadr[leg]], leg, g, rotation)
 
         qd = np.array([data.qvel[self._dadr[leg]] for leg in range(4)])
         tau = limit_torques(tau, qd, g.torque_limit_n_m, g.speed_limit_rad_s)

@@ -29,7 +29,9 @@ from .controller import DecouplingTrotController
 from .params import GRAVITY_M_S2, JOINT_NAMES, START_KEY, TRUNK_BODY, RobotGeometry
 
 ROBOT = "quadruped_decoupling"
-CONTROLLER = "decoupling_ric"  # with region intervention; "decoupling" without
+CONTROLLER = "decoupling-ric"  # with region intervention; "decoupling" without
+#: Controller name -> RIC on: the names ``optobal.experiments.jobs`` registers.
+CONTROLLERS: dict[str, bool] = {CONTROLLER: True, "decoupling": False}
 ROBOTS = (ROBOT,)
 SCENE_DIR = SCENES_DIR / ROBOT
 SCENE_XML = SCENE_DIR / "scene.xml"
