@@ -357,11 +357,22 @@ def coman_prepare(scenarios: Sequence[dict]) -> None:
 
 
 def coman_run(scenario: dict) -> dict:
-    """`run_impact(Scenario(**scenario)).summary()`."""
+    """`run_impact(Scenario(**scenario)).summary()`; with ``$OPTOBAL_RERUN_DIR`` set (the
+    sweep's ``--rerun-dir``) also a Rerun recording ``<scenario hash>.rrd`` there."""
+    from pathlib import Path
+
     from optobal.experiments.runner import run_impact
     from optobal.experiments.scenario import Scenario
+    from optobal.experiments.sweep import RERUN_DIR_ENV, RERUN_IMAGES_EVERY
 
-    return run_impact(Scenario(**scenario)).summary()
+    s = Scenario(**scenario)
+    recorder = None
+    rerun_dir = os.environ.get(RERUN_DIR_ENV)
+    if rerun_dir:
+        from optobal.viz.rerun_run import RunRecorder
+
+        recorder = RunRecorder(Path(rerun_dir) / f"{s.hash()}.rrd", images_every=RERUN_IMAGES_EVERY)
+    return run_impact(s, recorder=recorder).summary()
 
 
 register_job(

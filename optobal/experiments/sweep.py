@@ -573,6 +573,12 @@ def axes_from_args(args: argparse.Namespace) -> dict[str, list[Any]]:
     return axes
 
 
+#: Where the humanoid's runs write one Rerun recording each (`--rerun-dir`).
+RERUN_DIR_ENV = "OPTOBAL_RERUN_DIR"
+#: In sweeps, camera images go into the recording every Nth frame (~1 MB each).
+RERUN_IMAGES_EVERY = 5
+
+
 def cmd_sweep(args: argparse.Namespace) -> int:
     axes = axes_from_args(args)
     scenarios = expand_grid(args.robot, axes, repeats=args.repeats, first_seed=args.first_seed)
@@ -585,14 +591,32 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         todo = sum(scenario_hash(s) not in done for s in scenarios)
         print(f"sweep: {len(scenarios)} runs, {todo} not yet in {args.out}")
         return 0
-    result = run_sweep(
-        scenarios,
-        args.out,
-        workers=args.workers,
-        backend=args.backend,
-        ray_address=args.ray_address,
-        retry_errors=args.retry_errors,
-    )
+    previous = os.environ.get(RERUN_DIR_ENV)
+    if getattr(args, "rerun_dir", None):
+        # read by the humanoid's job in each worker (spawned workers inherit the environment);
+        # not part of any scenario, so the hashes (and resuming) are unaffected
+        rerun_dir = Path(args.rerun_dir)
+        try:
+            rerun_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise ConfigError(
+                f"--rerun-dir {rerun_dir}: cannot create it ({err.strerror})"
+            ) from err
+        os.environ[RERUN_DIR_ENV] = str(rerun_dir.resolve())
+    try:
+        result = run_sweep(
+            scenarios,
+            args.out,
+            workers=args.workers,
+            backend=args.backend,
+            ray_address=args.ray_address,
+            retry_errors=args.retry_errors,
+        )
+    finally:
+        if previous is None:
+            os.environ.pop(RERUN_DIR_ENV, None)
+        else:
+            os.environ[RERUN_DIR_ENV] = previous
     return 0 if result.status == "done" else 1
 
 
@@ -640,6 +664,13 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--ray-address", metavar="ADDR", help="Ray cluster to join (--backend ray)")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="results store")
     p.add_argument("--retry-errors", action="store_true", help="run 'error' rows again")
+    p.add_argument(
+        "--rerun-dir",
+        type=Path,
+        metavar="DIR",
+        help="write one Rerun recording per run into DIR (<scenario hash>.rrd; "
+        f"camera images every {RERUN_IMAGES_EVERY}th frame)",
+    )
     p.add_argument("--dry-run", action="store_true", help="print the run count and exit")
     p.set_defaults(func=cmd_sweep)
     return p
