@@ -519,6 +519,9 @@ def run_stand(config: StandConfig) -> StandResult:
 
     dt = float(model.opt.timestep)
     n_steps = int(round(config.duration_s / dt))
+    onset_step = int(round(config.disturbance_time_s / dt))
+    push_steps = max(1, int(round(config.push_duration_s / dt)))
+    withdraw_steps = int(round(BALL_WITHDRAW_S / dt))
     keys = ("time_s", "com_m", "com_error_m", "angle_error_rad", "com_support_m",
             "zmp_command_m", "zmp_measured_m", "torque_n_m", "disturbance_force_n",
             "trunk_drop_m", "foot_tilt_rad")  # fmt: skip
@@ -528,11 +531,11 @@ def run_stand(config: StandConfig) -> StandResult:
     impulse_on = config.kind == "impulse" and config.disturbance != "none"
     for i in range(n_steps):
         mujoco.mj_step1(model, data)
-        td = float(data.time) - config.disturbance_time_s
+        k = i - onset_step  # steps since the onset (integer: no clock round-off)
         applied = np.zeros(3)
         if impulse_on:
             data.xfrc_applied[:] = 0.0
-            if 0.0 <= td < config.push_duration_s - 0.5 * dt:
+            if 0 <= k < push_steps:
                 if push_body < 0:  # fix the strike point on the body at the onset
                     push_body, point = strike_point(
                         model, data, data.subtree_com[trunk], config.approach
@@ -547,10 +550,10 @@ def run_stand(config: StandConfig) -> StandResult:
                 )
                 applied = push_force
         elif ball is not None:
-            if td >= 0.0 and not ball.placed:
+            if k >= 0 and not ball.placed:
                 ball.place(config, model, data, data.subtree_com[trunk].copy())
                 mujoco.mj_forward(model, data)
-            elif td >= BALL_WITHDRAW_S and not ball.withdrawn:
+            elif k >= withdraw_steps and not ball.withdrawn:
                 ball.withdraw(data)
                 mujoco.mj_forward(model, data)
             if ball.placed and not ball.withdrawn:
