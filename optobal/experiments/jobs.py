@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import dataclasses
 import datetime as _dt
-import hashlib
 import json
 import math
 import os
@@ -51,6 +50,7 @@ from functools import lru_cache
 from typing import Any
 
 from optobal.errors import ConfigError
+from optobal.experiments.identity import scenario_hash
 
 #: Every outcome a row can have: the run's own verdict, or ``error`` when it raised.
 OUTCOMES = ("survived", "fell", "diverged", "error")
@@ -122,14 +122,6 @@ def get_job(robot: str) -> Job:
 def is_volatile(column: str) -> bool:
     """True for columns that may differ between two executions of the same run."""
     return column in VOLATILE_COLUMNS or "wall" in column
-
-
-def scenario_hash(scenario: Mapping[str, Any]) -> str:
-    """16-hex-digit identity of a full flat scenario: SHA-256 of its sorted-key JSON.
-
-    The same algorithm as `Scenario.hash`, so for the humanoid the two agree."""
-    text = json.dumps(dict(scenario), sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def pair_hash(scenario: Mapping[str, Any]) -> str:

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import hashlib
-import json
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from optobal.errors import ConfigError
+from optobal.experiments.identity import ScenarioIdentity
 from optobal.robots import coman
 from optobal.sim.scene import PendulumConfig
 
@@ -40,7 +39,7 @@ def level_drop_height(level: str) -> float:
 
 
 @dataclass(frozen=True)
-class Scenario:
+class Scenario(ScenarioIdentity):
     """Everything that defines one pendulum-impact run (SI units).
 
     hold_s: the ball is held at its release angle this long while the robot settles
@@ -111,10 +110,3 @@ class Scenario:
             azimuth_deg=self.azimuth_deg,
         )
 
-    def to_dict(self) -> dict:
-        return asdict(self)
-
-    def hash(self) -> str:
-        """Stable 16-hex-digit identity of the scenario (sorted-key JSON, SHA-256)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()[:16]

@@ -12,8 +12,6 @@ Every threshold and default of this robot's runs lives in this module's constant
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import json
 import math
 import time
 from dataclasses import dataclass, field
@@ -23,6 +21,7 @@ import mujoco
 import numpy as np
 
 from optobal.errors import ConfigError
+from optobal.experiments.identity import ScenarioIdentity
 from optobal.paths import SCENES_DIR
 
 from .controller import DecouplingTrotController
@@ -91,7 +90,7 @@ def _fail(name: str, value: Any, allowed: str) -> ConfigError:
 
 
 @dataclass(frozen=True)
-class TrotConfig:
+class TrotConfig(ScenarioIdentity):
     """One trot run (SI units). Frozen and validated; ``hash()`` is stable.
 
     speed_m_s: commanded average speed V_exp, [0, 1] m/s (paper: 0.5).
@@ -165,24 +164,6 @@ class TrotConfig:
     def controller(self) -> str:
         return CONTROLLER if self.ric else "decoupling"
 
-    def to_dict(self) -> dict[str, Any]:
-        """Flat, JSON-able scenario (every field, defaults resolved)."""
-        return dataclasses.asdict(self)
-
-    def hash(self) -> str:
-        """16 hex digits: SHA-256 of the sorted-key JSON of ``to_dict()`` (the algorithm
-        of ``optobal.experiments.jobs.scenario_hash``)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-    @classmethod
-    def from_dict(cls, values: dict[str, Any]) -> TrotConfig:
-        """A config from a (partial) flat dict; unknown keys are refused by name."""
-        names = [f.name for f in dataclasses.fields(cls)]
-        unknown = sorted(set(values) - set(names))
-        if unknown:
-            raise ConfigError(f"unknown parameter(s) {unknown}: allowed are {', '.join(names)}")
-        return cls(**values)
 
 
 PARAMETERS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(TrotConfig))

@@ -8,9 +8,6 @@ scenario, scenario_hash, outcome, reason, metrics, wall_time_s, sim_time_s).
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
-import json
 import math
 import time
 from dataclasses import dataclass
@@ -20,6 +17,7 @@ import mujoco
 import numpy as np
 
 from optobal.errors import ConfigError
+from optobal.experiments.identity import ScenarioIdentity
 
 from .gait import FootstepPlan
 from .moments import multibody_moments, plan_with_roll_adjustment, point_mass_moments
@@ -56,7 +54,7 @@ def _fail(name: str, value: Any, allowed: str) -> ConfigError:
 
 
 @dataclass(frozen=True)
-class TrotConfig:
+class TrotConfig(ScenarioIdentity):
     """One paper-002 trot (SI units). Frozen and validated; ``hash()`` is stable.
 
     terrain: "profile" (eq. 35), "rough", "step" or "flat".
@@ -138,22 +136,6 @@ class TrotConfig:
             ),
         )
 
-    def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
-
-    def hash(self) -> str:
-        """16 hex digits: SHA-256 of the sorted-key JSON of ``to_dict()`` (the algorithm
-        of ``optobal.experiments.jobs.scenario_hash``)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-    @classmethod
-    def from_dict(cls, values: dict[str, Any]) -> TrotConfig:
-        names = [f.name for f in dataclasses.fields(cls)]
-        unknown = sorted(set(values) - set(names))
-        if unknown:
-            raise ConfigError(f"unknown parameter(s) {unknown}: allowed are {', '.join(names)}")
-        return cls(**values)
 
 
 def hand_footholds(config: TrotConfig, gait: GaitParams) -> FootstepPlan | None:
