@@ -477,5 +477,5 @@ def test_config_defaults_resolve_per_scenario_and_hash_is_stable() -> None:
     assert push.disturbance == "push" and push.steps > 0
     assert WalkConfig(scenario="stand").steps == 0
     assert WalkConfig().hash() == WalkConfig(scenario="forward", disturbance="none").hash()
-    with pytest.raises(ValueError, match="unknown WalkConfig fields"):
+    with pytest.raises(ValueError, match=r"unknown parameter\(s\) \[.speed.\]"):
         WalkConfig.from_dict({"speed": 1.0})

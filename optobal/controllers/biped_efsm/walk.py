@@ -16,8 +16,6 @@ ball pendulum, DESIGN.md, scaled to body mass: scenes/biped_efsm/scene_pendulum.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import json
 import math
 import time
 from typing import Any
@@ -42,6 +40,7 @@ from optobal.controllers.biped_efsm.params import (
     WbcParams,
     sole_site,
 )
+from optobal.experiments.identity import ScenarioIdentity
 from optobal.experiments.outcome import FALL_PELVIS_DROP_M, FALL_TORSO_TILT_RAD, Outcome
 
 ROBOT_NAME = "biped_efsm"
@@ -69,7 +68,7 @@ PENDULUM_ROD_M = 1.0
 
 
 @dataclasses.dataclass(frozen=True)
-class WalkConfig:
+class WalkConfig(ScenarioIdentity):
     """One paper 001 run. Validated on construction; `hash()` is stable across runs.
 
     scenario: one of SCENARIOS; epsilon: use the state-transition parameter (False: the
@@ -128,21 +127,6 @@ class WalkConfig:
                 f"got {self.initial_perturbation_rad!r}"
             )
 
-    def as_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
-
-    def hash(self) -> str:
-        """16 hex digits: SHA-256 of the sorted-key JSON of the full config."""
-        text = json.dumps(self.as_dict(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
-
-    @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> WalkConfig:
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(d) - names)
-        if unknown:
-            raise ValueError(f"unknown WalkConfig fields {unknown}; allowed: {sorted(names)}")
-        return cls(**d)
 
     @property
     def scene(self) -> str:
@@ -168,7 +152,7 @@ class WalkResult:
         return {
             "robot": ROBOT_NAME,
             "controller": CONTROLLER_NAME,
-            "scenario": self.config.as_dict(),
+            "scenario": self.config.to_dict(),
             "scenario_hash": self.config.hash(),
             "outcome": str(self.outcome),
             "reason": self.reason,
@@ -473,7 +457,7 @@ def scenario_from_dict(partial: dict[str, Any]) -> dict[str, Any]:
     CONTROLLERS, **WalkConfig fields}, defaults resolved (per-scenario steps, disturbance).
     Raises ValueError naming the offending field."""
     controller, config = _config_from_flat(partial)
-    return {"controller": controller, **config.as_dict()}
+    return {"controller": controller, **config.to_dict()}
 
 
 def run_job(scenario: dict[str, Any]) -> dict[str, Any]:
