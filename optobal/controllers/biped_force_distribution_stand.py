@@ -29,8 +29,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import hashlib
-import json
 import math
 import time
 from dataclasses import dataclass
@@ -41,6 +39,7 @@ import mujoco
 import numpy as np
 
 from optobal.errors import ConfigError
+from optobal.experiments.identity import ScenarioIdentity
 from optobal.experiments.outcome import (
     FALL_FOOT_TILT_RAD,
     FALL_PELVIS_DROP_M,
@@ -135,7 +134,7 @@ def _finite_number(value: Any) -> bool:
 
 
 @dataclass(frozen=True)
-class StandConfig:
+class StandConfig(ScenarioIdentity):
     """One standing run of the paper-004 biped (SI units). Frozen, validated; ``hash()``
     is stable.
 
@@ -224,16 +223,6 @@ class StandConfig:
         if self.kind != "ball" or self.disturbance == "none":
             return 0.0
         return math.sqrt(2.0 * bfd.GRAVITY_M_S2 * float(self.magnitude))
-
-    def to_dict(self) -> dict[str, Any]:
-        """Flat, JSON-able scenario (every field, defaults resolved)."""
-        return dataclasses.asdict(self)
-
-    def hash(self) -> str:
-        """16 hex digits: SHA-256 of the sorted-key JSON of ``to_dict()`` (the algorithm
-        of ``optobal.experiments.jobs.scenario_hash``)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> StandConfig:

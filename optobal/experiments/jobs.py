@@ -485,3 +485,8 @@ register_job(
     module_job("quadruped_zmp3d", "optobal.controllers.quadruped_zmp3d.experiment", "method")
 )
 register_job(module_job("biped_efsm", "optobal.controllers.biped_efsm.walk", None))
+register_job(
+    module_job(
+        "biped_force_distribution", "optobal.controllers.biped_force_distribution_stand", None
+    )
+)

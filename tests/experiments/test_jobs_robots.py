@@ -11,7 +11,8 @@ BASE = {"coman": {"level": "low"}}
 
 
 @pytest.mark.parametrize(
-    "robot", ["coman", "quadruped_decoupling", "quadruped_zmp3d", "biped_efsm"]
+    "robot",
+    ["coman", "quadruped_decoupling", "quadruped_zmp3d", "biped_efsm", "biped_force_distribution"],
 )
 def test_each_robot_job_lists_controllers_and_refuses_an_unknown_one(robot):
     job = JOBS[robot]
