@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from optobal.errors import ConfigError
 from optobal.sim.gl import gl_context
-from perception.frame import DEPTH_MAX_M, DEPTH_MIN_M, Frame, Intrinsics, depth_sigma_m
+from perception.frame import DEPTH_MAX_M, DEPTH_MIN_M, Frame, Intrinsics
 
 # MuJoCo camera frame (x right, y up, looking along -z) -> OpenCV optical frame
 # (x right, y down, looking along +z).
@@ -154,11 +154,14 @@ class RGBDCamera:
         self, rgb: NDArray[np.uint8], depth: NDArray[np.float32]
     ) -> tuple[NDArray[np.uint8], NDArray[np.float32]]:
         assert self._noise is not None and self._rng is not None
+        # float32 draws and arithmetic: half the cost of float64 on a 640x480 frame
         if self._noise.depth:
-            sigma = depth_sigma_m(np.clip(depth, DEPTH_MIN_M, DEPTH_MAX_M))
-            depth = (depth + sigma * self._rng.standard_normal(depth.shape)).astype(np.float32)
+            z = np.clip(depth, np.float32(DEPTH_MIN_M), np.float32(DEPTH_MAX_M)) - np.float32(0.4)
+            sigma = np.float32(0.0012) + np.float32(0.0019) * z * z  # depth_sigma_m, float32
+            depth = depth + sigma * self._rng.standard_normal(depth.shape, dtype=np.float32)
         if self._noise.rgb_sigma > 0.0:
-            noisy = rgb + self._noise.rgb_sigma * self._rng.standard_normal(rgb.shape)
+            noise = self._rng.standard_normal(rgb.shape, dtype=np.float32)
+            noisy = rgb.astype(np.float32) + np.float32(self._noise.rgb_sigma) * noise
             rgb = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
         return rgb, depth
 

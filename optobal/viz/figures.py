@@ -31,6 +31,9 @@ def plot_cop(result, path: Path, title: str | None = None) -> Path:
         for edge, name in ((edges.max(), "polygon edge"), (edges.min(), None)):
             ax.axhline(edge, color="k", ls="--", lw=1, label=name)
         ax.axvline(result.release_time_s, color="tab:gray", ls=":", lw=1, label="release")
+        trigger = getattr(getattr(result.controller, "supervisor", None), "trigger_time_s", np.nan)
+        if np.isfinite(trigger):
+            ax.axvline(trigger, color="tab:green", ls="--", lw=1, label="lean triggered")
         if np.isfinite(result.metrics.impact_time_s):
             ax.axvline(result.metrics.impact_time_s, color="tab:red", lw=1, label="impact")
         if result.verdict.outcome.value == "fell":
