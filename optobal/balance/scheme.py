@@ -1,7 +1,8 @@
 """Optical impedance balancing (paper 003) as a `BalanceController`: vision, oracle, blind.
 
 The supervisor (`supervisor.py`) decides the mode; this module turns modes into SEA
-references: the lean posture from the elastic-collision CoM target (eq. 12-14), the
+references: the lean posture from the elastic-collision velocity of eq. 12-14 (in
+capture-point form, `_plan_lean`) approached along a LIPM-shaped reference, the
 stiffness band [k_P,min, k_P,max] (eq. 20-27) distributed by W_K (eq. 23) and damping by
 W_D (eq. 28-29), the Lyapunov energy V_T (eq. 8) and its sign E_SGN (eq. 18), and the
 stiffness-rise gate (eq. 19) with the eq. 10 rate limit.
@@ -13,8 +14,9 @@ V_T is evaluated for the whole robot, as the energy of the closed loop of eq. 1,
 H = T + U_g + sum 1/2 K (theta - q)^2 + sum 1/2 K_P (theta - theta_d)^2 - tau_hold . theta,
 whose rate is -(D + K_D) dtheta^2 - link friction + external power: for the 3-DoF
 reduction this is eq. 8 up to a constant (U_g expanded about q_d, eq. 8's linear term).
-Changes of the reference or of K_P move H by definition; E_SGN restarts after a
-reference change, and a gain change is charged by eq. 10's rate limit.
+Changes of the reference or of K_P move H by definition: those jumps, evaluated at the
+present state, are booked into the previous sample (re-referencing), so E_SGN sees only
+the dynamics; a gain rise is also charged by eq. 10's rate limit.
 """
 
 from __future__ import annotations
@@ -99,11 +101,11 @@ class SchemeConfig:
     threat_radius_m: float = 0.35
     #: How far ahead the threat test looks [s].
     threat_horizon_s: float = 2.0
-    #: Effective stiffness of the robot at the impact point, K_s of eq. 12 [N/m].
-    #: The ball meets the pelvis shell; MuJoCo's contact there has solref 0.005 s with
-    #: the 6 kg ball: K ~ m (2 pi / 0.005)^2 / ... ~ 1e4 N/m order (the lean is clamped
-    #: by the polygon for every paper level anyway, see docs/balance.md).
-    impact_stiffness_n_per_m: float = 1.0e4
+    #: Effective stiffness at the impact point, K_s of eq. 12 [N/m]: a half-sine contact of
+    #: the 6 kg ball lasting t_c ~ 20 ms (MuJoCo's pelvis contact, solref 0.005 s) has
+    #: K_s = m (pi / t_c)^2 = 1.5e5 N/m. Only the printed eq. 14 (telemetry) uses it: it
+    #: saturates at the polygon edge for any such value (docs/balance.md).
+    impact_stiffness_n_per_m: float = 1.5e5
     #: k_P,min keeps the closed-loop stiffness's smallest eigenvalue this fraction of alpha
     #: above zero (eq. 7 in matrix form): 10 % covers the foot and contact compliance the
     #: rigid-sole model of the Hessian leaves out.
