@@ -357,8 +357,10 @@ class OpticalImpedanceController(BalanceController):
             self._v_prev += self._energy(state) - before
 
     # --- inputs -----------------------------------------------------------------------
-    def observe(self, time_s: float, estimate: BallEstimate | None) -> None:
-        """A ball estimate delivered at `time_s` (after the perception latency)."""
+    def observe(self, time_s: float, estimate: BallEstimate | None, state: RobotState) -> None:
+        """A ball estimate delivered at `time_s` (after the perception latency), with the
+        robot's state at that moment."""
+        self._see(state)
         if not self.vision or self.geometry is None:
             return
         if estimate is None:
@@ -450,14 +452,18 @@ class OpticalImpedanceController(BalanceController):
             - float(self._tau_hold @ state.theta)
         )
 
-    def reference(self, state: RobotState) -> JointReference:
-        c = self.config
+    def _see(self, state: RobotState) -> None:
+        """The robot state the next decisions use (CoM, CoP, support polygon)."""
         self._state_now = state
         self._com_now = state.com
         self._cop_now = state.cop if np.all(np.isfinite(state.cop)) else state.com
         self._polygon_now = (
             state.support_polygon if len(state.support_polygon) else (np.zeros((1, 2)))
         )
+
+    def reference(self, state: RobotState) -> JointReference:
+        c = self.config
+        self._see(state)
         t = state.time_s
         if t >= self._next_tick:
             self._next_tick = t + c.tick_s - 1e-9

@@ -254,9 +254,8 @@ def run_impact(
                     detector = OutcomeDetector(float(state.base_position[2]))
                     polygon = np.array(state.support_polygon)
                 if perception is not None and isinstance(controller, OpticalImpedanceController):
-                    controller._com_now = state.com
                     for estimate in perception.due(state.time_s):
-                        controller.observe(state.time_s, estimate)
+                        controller.observe(state.time_s, estimate, state)
                 ref = controller.reference(state)
                 ball = world.ball()
                 rows_t[n] = state.time_s

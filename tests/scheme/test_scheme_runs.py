@@ -189,10 +189,13 @@ def test_the_scheme_tracks_a_ball_coming_at_it_but_not_one_passing_beside_it():
 
     z = g.rest_ball_center_world[2]
     beside = fresh()
-    beside.observe(1.0, _estimate([1.0, 0.7, z], [-1.5, 0.0, 0.0]))  # 0.7 m to the side
+    state = world.state()
+    beside.observe(1.0, _estimate([1.0, 0.7, z], [-1.5, 0.0, 0.0]), state)  # 0.7 m to the side
     assert beside.supervisor.mode is Mode.IDLE
     coming = fresh()
-    coming.observe(1.0, _estimate([1.0, 0.0, z], [-1.5, 0.0, 0.0]))  # t_B ~ 0.53 s
+    coming.observe(1.0, _estimate([1.0, 0.0, z], [-1.5, 0.0, 0.0]), state)  # t_B ~ 0.53 s
     assert coming.supervisor.mode is Mode.TRACKING
-    coming.observe(1.2, _estimate([0.6, 0.0, z], [-1.5, 0.0, 0.0], stamp=1.2))  # t_B ~ 0.27 s
+    coming.observe(
+        1.2, _estimate([0.6, 0.0, z], [-1.5, 0.0, 0.0], stamp=1.2), state
+    )  # t_B ~ 0.27 s
     assert coming.supervisor.mode is Mode.LEANING
