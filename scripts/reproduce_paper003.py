@@ -49,9 +49,9 @@ DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
   the ball with its CoM moving toward it: its momentum, not only its position, absorbs the
   impulse. The brace to k_P,min (eq. 24-25) therefore rarely happens before the impact; the
   stiffness drops when E_SGN turns positive (absorbing) and rises again in recovery.
-- **Perception faults degrade the lead time, not (yet) survival** at blind's limit height:
-  40 % frame drops with 100 ms latency cut the lead from 0.32 s to 0.11 s, and all runs
-  still survive; the degradation would show in survival at larger impacts.
+- **Perception faults** (section 4, at blind's limit height): each millisecond of latency
+  costs about a millisecond of lead (0.32 s at 0 ms, 0.22 s at 100 ms), dropped frames
+  delay the first estimate, and 40 % drops start to cost survivals.
 """
 
 
