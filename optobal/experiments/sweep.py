@@ -384,6 +384,9 @@ def run_ray(
                     ray.init(
                         num_cpus=workers,
                         runtime_env=runtime_env,
+                        # no dashboard: its processes take CPU from the workers on a
+                        # small machine; were it started, it would bind to loopback only
+                        include_dashboard=False,
                         dashboard_host="127.0.0.1",
                         log_to_driver=False,
                         configure_logging=False,
