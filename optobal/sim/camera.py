@@ -19,6 +19,8 @@ from optobal.errors import ConfigError
 from optobal.sim.gl import gl_context
 from perception.frame import DEPTH_MAX_M, DEPTH_MIN_M, Frame, Intrinsics
 
+#: Noise pool size in frames of draws (see `RGBDCamera._noise_window`).
+NOISE_POOL_FRAMES = 4
 # MuJoCo camera frame (x right, y up, looking along -z) -> OpenCV optical frame
 # (x right, y down, looking along +z).
 _MJ_TO_OPTICAL = np.diag([1.0, -1.0, -1.0])
@@ -86,6 +88,7 @@ class RGBDCamera:
         self.intrinsics = Intrinsics.from_fov(width, height, float(model.cam_fovy[cam_id]))
         self._noise = noise
         self._rng = rng
+        self._pools: dict[str, NDArray] = {}
         self._ctx = gl_context(width, height)
         self._scene = mujoco.MjvScene(model, maxgeom=2000)
         self._option = mujoco.MjvOption()
@@ -150,19 +153,39 @@ class RGBDCamera:
             camera_to_world=self.pose(data),
         )
 
+    def _noise_window(self, kind: str, shape: tuple[int, ...], make) -> NDArray:
+        """Noise of `shape` as a window at a seeded random offset into a pool of
+        NOISE_POOL_FRAMES frames of draws (made once per camera). Drawing 1.2 M normals a
+        frame costs ~12 ms, a window ~0.1 ms; a pixel sees a different, effectively
+        independent pool element each frame."""
+        n = int(np.prod(shape))
+        pool = self._pools.get(kind)
+        if pool is None:
+            pool = make(NOISE_POOL_FRAMES * n)
+            self._pools[kind] = pool
+        start = int(self._rng.integers(0, pool.size - n))
+        return pool[start : start + n].reshape(shape)
+
     def _add_noise(
         self, rgb: NDArray[np.uint8], depth: NDArray[np.float32]
     ) -> tuple[NDArray[np.uint8], NDArray[np.float32]]:
         assert self._noise is not None and self._rng is not None
-        # float32 draws and arithmetic: half the cost of float64 on a 640x480 frame
+        rng = self._rng
         if self._noise.depth:
             z = np.clip(depth, np.float32(DEPTH_MIN_M), np.float32(DEPTH_MAX_M)) - np.float32(0.4)
             sigma = np.float32(0.0012) + np.float32(0.0019) * z * z  # depth_sigma_m, float32
-            depth = depth + sigma * self._rng.standard_normal(depth.shape, dtype=np.float32)
+            unit = self._noise_window(
+                "depth", depth.shape, lambda k: rng.standard_normal(k, dtype=np.float32)
+            )
+            depth = depth + sigma * unit
         if self._noise.rgb_sigma > 0.0:
-            noise = self._rng.standard_normal(rgb.shape, dtype=np.float32)
-            noisy = rgb.astype(np.float32) + np.float32(self._noise.rgb_sigma) * noise
-            rgb = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
+            sig = self._noise.rgb_sigma
+            steps = self._noise_window(  # integer intensity steps, rounded once
+                "rgb",
+                rgb.shape,
+                lambda k: np.rint(sig * rng.standard_normal(k, dtype=np.float32)).astype(np.int16),
+            )
+            rgb = np.clip(rgb.astype(np.int16) + steps, 0, 255).astype(np.uint8)
         return rgb, depth
 
     def close(self) -> None:
