@@ -39,7 +39,7 @@ import mujoco
 import numpy as np
 
 from optobal.errors import ConfigError
-from optobal.experiments.identity import ScenarioIdentity
+from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.experiments.outcome import (
     FALL_FOOT_TILT_RAD,
     FALL_PELVIS_DROP_M,
@@ -407,17 +407,16 @@ class StandResult:
 
     def summary(self) -> dict[str, Any]:
         """The row shape of ``optobal.experiments.jobs`` (the outcome time is a metric)."""
-        return {
-            "robot": ROBOT,
-            "controller": self.config.controller,
-            "scenario": self.config.to_dict(),
-            "scenario_hash": self.config.hash(),
-            "outcome": self.outcome,
-            "reason": self.reason,
-            "metrics": {k: float(v) for k, v in self.metrics.items()},
-            "wall_time_s": float(self.wall_time_s),
-            "sim_time_s": self.sim_time_s,
-        }
+        return run_summary(
+            ROBOT,
+            self.config.controller,
+            self.config,
+            self.outcome,
+            self.reason,
+            self.metrics,
+            self.wall_time_s,
+            self.sim_time_s,
+        )
 
 
 def _gains(controller: str) -> bfd.ServoGains:

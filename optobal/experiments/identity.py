@@ -41,3 +41,30 @@ class ScenarioIdentity:
         if unknown:
             raise ConfigError(f"unknown parameter(s) {unknown}: allowed are {', '.join(names)}")
         return cls(**values)
+
+
+def run_summary(
+    robot: str,
+    controller: str,
+    config: ScenarioIdentity,
+    outcome: str,
+    reason: str,
+    metrics: Mapping[str, float],
+    wall_time_s: float,
+    sim_time_s: float,
+    **extra: Any,
+) -> dict[str, Any]:
+    """The nested summary every robot's run returns (the row shape of
+    `optobal.experiments.jobs`): identity, outcome, float metrics, times, extras."""
+    return {
+        "robot": robot,
+        "controller": controller,
+        "scenario": config.to_dict(),
+        "scenario_hash": config.hash(),
+        "outcome": str(outcome),
+        "reason": reason,
+        "metrics": {k: float(v) for k, v in metrics.items()},
+        "wall_time_s": float(wall_time_s),
+        "sim_time_s": float(sim_time_s),
+        **extra,
+    }

@@ -40,7 +40,7 @@ from optobal.controllers.biped_efsm.params import (
     WbcParams,
     sole_site,
 )
-from optobal.experiments.identity import ScenarioIdentity
+from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.experiments.outcome import FALL_PELVIS_DROP_M, FALL_TORSO_TILT_RAD, Outcome
 
 ROBOT_NAME = "biped_efsm"
@@ -127,7 +127,6 @@ class WalkConfig(ScenarioIdentity):
                 f"got {self.initial_perturbation_rad!r}"
             )
 
-
     @property
     def scene(self) -> str:
         if self.disturbance == "pendulum":
@@ -149,17 +148,16 @@ class WalkResult:
     sim_time_s: float
 
     def summary(self) -> dict[str, Any]:
-        return {
-            "robot": ROBOT_NAME,
-            "controller": CONTROLLER_NAME,
-            "scenario": self.config.to_dict(),
-            "scenario_hash": self.config.hash(),
-            "outcome": str(self.outcome),
-            "reason": self.reason,
-            "metrics": {k: float(v) for k, v in self.metrics.items()},
-            "wall_time_s": float(self.wall_time_s),
-            "sim_time_s": float(self.sim_time_s),
-        }
+        return run_summary(
+            ROBOT_NAME,
+            CONTROLLER_NAME,
+            self.config,
+            self.outcome,
+            self.reason,
+            self.metrics,
+            self.wall_time_s,
+            self.sim_time_s,
+        )
 
 
 def _push_force(config: WalkConfig, t: float, onset_s: float | None) -> float:

@@ -21,7 +21,7 @@ import mujoco
 import numpy as np
 
 from optobal.errors import ConfigError
-from optobal.experiments.identity import ScenarioIdentity
+from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.paths import SCENES_DIR
 
 from .controller import DecouplingTrotController
@@ -165,7 +165,6 @@ class TrotConfig(ScenarioIdentity):
         return CONTROLLER if self.ric else "decoupling"
 
 
-
 PARAMETERS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(TrotConfig))
 
 
@@ -279,18 +278,17 @@ class TrotResult:
 
     def summary(self) -> dict[str, Any]:
         """The row shape of ``optobal.experiments.jobs``."""
-        return {
-            "robot": ROBOT,
-            "controller": self.config.controller,
-            "scenario": self.config.to_dict(),
-            "scenario_hash": self.config.hash(),
-            "outcome": self.outcome,
-            "reason": self.reason,
-            "metrics": {k: float(v) for k, v in self.metrics.items()},
-            "wall_time_s": float(self.wall_time_s),
-            "sim_time_s": self.sim_time_s,
-            "outcome_time_s": float(self.outcome_time_s),
-        }
+        return run_summary(
+            ROBOT,
+            self.config.controller,
+            self.config,
+            self.outcome,
+            self.reason,
+            self.metrics,
+            self.wall_time_s,
+            self.sim_time_s,
+            outcome_time_s=float(self.outcome_time_s),
+        )
 
 
 def load_model(config: TrotConfig) -> mujoco.MjModel:

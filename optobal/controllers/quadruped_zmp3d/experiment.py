@@ -17,7 +17,7 @@ import mujoco
 import numpy as np
 
 from optobal.errors import ConfigError
-from optobal.experiments.identity import ScenarioIdentity
+from optobal.experiments.identity import ScenarioIdentity, run_summary
 
 from .gait import FootstepPlan
 from .moments import multibody_moments, plan_with_roll_adjustment, point_mass_moments
@@ -137,7 +137,6 @@ class TrotConfig(ScenarioIdentity):
         )
 
 
-
 def hand_footholds(config: TrotConfig, gait: GaitParams) -> FootstepPlan | None:
     """Footholds for terrains the regular planner cannot handle (None: use it)."""
     return None
@@ -170,17 +169,16 @@ class TrotResult:
         return float(self.run.t_s[-1]) if self.run.t_s.size else 0.0
 
     def summary(self) -> dict[str, Any]:
-        return {
-            "robot": ROBOT,
-            "controller": self.config.controller,
-            "scenario": self.config.to_dict(),
-            "scenario_hash": self.config.hash(),
-            "outcome": self.outcome,
-            "reason": self.reason,
-            "metrics": {k: float(v) for k, v in self.metrics.items()},
-            "wall_time_s": float(self.wall_time_s),
-            "sim_time_s": self.sim_time_s,
-        }
+        return run_summary(
+            ROBOT,
+            self.config.controller,
+            self.config,
+            self.outcome,
+            self.reason,
+            self.metrics,
+            self.wall_time_s,
+            self.sim_time_s,
+        )
 
 
 def _impulse_hook(config: TrotConfig):
