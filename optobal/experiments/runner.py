@@ -106,7 +106,6 @@ class _Perception:
         self.perception_s = 0.0
         self.render_s = 0.0
         self.estimates: list[tuple[float, object]] = []  # (stamp, estimate) for scoring
-        self.truth: list[tuple[float, np.ndarray, np.ndarray]] = []
         self._prev_truth: tuple[float, np.ndarray] | None = None
         self.camera = None
         if camera:
@@ -120,7 +119,6 @@ class _Perception:
     def on_frame(self, released: bool) -> None:
         t = self.world.time_s
         ball = self.world.ball()
-        self.truth.append((t, ball.position.copy(), ball.velocity.copy()))
         if self.scenario.frame_drop > 0 and self.rng.random() < self.scenario.frame_drop:
             self.dropped += 1
             return
