@@ -50,8 +50,8 @@ DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
   impulse. The brace to k_P,min (eq. 24-25) therefore rarely happens before the impact; the
   stiffness drops when E_SGN turns positive (absorbing) and rises again in recovery.
 - **Perception faults** (section 4, at blind's limit height): each millisecond of latency
-  costs about a millisecond of lead (0.32 s at 0 ms, 0.22 s at 100 ms), dropped frames
-  delay the first estimate, and 40 % drops start to cost survivals.
+  costs about a millisecond of lead, and dropped frames delay the first estimate (the lead
+  column); the survival column shows what that costs at blind's limit height.
 """
 
 
