@@ -62,7 +62,7 @@ def summary_line(result: RunResult) -> str:
                 f"{scheme['lean_target_offset_m'] * 100:.1f} cm"
             )
             if scheme["lean_error_at_impact_m"] is not None:
-                extra += f" (reached within {scheme['lean_error_at_impact_m'] * 100:.1f} cm)"
+                extra += f" (CoM {scheme['lean_error_at_impact_m'] * 100:.1f} cm from it at impact)"
         elif result.controller.vision:
             extra += " | no trigger"
         modes = " > ".join(
