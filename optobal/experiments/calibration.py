@@ -166,7 +166,7 @@ class TresTable:
                 f"t_res calibration for direction {key} deg is {why}; expected {self.path}. "
                 "Run `run_experiment.py calibrate` (or allow automatic calibration)."
             )
-        if self._stale_files():
+        if not self.path.exists() and self._stale_files():
             log.warning("t_res cache files for another robot/scene/gains exist; calibrating anew")
         return self.calibrate(float(key))
 
