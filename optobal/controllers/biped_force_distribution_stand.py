@@ -47,6 +47,12 @@ from optobal.experiments.outcome import (
     Outcome,
 )
 from optobal.paths import SCENES_DIR
+from optobal.sim.scene import (
+    CONTACT_GAP_M,
+    DEFAULT_BALL_RADIUS_M,
+    DEFAULT_ROD_LENGTH_M,
+    ball_mass_scaled_to,
+)
 
 from . import biped_force_distribution as bfd
 
@@ -82,18 +88,16 @@ APPROACH: dict[str, tuple[float, float, float]] = {
 DEFAULT_IMPULSE_N_S = 2.5
 #: Duration of an impulse's constant force [s] (a shove by hand).
 DEFAULT_PUSH_DURATION_S = 0.1
-#: The humanoid's pendulum (DESIGN.md "The pendulum"): 6 kg ball for the 31.2 kg robot,
-#: here scaled to body mass, 6 x 21.446 / 31.2 = 4.124 kg; rod 1.0 m, radius 0.1 m.
-HUMANOID_BALL_MASS_KG = 6.0
-HUMANOID_MASS_KG = 31.2
-BALL_MASS_KG = HUMANOID_BALL_MASS_KG * bfd.ForceDistributionParams().mass_kg / HUMANOID_MASS_KG
-BALL_RADIUS_M = 0.1
-BALL_ROD_M = 1.0
+#: The humanoid's pendulum (DESIGN.md "The pendulum"), the ball scaled to body mass:
+#: 6 x 21.446 / 31.2 = 4.124 kg; rod 1.0 m, radius 0.1 m.
+BALL_MASS_KG = ball_mass_scaled_to(bfd.ForceDistributionParams().mass_kg)
+BALL_RADIUS_M = DEFAULT_BALL_RADIUS_M
+BALL_ROD_M = DEFAULT_ROD_LENGTH_M
 #: Default drop height [m]: the humanoid's "low" level (impact at 0.99 m/s).
 DEFAULT_DROP_HEIGHT_M = 0.05
 #: Gap between ball and robot when the ball is put at the bottom of its swing [m]
-#: (optobal.sim.scene.CONTACT_GAP_M: positive, so the ball does not preload the robot).
-BALL_GAP_M = 0.002
+#: (positive, so the ball does not preload the robot).
+BALL_GAP_M = CONTACT_GAP_M
 #: The ball is taken away this long after it was put in place [s]: a real pendulum is
 #: caught after one hit (it would come back ~2 s later otherwise).
 BALL_WITHDRAW_S = 0.5

@@ -30,6 +30,17 @@ BALL_SITE = "ball_center"
 #: kept positive so the resting ball does not preload the robot.
 CONTACT_GAP_M = 0.002
 COLLISION_GROUP = 3  # robot collision geoms (robot.xml class "collision")
+#: The default pendulum (DESIGN.md "The pendulum"): rod 1.0 m as the Eurobench
+#: Dysturbance impactor, ball radius 0.1 m, ball 6 kg against the 31.2 kg humanoid.
+DEFAULT_ROD_LENGTH_M = 1.0
+DEFAULT_BALL_RADIUS_M = 0.1
+DEFAULT_BALL_MASS_KG = 6.0
+
+
+def ball_mass_scaled_to(robot_mass_kg: float) -> float:
+    """The default ball's mass for another robot, in proportion to body mass [kg] (the
+    cross-robot comparison: 6 kg for the 31.2 kg humanoid)."""
+    return DEFAULT_BALL_MASS_KG * robot_mass_kg / coman.TOTAL_MASS
 
 
 @dataclass(frozen=True)
@@ -43,9 +54,9 @@ class PendulumConfig:
     """
 
     drop_height_m: float
-    ball_mass_kg: float = 6.0
-    ball_radius_m: float = 0.1
-    rod_length_m: float = 1.0
+    ball_mass_kg: float = DEFAULT_BALL_MASS_KG
+    ball_radius_m: float = DEFAULT_BALL_RADIUS_M
+    rod_length_m: float = DEFAULT_ROD_LENGTH_M
     azimuth_deg: float = 0.0
 
     def __post_init__(self) -> None:

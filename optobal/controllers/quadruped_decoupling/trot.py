@@ -23,6 +23,12 @@ import numpy as np
 from optobal.errors import ConfigError
 from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.paths import SCENES_DIR
+from optobal.sim.scene import (
+    CONTACT_GAP_M,
+    DEFAULT_BALL_RADIUS_M,
+    DEFAULT_ROD_LENGTH_M,
+    ball_mass_scaled_to,
+)
 
 from .controller import DecouplingTrotController
 from .params import GRAVITY_M_S2, JOINT_NAMES, START_KEY, TRUNK_BODY, RobotGeometry
@@ -61,13 +67,13 @@ IMPULSE_DURATION_S = 0.1
 DEFAULT_IMPULSE_N_S = 15.0
 #: Pendulum of the humanoid scene (DESIGN.md "The pendulum"): 1.0 m rod, 0.1 m ball,
 #: 6 kg against the 31.2 kg humanoid, here scaled to body mass: 6 x 45 / 31.2 = 8.65 kg.
-BALL_MASS_KG = 6.0 * RobotGeometry().total_mass_kg / 31.2
-BALL_ROD_M = 1.0
-BALL_RADIUS_M = 0.1
+BALL_MASS_KG = ball_mass_scaled_to(RobotGeometry().total_mass_kg)
+BALL_ROD_M = DEFAULT_ROD_LENGTH_M
+BALL_RADIUS_M = DEFAULT_BALL_RADIUS_M
 #: Default drop height [m]: the humanoid's "moderate" level (impact at 1.6 m/s).
 DEFAULT_DROP_HEIGHT_M = 0.13
 #: Gap between ball and trunk when the ball is put in place at the bottom of its swing.
-BALL_GAP_M = 0.002
+BALL_GAP_M = CONTACT_GAP_M
 #: The ball is taken away this long after it was put in place [s] (a real pendulum is
 #: caught after one hit; the trotting robot would otherwise meet it again).
 BALL_WITHDRAW_S = 0.5
