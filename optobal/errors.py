@@ -15,3 +15,8 @@ class SceneError(OptobalError):
 
 class RenderBackendError(OptobalError, RuntimeError):
     """No headless OpenGL backend works; the message says what to install."""
+
+
+def invalid(name: str, value: object, allowed: str) -> ConfigError:
+    """The error for parameter `name` set to `value`; `allowed` says what is allowed."""
+    return ConfigError(f"{name}={value!r}: {allowed}")

@@ -38,7 +38,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from optobal.errors import ConfigError
+from optobal.errors import ConfigError, invalid
 from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.experiments.outcome import (
     FALL_FOOT_TILT_RAD,
@@ -48,6 +48,8 @@ from optobal.experiments.outcome import (
 )
 from optobal.paths import SCENES_DIR
 from optobal.sim.scene import (
+    BALL_PARK_M,
+    BALL_WITHDRAW_S,
     CONTACT_GAP_M,
     DEFAULT_BALL_RADIUS_M,
     DEFAULT_ROD_LENGTH_M,
@@ -98,10 +100,6 @@ DEFAULT_DROP_HEIGHT_M = 0.05
 #: Gap between ball and robot when the ball is put at the bottom of its swing [m]
 #: (positive, so the ball does not preload the robot).
 BALL_GAP_M = CONTACT_GAP_M
-#: The ball is taken away this long after it was put in place [s]: a real pendulum is
-#: caught after one hit (it would come back ~2 s later otherwise).
-BALL_WITHDRAW_S = 0.5
-BALL_PARK_M = (0.0, 50.0, 5.0)
 PIVOT_BODY = "pendulum_pivot"
 PENDULUM_HINGE = "pendulum_hinge"
 BALL_GEOM = "ball"
@@ -127,10 +125,6 @@ SETTLE_BAND_M = 0.1 * PAPER_COM_BOUND_M
 
 
 _PARAMS = bfd.ForceDistributionParams()  # Table 1 (the controller's defaults)
-
-
-def _fail(name: str, value: Any, allowed: str) -> ConfigError:
-    return ConfigError(f"{name}={value!r}: {allowed}")
 
 
 def _finite_number(value: Any) -> bool:
@@ -169,33 +163,33 @@ class StandConfig(ScenarioIdentity):
 
     def __post_init__(self) -> None:
         if self.robot not in ROBOTS:
-            raise _fail("robot", self.robot, f"allowed values are {', '.join(ROBOTS)}")
+            raise invalid("robot", self.robot, f"allowed values are {', '.join(ROBOTS)}")
         if self.controller not in CONTROLLERS:
-            raise _fail(
+            raise invalid(
                 "controller", self.controller, f"allowed values are {', '.join(CONTROLLERS)}"
             )
         if self.disturbance not in DISTURBANCES:
-            raise _fail(
+            raise invalid(
                 "disturbance", self.disturbance, f"allowed values are {', '.join(DISTURBANCES)}"
             )
         if self.kind not in KINDS:
-            raise _fail("kind", self.kind, f"allowed values are {', '.join(KINDS)}")
+            raise invalid("kind", self.kind, f"allowed values are {', '.join(KINDS)}")
         if not (_finite_number(self.duration_s) and 0.0 < self.duration_s <= MAX_DURATION_S):
-            raise _fail("duration_s", self.duration_s, f"allowed range (0, {MAX_DURATION_S}] s")
+            raise invalid("duration_s", self.duration_s, f"allowed range (0, {MAX_DURATION_S}] s")
         if not (_finite_number(self.push_duration_s) and 0.0 < self.push_duration_s <= 1.0):
-            raise _fail("push_duration_s", self.push_duration_s, "allowed range (0, 1] s")
+            raise invalid("push_duration_s", self.push_duration_s, "allowed range (0, 1] s")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise _fail("seed", self.seed, "must be an integer >= 0")
+            raise invalid("seed", self.seed, "must be an integer >= 0")
         noise = self.joint_noise_rad
         if not (_finite_number(noise) and 0.0 <= noise <= MAX_JOINT_NOISE_RAD):
-            raise _fail("joint_noise_rad", noise, f"allowed range [0, {MAX_JOINT_NOISE_RAD}] rad")
+            raise invalid("joint_noise_rad", noise, f"allowed range [0, {MAX_JOINT_NOISE_RAD}] rad")
         if not (_finite_number(self.ball_mass_kg) and self.ball_mass_kg > 0.0):
-            raise _fail("ball_mass_kg", self.ball_mass_kg, "must be finite and > 0 kg")
+            raise invalid("ball_mass_kg", self.ball_mass_kg, "must be finite and > 0 kg")
         t = self.disturbance_time_s
         if not (_finite_number(t) and t >= 0.0) or (
             self.disturbance != "none" and t >= self.duration_s
         ):
-            raise _fail(
+            raise invalid(
                 "disturbance_time_s", t, f"allowed range [0, duration_s={self.duration_s:g}) s"
             )
         magnitude = self.magnitude
@@ -204,9 +198,9 @@ class StandConfig(ScenarioIdentity):
         elif magnitude is None:
             magnitude = DEFAULT_IMPULSE_N_S if self.kind == "impulse" else DEFAULT_DROP_HEIGHT_M
         if not (_finite_number(magnitude) and magnitude >= 0.0):
-            raise _fail("magnitude", magnitude, "must be finite and >= 0 (N s, or m for a ball)")
+            raise invalid("magnitude", magnitude, "must be finite and >= 0 (N s, or m for a ball)")
         if self.kind == "ball" and magnitude > BALL_ROD_M:
-            raise _fail(
+            raise invalid(
                 "magnitude",
                 magnitude,
                 f"a ball's drop height must be in [0, {BALL_ROD_M}] m (the rod length)",
@@ -246,7 +240,7 @@ class StandConfig(ScenarioIdentity):
                 try:
                     d[name] = float(d[name])
                 except ValueError:
-                    raise _fail(name, d[name], "must be a number") from None
+                    raise invalid(name, d[name], "must be a number") from None
         if isinstance(d.get("seed"), str) and d["seed"].strip().isdigit():
             d["seed"] = int(d["seed"])
         if isinstance(d.get("seed"), float) and d["seed"].is_integer():

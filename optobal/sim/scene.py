@@ -37,6 +37,13 @@ DEFAULT_BALL_RADIUS_M = 0.1
 DEFAULT_BALL_MASS_KG = 6.0
 
 
+#: Comparison robots whose scenes put the ball at the bottom of its swing with the impact
+#: speed (instead of swinging it in) take it away this long afterwards [s]: a real
+#: pendulum is caught after one hit. "Away" is this parking position, far outside [m].
+BALL_WITHDRAW_S = 0.5
+BALL_PARK_M = (0.0, 50.0, 5.0)
+
+
 def ball_mass_scaled_to(robot_mass_kg: float) -> float:
     """The default ball's mass for another robot, in proportion to body mass [kg] (the
     cross-robot comparison: 6 kg for the 31.2 kg humanoid)."""

@@ -20,10 +20,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from optobal.errors import ConfigError
+from optobal.errors import invalid
 from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.paths import SCENES_DIR
 from optobal.sim.scene import (
+    BALL_PARK_M,
+    BALL_WITHDRAW_S,
     CONTACT_GAP_M,
     DEFAULT_BALL_RADIUS_M,
     DEFAULT_ROD_LENGTH_M,
@@ -74,10 +76,6 @@ BALL_RADIUS_M = DEFAULT_BALL_RADIUS_M
 DEFAULT_DROP_HEIGHT_M = 0.13
 #: Gap between ball and trunk when the ball is put in place at the bottom of its swing.
 BALL_GAP_M = CONTACT_GAP_M
-#: The ball is taken away this long after it was put in place [s] (a real pendulum is
-#: caught after one hit; the trotting robot would otherwise meet it again).
-BALL_WITHDRAW_S = 0.5
-BALL_PARK_M = (0.0, 50.0, 5.0)
 #: Trunk half-extents [m] (robot.xml box 0.80 x 0.20 x 0.15): where the ball touches.
 TRUNK_HALF_LENGTH_M = 0.40
 TRUNK_HALF_WIDTH_M = 0.10
@@ -89,10 +87,6 @@ MAX_JOINT_NOISE_RAD = 0.05
 #: Seeded set-up error of every leg joint at the start [rad]: a robot put down by hand
 #: or by a homing routine is not placed more precisely than about a milliradian.
 DEFAULT_JOINT_NOISE_RAD = 0.001
-
-
-def _fail(name: str, value: Any, allowed: str) -> ConfigError:
-    return ConfigError(f"{name}={value!r}: {allowed}")
 
 
 @dataclass(frozen=True)
@@ -124,40 +118,44 @@ class TrotConfig(ScenarioIdentity):
 
     def __post_init__(self) -> None:
         if self.robot not in ROBOTS:
-            raise _fail("robot", self.robot, f"allowed values are {', '.join(ROBOTS)}")
+            raise invalid("robot", self.robot, f"allowed values are {', '.join(ROBOTS)}")
         if not (isinstance(self.speed_m_s, (int, float)) and math.isfinite(self.speed_m_s)):
-            raise _fail("speed_m_s", self.speed_m_s, f"allowed range [0, {MAX_SPEED_M_S}] m/s")
+            raise invalid("speed_m_s", self.speed_m_s, f"allowed range [0, {MAX_SPEED_M_S}] m/s")
         if not 0.0 <= self.speed_m_s <= MAX_SPEED_M_S:
-            raise _fail("speed_m_s", self.speed_m_s, f"allowed range [0, {MAX_SPEED_M_S}] m/s")
+            raise invalid("speed_m_s", self.speed_m_s, f"allowed range [0, {MAX_SPEED_M_S}] m/s")
         if not (math.isfinite(self.duration_s) and 0.0 < self.duration_s <= MAX_DURATION_S):
-            raise _fail("duration_s", self.duration_s, f"allowed range (0, {MAX_DURATION_S}] s")
+            raise invalid("duration_s", self.duration_s, f"allowed range (0, {MAX_DURATION_S}] s")
         if not isinstance(self.ric, bool):
-            raise _fail("ric", self.ric, "must be True or False")
+            raise invalid("ric", self.ric, "must be True or False")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise _fail("seed", self.seed, "must be an integer >= 0")
+            raise invalid("seed", self.seed, "must be an integer >= 0")
         if self.disturbance not in DISTURBANCES:
-            raise _fail("disturbance", self.disturbance, f"allowed values are {DISTURBANCES}")
+            raise invalid("disturbance", self.disturbance, f"allowed values are {DISTURBANCES}")
         if not (math.isfinite(self.joint_noise_rad) and 0 <= self.joint_noise_rad):
-            raise _fail("joint_noise_rad", self.joint_noise_rad, "allowed range [0, 0.05] rad")
+            raise invalid("joint_noise_rad", self.joint_noise_rad, "allowed range [0, 0.05] rad")
         if self.joint_noise_rad > MAX_JOINT_NOISE_RAD:
-            raise _fail("joint_noise_rad", self.joint_noise_rad, "allowed range [0, 0.05] rad")
+            raise invalid("joint_noise_rad", self.joint_noise_rad, "allowed range [0, 0.05] rad")
         magnitude = self.disturbance_magnitude
         if magnitude is None:
             magnitude = self._default_magnitude()
             object.__setattr__(self, "disturbance_magnitude", float(magnitude))
         if not (math.isfinite(magnitude) and magnitude >= 0.0):
-            raise _fail("disturbance_magnitude", magnitude, "must be finite and >= 0")
+            raise invalid("disturbance_magnitude", magnitude, "must be finite and >= 0")
         if self.disturbance.startswith("ball") and magnitude > BALL_ROD_M:
-            raise _fail(
+            raise invalid(
                 "disturbance_magnitude",
                 magnitude,
                 f"a ball's drop height must be in [0, {BALL_ROD_M}] m (the rod length)",
             )
         t = self.disturbance_time_s
         if not (math.isfinite(t) and 0.0 <= t):
-            raise _fail("disturbance_time_s", t, f"allowed range [0, duration_s={self.duration_s})")
+            raise invalid(
+                "disturbance_time_s", t, f"allowed range [0, duration_s={self.duration_s})"
+            )
         if self.disturbance != "none" and t >= self.duration_s:
-            raise _fail("disturbance_time_s", t, f"allowed range [0, duration_s={self.duration_s})")
+            raise invalid(
+                "disturbance_time_s", t, f"allowed range [0, duration_s={self.duration_s})"
+            )
 
     def _default_magnitude(self) -> float:
         if self.disturbance in ("lateral", "frontal"):

@@ -16,7 +16,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from optobal.errors import ConfigError
+from optobal.errors import invalid
 from optobal.experiments.identity import ScenarioIdentity, run_summary
 
 from .gait import FootstepPlan
@@ -47,10 +47,6 @@ IMPULSE_DURATION_S = 0.1
 #: (10.8 / 31.2) -> 3 N s, i.e. 0.28 m/s for the 10.8 kg robot.
 DEFAULT_IMPULSE_N_S = 3.0
 MAX_STEPS = 40
-
-
-def _fail(name: str, value: Any, allowed: str) -> ConfigError:
-    return ConfigError(f"{name}={value!r}: {allowed}")
 
 
 @dataclass(frozen=True)
@@ -88,37 +84,39 @@ class TrotConfig(ScenarioIdentity):
 
     def __post_init__(self) -> None:
         if self.terrain not in TERRAIN_NAMES:
-            raise _fail("terrain", self.terrain, f"allowed values are {', '.join(TERRAIN_NAMES)}")
+            raise invalid("terrain", self.terrain, f"allowed values are {', '.join(TERRAIN_NAMES)}")
         if self.method not in METHODS:
-            raise _fail("method", self.method, f"allowed values are {', '.join(METHODS)}")
+            raise invalid("method", self.method, f"allowed values are {', '.join(METHODS)}")
         if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int):
-            raise _fail("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
+            raise invalid("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
         if not 2 <= self.n_steps <= MAX_STEPS:
-            raise _fail("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
+            raise invalid("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
         if not (math.isfinite(self.step_time_s) and 0.1 < self.step_time_s <= 2.0):
-            raise _fail("step_time_s", self.step_time_s, "allowed range (0.1, 2] s")
+            raise invalid("step_time_s", self.step_time_s, "allowed range (0.1, 2] s")
         if self.reduction not in REDUCTIONS:
-            raise _fail("reduction", self.reduction, f"allowed values are {', '.join(REDUCTIONS)}")
+            raise invalid(
+                "reduction", self.reduction, f"allowed values are {', '.join(REDUCTIONS)}"
+            )
         if not (math.isfinite(self.edge_margin_m) and 0.0 <= self.edge_margin_m <= 0.2):
-            raise _fail("edge_margin_m", self.edge_margin_m, "allowed range [0, 0.2] m")
+            raise invalid("edge_margin_m", self.edge_margin_m, "allowed range [0, 0.2] m")
         for name in ("vertical_landing", "sag_compensation"):
             if not isinstance(getattr(self, name), bool):
-                raise _fail(name, getattr(self, name), "must be True or False")
+                raise invalid(name, getattr(self, name), "must be True or False")
         g = self.body_feedback_gain
         if not (math.isfinite(g) and 0.0 <= g <= 1.0):
-            raise _fail("body_feedback_gain", g, "allowed range [0, 1]")
+            raise invalid("body_feedback_gain", g, "allowed range [0, 1]")
         if self.disturbance not in DISTURBANCES:
-            raise _fail("disturbance", self.disturbance, f"allowed values are {DISTURBANCES}")
+            raise invalid("disturbance", self.disturbance, f"allowed values are {DISTURBANCES}")
         mag = self.disturbance_magnitude
         if mag is None:
             mag = DEFAULT_IMPULSE_N_S if self.disturbance == "lateral" else 0.0
             object.__setattr__(self, "disturbance_magnitude", float(mag))
         if not (math.isfinite(mag) and mag >= 0.0):
-            raise _fail("disturbance_magnitude", mag, "must be finite and >= 0")
+            raise invalid("disturbance_magnitude", mag, "must be finite and >= 0")
         if not (math.isfinite(self.disturbance_time_s) and self.disturbance_time_s >= 0.0):
-            raise _fail("disturbance_time_s", self.disturbance_time_s, "must be >= 0")
+            raise invalid("disturbance_time_s", self.disturbance_time_s, "must be >= 0")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise _fail("seed", self.seed, "must be an integer >= 0")
+            raise invalid("seed", self.seed, "must be an integer >= 0")
 
     @property
     def controller(self) -> str:
