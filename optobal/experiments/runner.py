@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
@@ -14,6 +13,7 @@ from numpy.typing import NDArray
 
 from optobal.control.sea import SEAController
 from optobal.experiments.controllers import make_controller
+from optobal.experiments.frontend import PerceptionFrontEnd
 from optobal.experiments.metrics import Metrics, Trace, compute_metrics
 from optobal.experiments.outcome import OutcomeDetector, Verdict
 from optobal.experiments.scenario import (
@@ -83,109 +83,18 @@ TICK_STEPS = 5
 FRAME_STEPS = 40
 
 
-class _Perception:
-    """Frames -> (delayed) ball estimates for vision; ground truth for the oracle."""
-
-    def __init__(
-        self,
-        scenario: Scenario,
-        world: World,
-        rng: np.random.Generator,
-        camera: bool,
-        recorder=None,
-    ) -> None:
-        self.recorder = recorder
-        self.scenario = scenario
-        self.world = world
-        self.rng = rng
-        self.queue: deque[tuple[float, object]] = deque()  # (delivery time, estimate)
-        self.background: list = []
-        self.learned = False
-        self.frames = 0
-        self.dropped = 0
-        self.perception_s = 0.0
-        self.render_s = 0.0
-        self.estimates: list[tuple[float, object]] = []  # (stamp, estimate) for scoring
-        self._prev_truth: tuple[float, np.ndarray] | None = None
-        self.camera = None
-        if camera:
-            from optobal.sim.camera import CameraNoise, RGBDCamera
-            from perception.pipeline import PerceptionPipeline, PipelineConfig
-
-            noise = CameraNoise() if scenario.camera_noise else None
-            self.camera = RGBDCamera(world.model, coman.CAMERA, noise=noise, rng=rng)
-            self.pipeline = PerceptionPipeline(PipelineConfig(estimator=scenario.estimator))
-
-    def on_frame(self, released: bool) -> None:
-        t = self.world.time_s
-        ball = self.world.ball()
-        if self.scenario.frame_drop > 0 and self.rng.random() < self.scenario.frame_drop:
-            self.dropped += 1
-            return
-        self.frames += 1
-        if self.camera is None:  # oracle: the true state, acceleration by differences
-            acc = np.zeros(3)
-            if self._prev_truth is not None and t > self._prev_truth[0]:
-                acc = (ball.velocity - self._prev_truth[1]) / (t - self._prev_truth[0])
-            self._prev_truth = (t, ball.velocity.copy())
-            estimate = None
-            if released:
-                from perception.tracker import BallEstimate
-
-                estimate = BallEstimate(
-                    ball.position.copy(),
-                    ball.velocity.copy(),
-                    acc,
-                    np.eye(9) * 1e-8,
-                    t,
-                    self.frames,
-                )
-                if self.recorder is not None:
-                    self.recorder.on_estimate(t, estimate)
-            self._deliver(t, estimate)
-            return
-        w0 = time.perf_counter()
-        frame = self.camera.render(self.world.data)
-        w1 = time.perf_counter()
-        self.render_s += w1 - w0
-        if not self.learned:
-            self.background.append(frame)
-            if released:  # learn on the frames of the hold, then track from this one
-                self.pipeline.learn_background(self.background)
-                self.learned = True
-                self.background = []
-            if self.recorder is not None:
-                self.recorder.on_frame(frame, None)
-            return
-        result = self.pipeline.process(frame)
-        self.perception_s += time.perf_counter() - w1
-        if self.recorder is not None:
-            self.recorder.on_frame(frame, result)
-        self._deliver(t, result.estimate)
-
-    def _deliver(self, stamp: float, estimate) -> None:
-        self.queue.append((stamp + self.scenario.latency_s, estimate))
-        if estimate is not None:
-            self.estimates.append((stamp, estimate))
-
-    def due(self, now: float):
-        while self.queue and self.queue[0][0] <= now + 1e-9:
-            yield self.queue.popleft()[1]
-
-    def close(self) -> None:
-        if self.camera is not None:
-            self.camera.close()
-
-
 def run_impact(
     scenario: Scenario,
     progress: Callable[[float], None] | None = None,
     auto_calibrate: bool = True,
     recorder=None,
+    overlap_render: bool = True,
 ) -> RunResult:
     """Simulate `scenario` to its end (or shortly after a fall); deterministic per seed.
 
     recorder: an optional `optobal.viz.rerun_run.RunRecorder` fed during the run.
+    overlap_render: render and process camera frames on a second thread while the
+    physics runs (same result either way; see `optobal.experiments.frontend`).
     """
     from optobal.balance.scheme import ImpactGeometry, ObjectModel, OpticalImpedanceController
     from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
@@ -212,12 +121,14 @@ def run_impact(
     sea = SEAController(k_spring, tau_max)
     perception = None
     if scenario.controller in NEEDS_ESTIMATES:
-        perception = _Perception(
-            scenario, world, rng, camera=scenario.controller in NEEDS_CAMERA, recorder=recorder
+        perception = PerceptionFrontEnd(
+            scenario,
+            world,
+            rng,
+            camera=scenario.controller in NEEDS_CAMERA,
+            recorder=recorder,
+            overlap=overlap_render,
         )
-    pc_center, _ = _polygon_extent(
-        np.array(world.state().support_polygon), world.pendulum.approach_direction
-    )
     pc_center, _ = _polygon_extent(
         np.array(world.state().support_polygon), world.pendulum.approach_direction
     )

@@ -66,6 +66,25 @@ def test_vision_sees_the_ball_and_triggers_the_lean_before_the_impact():
     assert not sup.blind_fallback
 
 
+def test_rendering_on_the_second_thread_gives_the_same_run_as_rendering_inline():
+    # 100 ms latency (> one frame period) and dropped frames: the frame-drop draws of
+    # the main thread and the camera-noise draws of the worker share one generator.
+    scenario = Scenario.at_level(
+        "vision", "moderate", duration_s=1.2, latency_s=0.1, frame_drop=0.2, seed=3
+    )
+    inline = run_impact(scenario, overlap_render=False)
+    overlapped = run_impact(scenario, overlap_render=True)
+    assert overlapped.perception.dropped > 0 and len(overlapped.perception.estimates) > 3
+    assert [s for s, _ in overlapped.perception.estimates] == [
+        s for s, _ in inline.perception.estimates
+    ]
+    for field in ("cop", "com", "k_p_mean"):
+        assert np.array_equal(
+            getattr(overlapped.trace, field), getattr(inline.trace, field), equal_nan=True
+        )
+    assert overlapped.controller.supervisor.log() == inline.controller.supervisor.log()
+
+
 def test_oracle_with_100_ms_latency_and_dropped_frames_still_triggers_in_time():
     result = run_impact(
         Scenario.at_level(

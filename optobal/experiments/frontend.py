@@ -1,0 +1,187 @@
+"""The perception front end of a run: camera frames -> (delayed) ball estimates.
+
+Vision renders the head camera and runs `perception.PerceptionPipeline`; the oracle
+delivers the true ball state at the same frame times. Either way an estimate made from
+the frame captured at t reaches the controller at t + latency (`Scenario.latency_s`).
+
+Rendering on a second thread
+----------------------------
+A frame takes ~10-17 ms to render in software GL and ~2-5 ms to add noise and process,
+while the physics and control of its 40 ms frame period take ~4-5 ms of the main
+thread. Because the estimate of the frame captured at t_k is not due before
+t_k + latency, the frame can be rendered and processed on a worker thread (MuJoCo's
+renderer, NumPy's array operations and OpenCV release the GIL) while the main thread
+simulates t_k -> t_k + latency. The worker renders from a copy of the MjData taken at
+t_k, so the physics moving on does not change the picture.
+
+Determinism is kept exactly, not statistically: at most one frame is in flight; the main
+thread blocks for it when its estimate is due (or when the next frame is captured,
+whichever comes first), before it draws the next frame-drop decision from the shared
+generator, so every random draw (frame drops in the main thread, camera noise in the
+worker) happens in the same order as when each frame is rendered at once. With
+latency 0 the main thread waits at once and nothing overlaps. `overlap=False` renders
+synchronously (the benchmark compares both; a test checks they give the same run).
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from concurrent.futures import Future, ThreadPoolExecutor
+
+import mujoco
+import numpy as np
+
+from optobal.robots import coman
+from optobal.sim.world import World
+
+#: Slack when comparing a delivery time with the tick's time [s] (float sums of 1 ms).
+_TIME_EPS_S = 1e-9
+
+
+class PerceptionFrontEnd:
+    """Frames -> (delayed) ball estimates for vision; ground truth for the oracle.
+
+    camera: render and run the perception pipeline (vision); False feeds the true ball
+    state (oracle). overlap: render and process each frame on a worker thread while the
+    simulation goes on (vision only; see the module docstring).
+    """
+
+    def __init__(
+        self,
+        scenario,
+        world: World,
+        rng: np.random.Generator,
+        camera: bool,
+        recorder=None,
+        overlap: bool = True,
+    ) -> None:
+        self.recorder = recorder
+        self.scenario = scenario
+        self.world = world
+        self.rng = rng
+        self.queue: deque[tuple[float, object]] = deque()  # (delivery time, estimate)
+        self.background: list = []
+        self.learned = False
+        self.frames = 0
+        self.dropped = 0
+        self.perception_s = 0.0
+        self.render_s = 0.0
+        self.wait_s = 0.0  # main-thread time spent waiting for the worker
+        self.estimates: list[tuple[float, object]] = []  # (stamp, estimate) for scoring
+        self._prev_truth: tuple[float, np.ndarray] | None = None
+        self.camera = None
+        self.overlap = bool(overlap and camera)
+        self._executor: ThreadPoolExecutor | None = None
+        self._pending: tuple[float, Future] | None = None  # (capture stamp, job)
+        if camera:
+            from optobal.sim.camera import CameraNoise, RGBDCamera
+            from perception.pipeline import PerceptionPipeline, PipelineConfig
+
+            noise = CameraNoise() if scenario.camera_noise else None
+            self.pipeline = PerceptionPipeline(PipelineConfig(estimator=scenario.estimator))
+            self._snapshot = mujoco.MjData(world.model)
+            # The GL context belongs to the thread that creates it: the worker owns it.
+            self._executor = ThreadPoolExecutor(1, thread_name_prefix="optobal-render")
+            self.camera = self._executor.submit(
+                RGBDCamera, world.model, coman.CAMERA, noise=noise, rng=rng
+            ).result()
+
+    # --- capture -------------------------------------------------------------------
+    def on_frame(self, released: bool) -> None:
+        """The camera's shutter at the world's current time."""
+        self._finish()  # the previous frame first: keeps the draws of `rng` in order
+        t = self.world.time_s
+        if self.scenario.frame_drop > 0 and self.rng.random() < self.scenario.frame_drop:
+            self.dropped += 1
+            return
+        self.frames += 1
+        if self.camera is None:
+            self._oracle(t, released)
+            return
+        mujoco.mj_copyData(self._snapshot, self.world.model, self.world.data)
+        assert self._executor is not None
+        self._pending = (t, self._executor.submit(self._process, released))
+        if not self.overlap:
+            self._finish()
+
+    def _oracle(self, t: float, released: bool) -> None:
+        """The true state, acceleration by differences of the true velocity."""
+        ball = self.world.ball()
+        acc = np.zeros(3)
+        if self._prev_truth is not None and t > self._prev_truth[0]:
+            acc = (ball.velocity - self._prev_truth[1]) / (t - self._prev_truth[0])
+        self._prev_truth = (t, ball.velocity.copy())
+        estimate = None
+        if released:
+            from perception.tracker import BallEstimate
+
+            estimate = BallEstimate(
+                ball.position.copy(), ball.velocity.copy(), acc, np.eye(9) * 1e-8, t, self.frames
+            )
+            if self.recorder is not None:
+                self.recorder.on_estimate(t, estimate)
+        self._deliver(t, estimate)
+
+    # --- worker thread -------------------------------------------------------------
+    def _process(self, released: bool):
+        """Render the snapshot and run perception on it (worker thread).
+
+        Returns (frame, result, tracking): tracking is False for the frames of the hold
+        that only teach the background model.
+        """
+        w0 = time.perf_counter()
+        frame = self.camera.render(self._snapshot)
+        w1 = time.perf_counter()
+        self.render_s += w1 - w0
+        if not self.learned:
+            self.background.append(frame)
+            if released:  # learn on the frames of the hold, then track from the next
+                self.pipeline.learn_background(self.background)
+                self.learned = True
+                self.background = []
+            return frame, None, False
+        result = self.pipeline.process(frame)
+        self.perception_s += time.perf_counter() - w1
+        return frame, result, True
+
+    def _finish(self) -> None:
+        """Wait for the frame in flight and hand its estimate to the delivery queue."""
+        if self._pending is None:
+            return
+        stamp, job = self._pending
+        self._pending = None
+        w0 = time.perf_counter()
+        frame, result, tracking = job.result()
+        self.wait_s += time.perf_counter() - w0
+        if self.recorder is not None:
+            self.recorder.on_frame(frame, result)
+        if tracking:
+            self._deliver(stamp, result.estimate)
+
+    # --- delivery --------------------------------------------------------------------
+    def _deliver(self, stamp: float, estimate) -> None:
+        self.queue.append((stamp + self.scenario.latency_s, estimate))
+        if estimate is not None:
+            self.estimates.append((stamp, estimate))
+
+    def due(self, now: float):
+        """The estimates whose delivery time has come, oldest first."""
+        if (
+            self._pending is not None
+            and self._pending[0] + self.scenario.latency_s <= now + _TIME_EPS_S
+        ):
+            self._finish()
+        while self.queue and self.queue[0][0] <= now + _TIME_EPS_S:
+            yield self.queue.popleft()[1]
+
+    def close(self) -> None:
+        """Finish the frame in flight, free the GL context on its thread, stop the worker."""
+        try:
+            self._finish()
+        finally:
+            if self._executor is not None:
+                if self.camera is not None:
+                    self._executor.submit(self.camera.close).result()
+                self._executor.shutdown(wait=True)
+                self._executor = None
