@@ -628,3 +628,42 @@ def test_a_lateral_impulse_pushes_the_trotting_body_sideways():
         TrotConfig(terrain="flat", n_steps=4, disturbance="lateral", disturbance_time_s=1.2)
     )
     assert pushed.run.base_pos_m[-1, 1] - quiet.run.base_pos_m[-1, 1] > 0.01
+
+
+def test_the_pendulum_ball_hits_the_trunk_from_the_left_and_the_run_says_so_deterministically():
+    from optobal.controllers.quadruped_zmp3d.experiment import (
+        BALL_MASS_KG,
+        TrotConfig,
+        run_experiment,
+    )
+
+    config = TrotConfig(
+        terrain="flat",
+        n_steps=4,
+        disturbance="ball_lateral",
+        disturbance_magnitude=0.01,
+        disturbance_time_s=1.2,
+    )
+    a, b = run_experiment(config), run_experiment(config)
+    m = a.metrics
+    assert m["ball_hit_base"] == 1.0 and m["ball_contact_time_s"] > 0.0
+    # At least the ball's momentum at impact reaches the robot (more if it bounces).
+    assert m["ball_impulse_n_s"] >= BALL_MASS_KG * m["ball_impact_speed_m_s"]
+    assert m["ball_impact_speed_m_s"] == pytest.approx((2 * 9.81 * 0.01) ** 0.5)
+    # The ball comes from +y: it pushes the body toward -y of its plan.
+    i = np.searchsorted(a.run.t_s, 1.3)
+    assert a.run.base_pos_m[i, 1] - a.run.planned_base_pos_m[i, 1] < -0.002
+    assert a.summary()["metrics"] == b.summary()["metrics"]
+    assert np.array_equal(a.run.base_pos_m, b.run.base_pos_m)
+
+
+def test_ball_and_disturbance_time_errors_name_the_parameter():
+    from optobal.controllers.quadruped_zmp3d.experiment import DEFAULT_DROP_HEIGHT_M, TrotConfig
+
+    with pytest.raises(ValueError, match="disturbance_magnitude"):
+        TrotConfig(disturbance="ball_frontal", disturbance_magnitude=1.5)
+    with pytest.raises(ValueError, match="disturbance_time_s"):
+        TrotConfig(n_steps=4, disturbance="ball_lateral", disturbance_time_s=5.0)
+    with pytest.raises(ValueError, match="disturbance"):
+        TrotConfig(disturbance="ball_from_above")
+    assert TrotConfig(disturbance="ball_lateral").disturbance_magnitude == DEFAULT_DROP_HEIGHT_M

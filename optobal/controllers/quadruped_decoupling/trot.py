@@ -23,9 +23,8 @@ import numpy as np
 from optobal.errors import invalid
 from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.paths import SCENES_DIR
+from optobal.sim.disturbance import PendulumBall, ball_direction, configure_pendulum
 from optobal.sim.scene import (
-    BALL_PARK_M,
-    BALL_WITHDRAW_S,
     CONTACT_GAP_M,
     DEFAULT_BALL_RADIUS_M,
     DEFAULT_ROD_LENGTH_M,
@@ -33,7 +32,7 @@ from optobal.sim.scene import (
 )
 
 from .controller import DecouplingTrotController
-from .params import GRAVITY_M_S2, JOINT_NAMES, START_KEY, TRUNK_BODY, RobotGeometry
+from .params import JOINT_NAMES, START_KEY, TRUNK_BODY, RobotGeometry
 
 ROBOT = "quadruped_decoupling"
 CONTROLLER = "decoupling-ric"  # with region intervention; "decoupling" without
@@ -300,15 +299,8 @@ def load_model(config: TrotConfig) -> mujoco.MjModel:
     if not config.disturbance.startswith("ball"):
         return mujoco.MjModel.from_xml_path(str(SCENE_XML))
     spec = mujoco.MjSpec.from_file(str(SCENE_PENDULUM_XML))
-    spec.geom("ball").mass = BALL_MASS_KG
-    d = _ball_direction(config.disturbance)
-    spec.joint("pendulum_hinge").axis = np.cross(d, [0.0, 0.0, 1.0])  # + swings along +d
+    configure_pendulum(spec, BALL_MASS_KG, ball_direction(config.disturbance))
     return spec.compile()
-
-
-def _ball_direction(kind: str) -> np.ndarray:
-    """Unit vector from the robot toward where the ball comes from."""
-    return np.array([0.0, 1.0, 0.0]) if kind == "ball_lateral" else np.array([1.0, 0.0, 0.0])
 
 
 def _impulse_force(kind: str, magnitude_n_s: float) -> np.ndarray:
@@ -341,17 +333,23 @@ def run_trot(config: TrotConfig) -> TrotResult:
     trunk = model.body(TRUNK_BODY).id
     z0 = float(data.xpos[trunk, 2])
 
-    ball = config.disturbance.startswith("ball")
-    if ball:
-        pivot_mocap = int(model.body("pendulum_pivot").mocapid[0])
-        hinge = model.joint("pendulum_hinge")
-        hinge_q, hinge_v = int(hinge.qposadr[0]), int(hinge.dofadr[0])
+    ball = (
+        PendulumBall(
+            model,
+            config.disturbance_magnitude,
+            ball_direction(config.disturbance),
+            rod_length_m=BALL_ROD_M,
+            radius_m=BALL_RADIUS_M,
+            gap_m=BALL_GAP_M,
+        )
+        if config.disturbance.startswith("ball")
+        else None
+    )
     impulse = (
         _impulse_force(config.disturbance, config.disturbance_magnitude)
         if config.disturbance in ("lateral", "frontal")
         else np.zeros(3)
     )
-    ball_placed = False
 
     n_steps = int(round(config.duration_s / model.opt.timestep))
     rows: dict[str, list] = {k: [] for k in (
@@ -366,13 +364,11 @@ def run_trot(config: TrotConfig) -> TrotResult:
         td = t - config.disturbance_time_s
         if config.disturbance in ("lateral", "frontal"):
             data.xfrc_applied[trunk, :3] = impulse if 0.0 <= td < IMPULSE_DURATION_S else 0.0
-        elif ball and td >= 0.0 and not ball_placed:
-            _place_ball(config, data, trunk, pivot_mocap, hinge_q, hinge_v)
+        elif ball is not None and td >= 0.0 and not ball.placed:
+            _place_ball(config, data, trunk, ball)
             mujoco.mj_forward(model, data)
-            ball_placed = True
-        elif ball and td >= BALL_WITHDRAW_S and ball_placed:
-            data.mocap_pos[pivot_mocap] = BALL_PARK_M
-            data.qvel[hinge_v] = 0.0
+        elif ball is not None and ball.due_for_withdrawal(td):
+            ball.withdraw(data)
         data.ctrl[:] = controller.step(model, data)
         mujoco.mj_step2(model, data)
         tl = controller.telemetry
@@ -408,18 +404,11 @@ def run_trot(config: TrotConfig) -> TrotResult:
     )
 
 
-def _place_ball(
-    config: TrotConfig, data: mujoco.MjData, trunk: int, mocap: int, q_adr: int, v_adr: int
-) -> None:
+def _place_ball(config: TrotConfig, data: mujoco.MjData, trunk: int, ball: PendulumBall) -> None:
     """Put the ball at the bottom of its swing beside the trunk, moving at sqrt(2 g dh)
     toward it: the state a pendulum released from dh reaches at its lowest point."""
-    d = _ball_direction(config.disturbance)
     half = TRUNK_HALF_WIDTH_M if config.disturbance == "ball_lateral" else TRUNK_HALF_LENGTH_M
-    rest = data.xpos[trunk] + d * (half + BALL_RADIUS_M + BALL_GAP_M)
-    data.mocap_pos[mocap] = rest + np.array([0.0, 0.0, BALL_ROD_M])
-    data.qpos[q_adr] = 0.0
-    speed = math.sqrt(2.0 * GRAVITY_M_S2 * config.disturbance_magnitude)
-    data.qvel[v_adr] = -speed / BALL_ROD_M  # negative rotation swings the ball along -d
+    ball.place(data, ball.rest_centre(data.xpos[trunk] + ball.direction * half))
 
 
 def _verdict(data: mujoco.MjData, trunk: int, z0: float) -> tuple[str, str] | None:

@@ -18,12 +18,16 @@ import numpy as np
 
 from optobal.errors import invalid
 from optobal.experiments.identity import ScenarioIdentity, run_summary
+from optobal.experiments.scenario import LEVELS
+from optobal.sim.disturbance import BALL_DIRECTIONS, PendulumBall, add_pendulum, ball_direction
+from optobal.sim.scene import DEFAULT_ROD_LENGTH_M, ball_mass_scaled_to
 
 from .gait import FootstepPlan
 from .moments import multibody_moments, plan_with_roll_adjustment, point_mass_moments
-from .params import BASE_BODY, GaitParams
+from .params import BASE_BODY, GaitParams, RobotGeometry
+from .scene import SCENE_FLAT_XML, build_terrain_spec
 from .simulate import TrotRun, run_trot
-from .terrain import make_terrain
+from .terrain import Terrain, make_terrain
 from .trot import METHODS, TrotPlan, plan_trot
 
 ROBOT = "quadruped_zmp3d"
@@ -40,12 +44,20 @@ TERRAIN_NAMES: dict[str, str] = {
     "flat": "flat",
 }
 REDUCTIONS = ("none", "double_step_time", "constant_velocity_swing", "roll_adjustment")
-DISTURBANCES = ("none", "lateral")
+DISTURBANCES = ("none", "lateral", *BALL_DIRECTIONS)
 #: A lateral impulse is a constant force on the base over this long [s].
 IMPULSE_DURATION_S = 0.1
 #: Default lateral impulse [N s]: the humanoid's ~9 N s limit scaled by mass
 #: (10.8 / 31.2) -> 3 N s, i.e. 0.28 m/s for the 10.8 kg robot.
 DEFAULT_IMPULSE_N_S = 3.0
+#: The pendulum ball (optobal.sim.disturbance): the humanoid's 6 kg ball scaled to the
+#: 10.8 kg robot (2.08 kg) on the 1 m rod; default drop height the humanoid's
+#: "moderate" level (0.13 m, impact at 1.6 m/s), as for the other comparison robots.
+BALL_MASS_KG = ball_mass_scaled_to(RobotGeometry().total_mass_kg)
+DEFAULT_DROP_HEIGHT_M = LEVELS["moderate"]
+#: Where the ball meets the base box (robot.xml, 0.8 x 0.3 x 0.15 m): half its width
+#: (lateral) or length (frontal) from the base centre, at the base centre's height [m].
+BASE_HALF_EXTENT_M = {"ball_lateral": 0.15, "ball_frontal": 0.4}
 MAX_STEPS = 40
 
 
@@ -63,9 +75,12 @@ class TrotConfig(ScenarioIdentity):
     sag_compensation: servo pre-deflection by the planned load (ours; default off: it
         removes the early touch-downs that also steady the diagonal stance, see docs).
     body_feedback_gain: beyond the paper, [0, 1]; 0 = the paper's feed-forward.
-    disturbance: "none" or "lateral" (impulse toward +y on the base).
-    disturbance_magnitude: impulse [N s] (None: DEFAULT_IMPULSE_N_S), >= 0.
-    disturbance_time_s: start of the disturbance [s], >= 0.
+    disturbance: "none", "lateral" (impulse toward +y on the base), "ball_lateral" or
+        "ball_frontal" (the scaled pendulum ball from +y / from +x, i.e. head-on).
+    disturbance_magnitude: impulse [N s] (None: DEFAULT_IMPULSE_N_S) or, for a ball,
+        its drop height [m] in [0, rod length 1 m] (None: DEFAULT_DROP_HEIGHT_M).
+    disturbance_time_s: start of the disturbance [s], >= 0 and, when there is one,
+        before the end of the plan (dwells + n_steps x step time).
     """
 
     terrain: str = "step"
@@ -109,12 +124,28 @@ class TrotConfig(ScenarioIdentity):
             raise invalid("disturbance", self.disturbance, f"allowed values are {DISTURBANCES}")
         mag = self.disturbance_magnitude
         if mag is None:
-            mag = DEFAULT_IMPULSE_N_S if self.disturbance == "lateral" else 0.0
+            mag = {"lateral": DEFAULT_IMPULSE_N_S, "none": 0.0}.get(
+                self.disturbance, DEFAULT_DROP_HEIGHT_M
+            )
             object.__setattr__(self, "disturbance_magnitude", float(mag))
         if not (math.isfinite(mag) and mag >= 0.0):
             raise invalid("disturbance_magnitude", mag, "must be finite and >= 0")
-        if not (math.isfinite(self.disturbance_time_s) and self.disturbance_time_s >= 0.0):
-            raise invalid("disturbance_time_s", self.disturbance_time_s, "must be >= 0")
+        if self.disturbance in BALL_DIRECTIONS and mag > DEFAULT_ROD_LENGTH_M:
+            raise invalid(
+                "disturbance_magnitude",
+                mag,
+                f"a ball's drop height must be in [0, {DEFAULT_ROD_LENGTH_M}] m (the rod length)",
+            )
+        t_d = self.disturbance_time_s
+        if not (math.isfinite(t_d) and t_d >= 0.0):
+            raise invalid("disturbance_time_s", t_d, "must be >= 0")
+        if self.disturbance != "none":
+            gait = self.gait()
+            end = 2.0 * gait.dwell_s + self.n_steps * gait.step_time_s
+            if t_d >= end:
+                raise invalid(
+                    "disturbance_time_s", t_d, f"must be before the plan ends ({end:g} s)"
+                )
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise invalid("seed", self.seed, "must be an integer >= 0")
 
@@ -179,6 +210,64 @@ class TrotResult:
         )
 
 
+def load_model(config: TrotConfig, terrain: Terrain) -> mujoco.MjModel | None:
+    """The scene of ``config`` with the pendulum added for a ball disturbance (None:
+    ``run_trot`` loads the plain scene)."""
+    if config.disturbance not in BALL_DIRECTIONS:
+        return None
+    if terrain.name == "flat":
+        spec = mujoco.MjSpec.from_file(str(SCENE_FLAT_XML))
+    else:
+        spec = build_terrain_spec(terrain)
+    add_pendulum(spec, BALL_MASS_KG, ball_direction(config.disturbance))
+    return spec.compile()
+
+
+class BallHook:
+    """The pendulum ball as a ``run_trot`` hook: placed at ``disturbance_time_s`` at the
+    bottom of its swing beside the base, withdrawn after BALL_WITHDRAW_S; records the
+    contact force it exerts (on the robot: the ball only touches contype-1 geoms and
+    hangs at base height, far above the terrain)."""
+
+    def __init__(self, config: TrotConfig, model: mujoco.MjModel) -> None:
+        self.config = config
+        self.ball = PendulumBall(
+            model, config.disturbance_magnitude, ball_direction(config.disturbance)
+        )
+        self.base = model.body(BASE_BODY).id
+        self.timestep_s = float(model.opt.timestep)
+        self.half = BASE_HALF_EXTENT_M[config.disturbance]
+        self.peak_force_n = 0.0
+        self.impulse_n_s = np.zeros(3)
+        self.contact_steps = 0
+        self.touched: set[int] = set()
+
+    def __call__(self, model: mujoco.MjModel, data: mujoco.MjData, t: float) -> None:
+        td = t - self.config.disturbance_time_s
+        if td >= 0.0 and not self.ball.placed:
+            surface = data.xpos[self.base] + self.half * self.ball.direction
+            self.ball.place(data, self.ball.rest_centre(surface))
+        elif self.ball.due_for_withdrawal(td):
+            self.ball.withdraw(data)
+        if self.ball.placed and not self.ball.withdrawn:
+            f = self.ball.force_on_robot(model, data)  # contacts of the last step
+            norm = float(np.linalg.norm(f))
+            if norm > 0.0:
+                self.touched |= self.ball.touched_bodies(model, data)
+                self.contact_steps += 1
+                self.peak_force_n = max(self.peak_force_n, norm)
+                self.impulse_n_s += f * self.timestep_s
+
+    def metrics(self) -> dict[str, float]:
+        return {
+            "ball_hit_base": float(self.base in self.touched),
+            "ball_contact_time_s": self.contact_steps * self.timestep_s,
+            "ball_peak_force_n": self.peak_force_n,
+            "ball_impulse_n_s": float(np.linalg.norm(self.impulse_n_s)),
+            "ball_impact_speed_m_s": self.ball.speed_m_s,
+        }
+
+
 def _impulse_hook(config: TrotConfig):
     if config.disturbance != "lateral":
         return None
@@ -197,12 +286,15 @@ def run_experiment(config: TrotConfig) -> TrotResult:
     """Plan and simulate ``config``; deterministic."""
     wall0 = time.perf_counter()
     plan = make_plan(config)
+    model = load_model(config, plan.terrain)
+    hook = BallHook(config, model) if model is not None else _impulse_hook(config)
     run = run_trot(
         plan,
+        model=model,
         record_every=10,
         sag_compensation=config.sag_compensation,
         body_feedback_gain=config.body_feedback_gain,
-        hook=_impulse_hook(config),
+        hook=hook,
     )
     if run.warnings or not np.all(np.isfinite(run.base_pos_m)):
         outcome, reason = "diverged", f"MuJoCo warnings x{run.warnings} or non-finite state"
@@ -211,6 +303,8 @@ def run_experiment(config: TrotConfig) -> TrotResult:
     else:
         outcome, reason = "survived", "trotting to the end of the plan"
     metrics = trot_metrics(plan, run)
+    if isinstance(hook, BallHook):
+        metrics.update(hook.metrics())
     return TrotResult(config, plan, run, outcome, reason, metrics, time.perf_counter() - wall0)
 
 
@@ -242,6 +336,9 @@ def trot_metrics(plan: TrotPlan, run: TrotRun) -> dict[str, float]:
         out["planned_x_m"] = float(plan.cog.position_m[-1, 0] - plan.cog.position_m[0, 0])
         out["climbed_z_m"] = float(run.base_pos_m[-1, 2] - run.base_pos_m[0, 2])
         out["max_tilt_rad"] = float(run.tilt_rad.max())
+        out["lateral_offset_max_m"] = float(
+            np.abs(run.base_pos_m[:, 1] - run.planned_base_pos_m[:, 1]).max()
+        )
     if run.touchdown_error_m.size:
         out["touchdown_error_rms_m"] = float(
             np.sqrt(np.mean(np.sum(run.touchdown_error_m**2, axis=1)))
