@@ -66,98 +66,132 @@ def model_tti_error(pend, remaining_s: float = 0.3) -> float:
     return math.nan if crossing is None else crossing.time_s - remaining_s
 
 
-def sim_main(seeds: range) -> None:
-    """The benchmark on rendered head-camera frames (see the module docstring)."""
-    from optobal.experiments.recording import NEAR_RANGE_M, pendulum_source
-    from perception.evaluation import true_crossing_time
-    from perception.prediction import time_to_plane_pendulum
+ESTIMATORS_SIM = ("kf", "pendulum", "finite-diff")
+METRICS = ("pos", "vel", "velfar", "velc", "ca", "prior", "model", "nees", "neesfar", "n", "of",
+           "first")
 
+
+def score_run(samples, plane, release_time_s: float, kinds=ESTIMATORS_SIM,
+              rod_length_m: float = 1.0) -> dict[str, dict[str, float]]:
+    """Run each estimator on one rendered swing and score it (``sim_main``'s columns).
+
+    samples: the ``SimulatedFrame``s of ``pendulum_source(...).samples()`` (or dicts with
+    the same keys: frame, held, centre, ts, tp); plane: (point, normal) of the impact."""
+    from optobal.experiments.recording import NEAR_RANGE_M
+    from perception.evaluation import true_crossing_time
+    from perception.prediction import time_to_plane_model, time_to_plane_pendulum
+
+    def get(s, key, attr):
+        return s[key] if isinstance(s, dict) else getattr(s, attr)
+
+    frames = [get(s, "frame", "frame") for s in samples]
+    held = [get(s, "held", "ball_held") for s in samples]
+    centres = [get(s, "centre", "ball_centre_world") for s in samples]
+    gt = sorted([(f.stamp_s, c) for f, c in zip(frames, centres, strict=True)]
+                + [(t, p) for s in samples
+                   for t, p in zip(get(s, "ts", "truth_stamps_s"), get(s, "tp", "truth_positions"),
+                                   strict=True)], key=lambda x: x[0])
+    gt_t = np.array([t for t, _ in gt])
+    gt_p = np.array([p for _, p in gt])
+    t_hit = true_crossing_time(gt_t, gt_p, plane[0], plane[1])
+    learn = [f for f, h in zip(frames, held, strict=True) if h]
+    run = [(f, c) for f, c, h in zip(frames, centres, held, strict=True) if not h]
+    far = np.array([np.linalg.norm(c - f.camera_to_world[:3, 3]) > NEAR_RANGE_M for f, c in run])
+    before = np.array([f.stamp_s <= t_hit for f, _ in run])
+    runs = {}
+    for kind in kinds:
+        pipe = PerceptionPipeline(PipelineConfig(estimator=kind))
+        pipe.learn_background(learn)
+        runs[kind] = [pipe.process(f).estimate for f, _ in run]
+    # frames where every estimator has an estimate: the fair velocity comparison
+    common = np.array([all(runs[k][i] is not None for k in kinds) for i in range(len(run))])
+    out = {}
+    for kind in kinds:
+        ests = runs[kind]
+        s_common = replay_summary(ests, (gt_t, gt_p), include=far & common)
+        stamps = [e.stamp_s for e in ests if e is not None]
+        s_far = replay_summary(ests, (gt_t, gt_p), include=far)
+        s_all = replay_summary(ests, (gt_t, gt_p), impact_plane=plane, include=before)
+        s_prior = replay_summary(
+            ests, (gt_t, gt_p), impact_plane=plane, include=before,
+            predictor=lambda e, pt, n: time_to_plane_pendulum(
+                e, pt, n, rod_length_m, with_uncertainty=False))
+        s_model = replay_summary(ests, (gt_t, gt_p), impact_plane=plane, include=before,
+                                 predictor=time_to_plane_model)
+        out[kind] = {
+            "pos": s_far.position_rmse_m, "vel": s_all.velocity_rmse_mps,
+            "velfar": s_far.velocity_rmse_mps, "velc": s_common.velocity_rmse_mps,
+            "first": stamps[0] - release_time_s if stamps else math.nan,
+            "ca": s_all.tti_error_s, "prior": s_prior.tti_error_s, "model": s_model.tti_error_s,
+            "nees": s_all.nees_position, "neesfar": s_far.nees_position,
+            "n": sum(e is not None and e.stamp_s <= t_hit for e in ests),
+            "of": int(before.sum()),
+        }
+    return out
+
+
+def print_table(results: dict[float, list[dict[str, dict[str, float]]]], kinds=ESTIMATORS_SIM
+                ) -> None:
+    """The markdown table and the finite-diff / estimator velocity ratios of ``sim_main``."""
     print("| dh [m] | estimator | pos RMSE beyond 0.5 m [mm] | vel RMSE beyond 0.5 m "
           "[% v_impact] | vel RMSE beyond 0.5 m, common frames [% v_impact] | vel RMSE all "
           "before impact [% v_impact] | TTI err @0.3 s, const. accel. [ms] mean / max abs | "
-          "TTI err @0.3 s, pendulum [ms] mean / max abs | NEES pos | frames tracked | "
+          "TTI err @0.3 s, pendulum prior [ms] mean / max abs | TTI err @0.3 s, own model "
+          "[ms] mean / max abs | NEES pos all / beyond 0.5 m | frames tracked | "
           "first estimate after release [ms] |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    common_totals: dict[str, list[float]] = {"kf": [], "finite-diff": []}
-    totals: dict[str, list[float]] = {"kf": [], "finite-diff": []}
-    for dh in DROPS:
-        per = {k: {key: [] for key in ("pos", "vel", "velfar", "velc", "ca", "pend", "nees",
-                                       "n", "of", "first")}
-               for k in totals}
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    common_totals: dict[str, list[float]] = {k: [] for k in kinds}
+    far_totals: dict[str, list[float]] = {k: [] for k in kinds}
+
+    def tti(x: np.ndarray) -> str:
+        if not np.any(np.isfinite(x)):
+            return f"n/a (0/{len(x)})"
+        return (f"{1e3 * np.nanmean(x):+.1f} / {1e3 * np.nanmax(np.abs(x)):.1f} "
+                f"({np.count_nonzero(np.isfinite(x))}/{len(x)})")
+
+    for dh, per_seed in results.items():
         v_imp = math.sqrt(2 * 9.81 * dh)
+        for kind in kinds:
+            m = {key: np.array([r[kind][key] for r in per_seed], dtype=float) for key in METRICS}
+
+            def rms(x: np.ndarray) -> float:
+                return float(np.sqrt(np.nanmean(np.square(x))))
+
+            velfar, velc = rms(m["velfar"]) / v_imp, rms(m["velc"]) / v_imp
+            far_totals[kind].append(velfar)
+            common_totals[kind].append(velc)
+            print(f"| {dh:.2f} | {kind} | {1e3 * rms(m['pos']):.2f} | {100 * velfar:.2f} "
+                  f"| {100 * velc:.2f} | {100 * rms(m['vel']) / v_imp:.2f} | {tti(m['ca'])} "
+                  f"| {tti(m['prior'])} | {tti(m['model'])} "
+                  f"| {np.nanmean(m['nees']):.2f} / {np.nanmean(m['neesfar']):.2f} "
+                  f"| {np.mean(m['n']):.1f}/{np.mean(m['of']):.1f} "
+                  f"| {1e3 * np.nanmean(m['first']):.0f} |")
+    print()
+    for kind in kinds:
+        if kind == "finite-diff" or "finite-diff" not in kinds:
+            continue
+        ratio = np.array(far_totals["finite-diff"]) / np.array(far_totals[kind])
+        ratio_c = np.array(common_totals["finite-diff"]) / np.array(common_totals[kind])
+        print(f"finite-diff / {kind} velocity RMSE ratio per drop height, beyond 0.5 m: "
+              + ", ".join(f"{r:.2f}" for r in ratio) + "; on the common frames: "
+              + ", ".join(f"{r:.2f}" for r in ratio_c) + " (target >= 2)")
+
+
+def sim_main(seeds: range) -> None:
+    """The benchmark on rendered head-camera frames (see the module docstring)."""
+    from optobal.experiments.recording import pendulum_source
+
+    results: dict[float, list] = {}
+    for dh in DROPS:
+        results[dh] = []
         for seed in seeds:
             source = pendulum_source(dh, seed=seed, noise=True)
             samples = list(source.samples())
             source.camera.close()
             geometry = source.world.pendulum
             plane = (geometry.rest_ball_center_world, geometry.approach_direction)
-            gt = sorted([(s.frame.stamp_s, s.ball_centre_world) for s in samples]
-                        + [(t, p) for s in samples
-                           for t, p in zip(s.truth_stamps_s, s.truth_positions, strict=True)],
-                        key=lambda x: x[0])
-            gt_t = np.array([t for t, _ in gt])
-            gt_p = np.array([p for _, p in gt])
-            t_hit = true_crossing_time(gt_t, gt_p, plane[0], plane[1])
-            learn = [s.frame for s in samples if s.ball_held]
-            run = [s for s in samples if not s.ball_held]
-            far = np.array([np.linalg.norm(s.ball_centre_world - s.frame.camera_to_world[:3, 3])
-                            > NEAR_RANGE_M for s in run])
-            before = np.array([s.frame.stamp_s <= t_hit for s in run])
-            runs = {}
-            for kind in totals:
-                pipe = PerceptionPipeline(PipelineConfig(estimator=kind))
-                pipe.learn_background(learn)
-                runs[kind] = [pipe.process(s.frame).estimate for s in run]
-            # frames where both estimators have an estimate: the fair velocity comparison
-            common = np.array([all(runs[k][i] is not None for k in totals)
-                               for i in range(len(run))])
-            for kind in totals:
-                ests = runs[kind]
-                s_common = replay_summary(ests, (gt_t, gt_p), include=far & common)
-                stamps = [e.stamp_s for e in ests if e is not None]
-                s_far = replay_summary(ests, (gt_t, gt_p), include=far)
-                s_all = replay_summary(ests, (gt_t, gt_p), impact_plane=plane, include=before)
-                s_pend = replay_summary(
-                    ests, (gt_t, gt_p), impact_plane=plane, include=before,
-                    predictor=lambda e, pt, n: time_to_plane_pendulum(
-                        e, pt, n, 1.0, with_uncertainty=False))
-                m = per[kind]
-                m["pos"].append(s_far.position_rmse_m)
-                m["vel"].append(s_all.velocity_rmse_mps / v_imp)
-                m["velfar"].append(s_far.velocity_rmse_mps / v_imp)
-                m["velc"].append(s_common.velocity_rmse_mps / v_imp)
-                m["first"].append(stamps[0] - source.release_time_s if stamps else math.nan)
-                m["ca"].append(s_all.tti_error_s)
-                m["pend"].append(s_pend.tti_error_s)
-                m["nees"].append(s_all.nees_position)
-                m["n"].append(sum(e is not None and e.stamp_s <= t_hit for e in ests))
-                m["of"].append(int(before.sum()))
-        for kind, m in per.items():
-            vel = float(np.sqrt(np.nanmean(np.square(m["vel"]))))
-            velfar = float(np.sqrt(np.nanmean(np.square(m["velfar"]))))
-            totals[kind].append(velfar)
-            velc = float(np.sqrt(np.nanmean(np.square(m["velc"]))))
-            common_totals[kind].append(velc)
-            ca, pend = np.array(m["ca"]), np.array(m["pend"])
-
-            def tti(x: np.ndarray) -> str:
-                if not np.any(np.isfinite(x)):
-                    return f"n/a (0/{len(x)})"
-                return (f"{1e3 * np.nanmean(x):+.1f} / {1e3 * np.nanmax(np.abs(x)):.1f} "
-                        f"({np.count_nonzero(np.isfinite(x))}/{len(x)})")
-
-            print(f"| {dh:.2f} | {kind} | {1e3 * np.sqrt(np.nanmean(np.square(m['pos']))):.2f} "
-                  f"| {100 * velfar:.2f} | {100 * velc:.2f} | {100 * vel:.2f} | {tti(ca)} "
-                  f"| {tti(pend)} | {np.nanmean(m['nees']):.2f} "
-                  f"| {np.mean(m['n']):.1f}/{np.mean(m['of']):.1f} "
-                  f"| {1e3 * np.nanmean(m['first']):.0f} |")
-    ratio = np.array(totals["finite-diff"]) / np.array(totals["kf"])
-    print()
-    print("finite-diff / kf velocity RMSE (beyond 0.5 m) ratio per drop height: "
-          + ", ".join(f"{r:.2f}" for r in ratio) + " (target >= 2)")
-    ratio_c = np.array(common_totals["finite-diff"]) / np.array(common_totals["kf"])
-    print("same ratio on the frames where both have an estimate: "
-          + ", ".join(f"{r:.2f}" for r in ratio_c) + " (target >= 2)")
+            results[dh].append(score_run(samples, plane, source.release_time_s))
+    print_table(results)
 
 
 def main() -> None:

@@ -208,6 +208,7 @@ class BallDetector:
         self._background: NDArray[np.uint8] | None = None
         self._background_pose: NDArray[np.float64] | None = None
         self._held_mask: NDArray[np.uint8] | None = None
+        self._held_blob: NDArray[np.uint8] | None = None
         self._relearn_model: cv2.BackgroundSubtractorMOG2 | None = None
         self._relearn_count = 0
         self._last_pose: NDArray[np.float64] | None = None
@@ -244,6 +245,7 @@ class BallDetector:
     def _held_ball_mask(self, background: NDArray[np.uint8]) -> NDArray[np.uint8] | None:
         """Largest ball-coloured blob of the background image (dilated), or None."""
         c = self.config
+        self._held_blob = None
         if not c.mask_held_ball:
             return None
         colour = self._colour(background)
@@ -254,6 +256,7 @@ class BallDetector:
         if stats[best, cv2.CC_STAT_AREA] < c.min_area_px:
             return None
         mask = np.where(labels == best, 255, 0).astype(np.uint8)
+        self._held_blob = mask
         if c.held_ball_dilate_px:
             k = 2 * c.held_ball_dilate_px + 1
             mask = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
@@ -263,6 +266,12 @@ class BallDetector:
     def held_ball_mask(self) -> NDArray[np.uint8] | None:
         """(H, W) uint8 mask (255) where the learned background shows the held ball."""
         return self._held_mask
+
+    @property
+    def held_ball_blob(self) -> NDArray[np.uint8] | None:
+        """(H, W) uint8 mask (255) of the held ball's blob itself, not dilated (for
+        measuring where it is: the dilated mask's outline is 2 px too large)."""
+        return self._held_blob if self._held_mask is not None else None
 
     def _invalidate(self) -> None:
         self.mode = DetectorMode.COLOUR_ONLY

@@ -25,7 +25,9 @@ from perception.geometry import (
     project_world_points,
     silhouette_measurement,
 )
+from perception.pendulum import PendulumTrackerConfig
 from perception.tracker import (
+    ESTIMATORS,
     BallEstimate,
     FiniteDifferenceConfig,
     TrackerConfig,
@@ -58,9 +60,10 @@ class PipelineConfig:
 
     detector: DetectorConfig = field(default_factory=DetectorConfig)
     measurement: MeasurementConfig = field(default_factory=MeasurementConfig)
-    estimator: Literal["kf", "finite-diff"] = "kf"
+    estimator: Literal["kf", "finite-diff", "pendulum"] = "kf"
     tracker: TrackerConfig = field(default_factory=TrackerConfig)
     finite_difference: FiniteDifferenceConfig = field(default_factory=FiniteDifferenceConfig)
+    pendulum: PendulumTrackerConfig = field(default_factory=PendulumTrackerConfig)
     use_roi: bool = True
     roi_sigma_gain: float = 3.0
     min_completeness: float = 0.6
@@ -75,9 +78,9 @@ class PipelineConfig:
             raise ValueError(f"min_completeness={self.min_completeness}: allowed range is [0, 1)")
         if not (self.max_completeness > 1.0):
             raise ValueError(f"max_completeness={self.max_completeness}: allowed range is > 1")
-        if self.estimator not in ("kf", "finite-diff"):
-            raise ValueError(f"estimator={self.estimator!r}: allowed values are 'kf', "
-                             "'finite-diff'")
+        if self.estimator not in ESTIMATORS:
+            raise ValueError(f"estimator={self.estimator!r}: allowed values are "
+                             f"{', '.join(map(repr, ESTIMATORS))}")
         if not (0.0 <= self.silhouette_range_sigma_fraction < 1.0):
             raise ValueError(f"silhouette_range_sigma_fraction="
                              f"{self.silhouette_range_sigma_fraction}: allowed range is [0, 1)")
@@ -110,10 +113,12 @@ class PerceptionPipeline:
     def __init__(self, config: PipelineConfig = PipelineConfig()) -> None:
         self.config = config
         self.detector = BallDetector(config.detector)
-        est_cfg = config.tracker if config.estimator == "kf" else config.finite_difference
+        est_cfg = {"kf": config.tracker, "finite-diff": config.finite_difference,
+                   "pendulum": config.pendulum}[config.estimator]
         self.estimator = make_estimator(config.estimator, est_cfg)
         self._outline_ratios: deque[float] = deque(maxlen=config.outline_calibration_frames)
         self.release_point: np.ndarray | None = None
+        self.release_covariance: np.ndarray | None = None
 
     def learn_background(self, frames: Iterable[Frame]) -> int:
         """Learn the detector's background from frames before the ball moves; where the
@@ -121,15 +126,17 @@ class PerceptionPipeline:
         (``TrackerConfig.release_confirm_hits``)."""
         frames = list(frames)
         n = self.detector.learn_background(frames)
-        self.release_point = self._held_ball_position(frames[-1])
+        held = self._held_ball_measurement(frames[-1])
+        self.release_point = None if held is None else held.position_world
+        self.release_covariance = None if held is None else held.covariance_world
         setter = getattr(self.estimator, "set_release_point", None)
         if setter is not None:
-            setter(self.release_point)
+            setter(self.release_point, self.release_covariance)
         return n
 
-    def _held_ball_position(self, frame: Frame) -> np.ndarray | None:
+    def _held_ball_measurement(self, frame: Frame) -> Measurement | None:
         """World centre of the held ball of the learned background (None: no held ball)."""
-        held = self.detector.held_ball_mask
+        held = self.detector.held_ball_blob
         if held is None:
             return None
         contours, _ = cv2.findContours(held, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
@@ -151,7 +158,7 @@ class PerceptionPipeline:
             measurement = self._silhouette(frame, det)
         if measurement is None:
             measurement = ball_measurement(frame, centroid, self.config.measurement, held)
-        return None if measurement is None else measurement.position_world
+        return measurement
 
     def reset(self) -> None:
         self.detector.reset()

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from perception.pendulum import GRAVITY_MPS2, PendulumBallEstimate, propagate_pendulum
 from perception.tracker import BallEstimate
 
 __all__ = [
@@ -27,6 +28,8 @@ __all__ = [
     "threat",
     "time_to_plane",
     "time_to_plane_pendulum",
+    "time_to_plane_tracked",
+    "time_to_plane_model",
 ]
 
 
@@ -158,8 +161,6 @@ def threat(
     return ca.distance_m <= radius + n_sigma * ca.sigma_m
 
 
-GRAVITY_MPS2 = 9.81
-"""Gravity [m/s^2] of the pendulum predictor (world z up)."""
 
 
 def _pendulum_crossing_times(
@@ -286,3 +287,72 @@ def time_to_plane_pendulum(
         time_s=t, time_sigma_s=sigma, position=position, velocity=velocity,
         velocity_covariance=vel_cov, stamp_s=estimate.stamp_s + t,
     )
+
+
+def time_to_plane_tracked(
+    estimate: PendulumBallEstimate,
+    plane_point: Sequence[float],
+    plane_normal: Sequence[float],
+    max_time_s: float = 2.0,
+    dt_s: float = 0.002,
+) -> PlaneCrossing | None:
+    """t_B of eq. 15 along the tracked pendulum's own dynamics (``perception.pendulum``):
+    the estimate's (p, v, pivot) is integrated (RK4, dt_s) to the first crossing of the
+    plane, linearly interpolated between steps. Sigma of t_B and the velocity covariance at
+    the crossing come from the (p, v, pivot) covariance, by finite differences of the same
+    integration (nine perturbed states integrated alongside). None when the swing does not
+    reach the plane within max_time_s."""
+    if not isinstance(estimate, PendulumBallEstimate):
+        raise TypeError("time_to_plane_tracked needs a PendulumBallEstimate (estimator "
+                        "'pendulum')")
+    if not (0.0 < dt_s <= 0.05):
+        raise ValueError(f"dt_s={dt_s!r}: allowed range is (0, 0.05] s")
+    n = _unit(plane_normal)
+    point = np.asarray(plane_point, dtype=np.float64)
+    x0 = estimate.pendulum_state
+    eps = 1e-6
+    x = np.vstack([x0[None], x0[None] + eps * np.eye(9)])  # (10, 9)
+    s_prev = (x[:, :3] - point) @ n
+    times = np.full(len(x), np.nan)
+    vel = np.full((len(x), 3), np.nan)
+    times[s_prev <= 0.0] = 0.0
+    vel[s_prev <= 0.0] = x[s_prev <= 0.0, 3:6]
+    active = s_prev > 0.0
+    t = 0.0
+    g = estimate.gravity_mps2
+    while np.any(active) and t < max_time_s:
+        x_new = propagate_pendulum(x, dt_s, g, max_step_s=dt_s)
+        s_new = (x_new[:, :3] - point) @ n
+        hit = active & (s_new <= 0.0)
+        if np.any(hit):
+            f = s_prev[hit] / (s_prev[hit] - s_new[hit])
+            times[hit] = t + dt_s * f
+            vel[hit] = x[hit, 3:6] + f[:, None] * (x_new[hit, 3:6] - x[hit, 3:6])
+        active &= ~hit
+        x, s_prev = x_new, s_new
+        t += dt_s
+    if not math.isfinite(times[0]):
+        return None
+    cov = estimate.state_covariance
+    dt_dx = (times[1:] - times[0]) / eps
+    dv_dx = (vel[1:] - vel[0]).T / eps  # (3, 9)
+    if np.all(np.isfinite(dt_dx)):
+        sigma = math.sqrt(max(float(dt_dx @ cov @ dt_dx), 0.0))
+        vel_cov = dv_dx @ cov @ dv_dx.T
+    else:
+        sigma, vel_cov = math.inf, np.full((3, 3), np.inf)
+    t0 = float(times[0])
+    position = propagate_pendulum(x0[None], t0, g, max_step_s=dt_s)[0, :3]
+    return PlaneCrossing(time_s=t0, time_sigma_s=sigma, position=position, velocity=vel[0],
+                         velocity_covariance=vel_cov, stamp_s=estimate.stamp_s + t0)
+
+
+def time_to_plane_model(
+    estimate: BallEstimate, plane_point: Sequence[float], plane_normal: Sequence[float],
+) -> PlaneCrossing | None:
+    """t_B of eq. 15 with the estimator's own motion model: the tracked pendulum
+    (``time_to_plane_tracked``) for a ``PendulumBallEstimate``, else the constant-
+    acceleration path (``time_to_plane``)."""
+    if isinstance(estimate, PendulumBallEstimate):
+        return time_to_plane_tracked(estimate, plane_point, plane_normal)
+    return time_to_plane(estimate, plane_point, plane_normal)

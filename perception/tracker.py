@@ -29,6 +29,7 @@ from perception.geometry import Measurement
 __all__ = [
     "BallEstimate",
     "BallEstimator",
+    "ESTIMATORS",
     "FiniteDifferenceConfig",
     "FiniteDifferenceEstimator",
     "KalmanBallTracker",
@@ -187,12 +188,17 @@ class KalmanBallTracker:
         self.config = config
         self._clock: float | None = None  # last stamp seen, kept across resets
         self._release_point: NDArray[np.float64] | None = None
+        self._release_covariance: NDArray[np.float64] | None = None
         self.reset()
 
-    def set_release_point(self, position_world: NDArray[np.float64] | None) -> None:
-        """Where the ball is held before its release (None: unknown); see TrackerConfig."""
+    def set_release_point(self, position_world: NDArray[np.float64] | None,
+                          covariance_world: NDArray[np.float64] | None = None) -> None:
+        """Where the ball is held before its release (None: unknown) and the covariance of
+        that measurement (None: unknown); see TrackerConfig."""
         self._release_point = (None if position_world is None
                                else np.asarray(position_world, dtype=np.float64).copy())
+        self._release_covariance = (None if position_world is None or covariance_world is None
+                                    else np.asarray(covariance_world, dtype=np.float64).copy())
 
     def _leaving_release(self, position: NDArray[np.float64]) -> bool:
         """Whether this tentative track, with this new position, is leaving the hold."""
@@ -221,6 +227,27 @@ class KalmanBallTracker:
     @property
     def is_tracking(self) -> bool:
         return self._confirmed
+
+    @property
+    def hits(self) -> int:
+        """Measurements fused by the current (tentative or confirmed) track."""
+        return self._hits
+
+    @property
+    def leaving_release(self) -> bool:
+        """Whether the current track began at the release point and has moved away from it
+        at every hit (``TrackerConfig.release_confirm_hits``)."""
+        return self._release_point is not None and bool(self._tentative) and self._leaving
+
+    @property
+    def release_point(self) -> NDArray[np.float64] | None:
+        """The release point set by ``set_release_point`` (None: unknown)."""
+        return None if self._release_point is None else self._release_point.copy()
+
+    @property
+    def release_covariance(self) -> NDArray[np.float64] | None:
+        """The release point's (3, 3) covariance set by ``set_release_point`` (or None)."""
+        return None if self._release_covariance is None else self._release_covariance.copy()
 
     def _start(self, m: Measurement) -> None:
         c = self.config
@@ -409,11 +436,17 @@ class FiniteDifferenceEstimator:
         return self._last
 
 
+ESTIMATORS = ("kf", "finite-diff", "pendulum")
+"""Estimator kinds of ``make_estimator`` and ``PipelineConfig.estimator``."""
+
+
 def make_estimator(
-    kind: Literal["kf", "finite-diff"] = "kf",
-    config: TrackerConfig | FiniteDifferenceConfig | None = None,
-) -> KalmanBallTracker | FiniteDifferenceEstimator:
-    """The estimator named kind: "kf" (default) or "finite-diff" (paper 003)."""
+    kind: Literal["kf", "finite-diff", "pendulum"] = "kf",
+    config: object | None = None,
+) -> BallEstimator:
+    """The estimator named kind: "kf" (default, constant acceleration), "finite-diff"
+    (paper 003) or "pendulum" (``perception.pendulum.PendulumBallTracker``, a
+    ``PendulumTrackerConfig``)."""
     if kind == "kf":
         if config is not None and not isinstance(config, TrackerConfig):
             raise ValueError("make_estimator: kind='kf' takes a TrackerConfig")
@@ -422,4 +455,10 @@ def make_estimator(
         if config is not None and not isinstance(config, FiniteDifferenceConfig):
             raise ValueError("make_estimator: kind='finite-diff' takes a FiniteDifferenceConfig")
         return FiniteDifferenceEstimator(config or FiniteDifferenceConfig())
-    raise ValueError(f"kind={kind!r}: allowed values are 'kf', 'finite-diff'")
+    if kind == "pendulum":
+        from perception.pendulum import PendulumBallTracker, PendulumTrackerConfig
+
+        if config is not None and not isinstance(config, PendulumTrackerConfig):
+            raise ValueError("make_estimator: kind='pendulum' takes a PendulumTrackerConfig")
+        return PendulumBallTracker(config or PendulumTrackerConfig())
+    raise ValueError(f"kind={kind!r}: allowed values are {', '.join(map(repr, ESTIMATORS))}")
