@@ -28,6 +28,8 @@ class JointReference:
     q_d: (12,) link reference [rad]; k_p: (12,) motor stiffness [N m/rad];
     k_d: (12,) motor damping [N m s/rad]; tau_hold: (12,) link torques [N m] that hold
     the robot at q_d in double support (contact-consistent gravity, from the model).
+    Immutable by contract: make a new reference instead of writing into its arrays
+    (`SEAController` computes u_gc once per reference object).
     """
 
     q_d: NDArray[np.float64]
@@ -78,13 +80,22 @@ class SEAController:
         self.tau_max = np.asarray(tau_max, dtype=np.float64)
         if np.any(self.k_spring <= 0) or np.any(self.tau_max <= 0):
             raise ConfigError("SEAController: spring stiffness and torque limits must be > 0")
+        self._tau_min = -self.tau_max
         self.saturated_steps = 0
+        self._ref: JointReference | None = None
+        self._u_gc = np.zeros_like(self.k_spring)
 
     def command(
         self, ref: JointReference, theta: NDArray[np.float64], dtheta: NDArray[np.float64]
     ) -> NDArray[np.float64]:
-        tau = sea_motor_torque(ref, theta, dtheta, self.k_spring)
-        clipped = np.clip(tau, -self.tau_max, self.tau_max)
-        if np.any(clipped != tau):
+        """Eq. 5 clipped to +-tau_max. Runs every physics step on a reference that changes
+        every few steps: u_gc is computed once per reference (the same arithmetic as
+        `sea_motor_torque`, so the torques are identical to the last bit)."""
+        if ref is not self._ref:
+            self._ref = ref
+            self._u_gc = gravity_feedforward(ref.tau_hold, ref.k_p, self.k_spring)
+        tau = ref.k_p * (ref.q_d - theta) - ref.k_d * dtheta + self._u_gc
+        clipped = np.minimum(np.maximum(tau, self._tau_min), self.tau_max)
+        if (clipped != tau).any():
             self.saturated_steps += 1
         return clipped

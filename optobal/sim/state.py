@@ -15,6 +15,13 @@ def frozen(array: NDArray) -> NDArray:
     return out
 
 
+def read_only(array: NDArray) -> NDArray:
+    """`array` itself, made read-only: for arrays the caller has just created (a copy
+    saved); views into the simulator's buffers need `frozen`."""
+    array.setflags(write=False)
+    return array
+
+
 @dataclass(frozen=True, eq=False)
 class FootWrench:
     """Ground reaction on one foot, from its ankle force/torque sensor (world frame).

@@ -8,6 +8,7 @@ robot, corrected for the weight of the foot below the sensor.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -17,7 +18,7 @@ from numpy.typing import NDArray
 from optobal.errors import ConfigError
 from optobal.robots import coman
 from optobal.sim import scene as pendulum_scene
-from optobal.sim.state import BallState, FootWrench, RobotState, frozen
+from optobal.sim.state import BallState, FootWrench, RobotState, frozen, read_only
 
 GRAVITY = 9.81  # [m/s^2], as MuJoCo's default <option gravity>
 #: A foot carries load when its vertical ground reaction exceeds this [N]: 1.6 % of the
@@ -35,9 +36,16 @@ def cross3(a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64
 _CORNER_SIGNS = np.array([[sx, sy, -1.0] for sx in (-1.0, 1.0) for sy in (-1.0, 1.0)])  # (4, 3)
 
 
+def _tilt(cos_angle: float) -> float:
+    """Angle [rad] of a body axis from vertical, from the z entry of that axis (math.acos
+    costs a tenth of np.arccos on a scalar)."""
+    return math.acos(max(-1.0, min(1.0, float(cos_angle))))
+
+
 def convex_hull(points: NDArray[np.float64]) -> NDArray[np.float64]:
     """Counter-clockwise convex hull (k, 2) of 2D points (Andrew's monotone chain)."""
-    pts = sorted(map(tuple, np.asarray(points, dtype=np.float64)))
+    arr = np.asarray(points, dtype=np.float64)
+    pts = sorted(map(tuple, arr.tolist()))  # Python floats: ~5x faster than NumPy rows
     if len(pts) <= 2:
         return np.array(pts)
 
@@ -146,7 +154,7 @@ class World:
             body = model.body(coman.FOOT_BODY[side]).id
             self._feet[side] = dict(
                 body=body,
-                mass=float(model.body_mass[body]),
+                weight=np.array([0.0, 0.0, -GRAVITY * float(model.body_mass[body])]),
                 site=model.site(coman.ANKLE_FT_SITE[side]).id,
                 force_adr=model.sensor_adr[model.sensor(coman.ANKLE_FORCE_SENSOR[side]).id],
                 torque_adr=model.sensor_adr[model.sensor(coman.ANKLE_TORQUE_SENSOR[side]).id],
@@ -254,7 +262,7 @@ class World:
         # parent, in the site frame; the parent's wrench on the foot is its negative.
         f_parent = rot @ d.sensordata[f["force_adr"] : f["force_adr"] + 3]
         n_parent = rot @ d.sensordata[f["torque_adr"] : f["torque_adr"] + 3]
-        weight = np.array([0.0, 0.0, -GRAVITY * f["mass"]])
+        weight = f["weight"]  # (0, 0, -m g) of the foot
         lever = d.xipos[f["body"]] - ankle
         # Static balance of the foot: ground + parent + weight = 0 (foot accelerations are
         # negligible while it stands).
@@ -264,10 +272,10 @@ class World:
         in_contact = bool(force[2] > CONTACT_FORCE_N)
         cop = cop_on_plane(force, moment, ankle, sole_z) if in_contact else np.full(3, np.nan)
         return FootWrench(
-            force=frozen(force),
-            moment_about_ankle=frozen(moment),
-            ankle=frozen(ankle),
-            cop=frozen(cop),
+            force=read_only(force),
+            moment_about_ankle=read_only(moment),
+            ankle=read_only(ankle),
+            cop=read_only(cop),
             in_contact=in_contact,
         )
 
@@ -277,8 +285,7 @@ class World:
         return self.data.geom_xpos[g] + (_CORNER_SIGNS * self.model.geom_size[g]) @ rot.T
 
     def sole_tilt(self, side: str) -> float:
-        rot = self.data.geom_xmat[self._feet[side]["sole"]].reshape(3, 3)
-        return float(np.arccos(np.clip(rot[2, 2], -1.0, 1.0)))
+        return _tilt(self.data.geom_xmat[self._feet[side]["sole"]][8])
 
     def state(self) -> RobotState:
         d = self.data
@@ -302,18 +309,17 @@ class World:
         )
         loaded_corners = [corners[s][:, :2] for s in loaded]
         polygon = convex_hull(np.vstack(loaded_corners)) if loaded else np.zeros((0, 2))
-        torso_rot = d.xmat[self._torso].reshape(3, 3)
         mujoco.mj_subtreeVel(self.model, d)  # subtree_linvel is not computed by mj_step
         com_vel = d.subtree_linvel[self._base]
         bq, bd = self._base_joint_qpos, self._base_joint_dof
         spring = ix.stiffness * (theta - q[:n_sea])
         return RobotState(
             time_s=float(d.time),
-            q=frozen(q),
-            dq=frozen(d.qvel[ix.link_dof]),
-            theta=frozen(theta),
-            dtheta=frozen(d.qvel[ix.rotor_dof]),
-            spring_torque=frozen(spring),
+            q=read_only(q),  # fancy indexing made these copies already
+            dq=read_only(d.qvel[ix.link_dof]),
+            theta=read_only(theta),
+            dtheta=read_only(d.qvel[ix.rotor_dof]),
+            spring_torque=read_only(spring),
             base_position=frozen(d.qpos[bq : bq + 3]),
             base_quat_wxyz=frozen(d.qpos[bq + 3 : bq + 7]),
             base_linear_velocity=frozen(d.qvel[bd : bd + 3]),
@@ -322,9 +328,9 @@ class World:
             com=frozen(d.subtree_com[self._base]),
             com_velocity=frozen(com_vel),
             feet=feet,
-            cop=frozen(cop),
-            support_polygon=frozen(polygon),
-            torso_tilt_rad=float(np.arccos(np.clip(torso_rot[2, 2], -1.0, 1.0))),
+            cop=read_only(cop),
+            support_polygon=read_only(polygon),
+            torso_tilt_rad=_tilt(d.xmat[self._torso][8]),
             foot_tilt_rad={s: self.sole_tilt(s) for s in coman.SIDES},
             kinetic_energy_j=self._robot_kinetic_energy(),
             gravity_energy_j=float(self._robot_mass * GRAVITY * d.subtree_com[self._base][2]),
@@ -357,12 +363,12 @@ class World:
         )
 
     def ball_touches_robot(self) -> bool:
-        d = self.data
-        for i in range(d.ncon):
-            c = d.contact[i]
-            g1, g2 = int(c.geom[0]), int(c.geom[1])
-            if (g1 == self._ball_geom and g2 in self._robot_geoms) or (
-                g2 == self._ball_geom and g1 in self._robot_geoms
-            ):
+        """Whether a contact pairs the ball with a robot geom (one read of the contact
+        list's geom pairs: indexing `data.contact[i]` costs ~2 us a contact)."""
+        if self._ball_geom < 0 or self.data.ncon == 0:
+            return False
+        ball, robot = self._ball_geom, self._robot_geoms
+        for g1, g2 in self.data.contact.geom.tolist():
+            if (g1 == ball and g2 in robot) or (g2 == ball and g1 in robot):
                 return True
         return False
