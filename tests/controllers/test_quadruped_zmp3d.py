@@ -331,7 +331,7 @@ def test_swing_over_a_bump_raises_its_apex_above_the_table_height():
     default = clamped_spline(np.linspace(0.0, 0.4, 5), swing_waypoints(p0, p1, 0.1))(ts)
     assert np.any(default[:, 2] - terrain.height(default[:, 0], default[:, 1]) < required)
     path = plan_swing(p0, p1, 0.0, 0.4, terrain, swing_height_m=0.1, clearance_m=0.02)
-    assert path.height_m > 0.1
+    assert path.height_m == 0.1 and path.lift_m > 0.0
     p = path(ts)
     assert np.all(p[:, 2] - terrain.height(p[:, 0], p[:, 1]) >= required - 1e-9)
 
@@ -667,3 +667,27 @@ def test_ball_and_disturbance_time_errors_name_the_parameter():
     with pytest.raises(ValueError, match="disturbance"):
         TrotConfig(disturbance="ball_from_above")
     assert TrotConfig(disturbance="ball_lateral").disturbance_magnitude == DEFAULT_DROP_HEIGHT_M
+
+
+def test_the_slope_rule_puts_profile_footholds_on_its_gentle_patches_only():
+    from optobal.controllers.quadruped_zmp3d.gait import foothold_too_steep
+
+    terrain = make_terrain("eq35")
+    assert foothold_too_steep(terrain, 0.7, 0.15, 0.02, np.radians(25.0))  # a ripple flank
+    assert not foothold_too_steep(terrain, 0.56, 0.15, 0.02, np.radians(25.0))  # a patch
+    gait = GaitParams(
+        n_steps=16, edge_margin_m=0.02, max_foothold_slope_deg=25.0, foothold_search_m=0.3
+    )
+    plan = plan_trot_footholds(terrain, GEOMETRY, gait, start_xy_m=(-0.1, 0.0))
+    f = plan.footholds
+    xs = f[..., 0].ravel()
+    assert xs.max() > 0.8  # the front feet reach the ripples
+    for x, y in f[..., :2].reshape(-1, 2):
+        window = x + np.linspace(-0.02, 0.02, 9)
+        slope = np.abs(terrain.gradient(window, np.full_like(window, y))[:, 0])
+        assert np.degrees(np.arctan(slope.max())) <= 25.0
+    # Never a step backwards, and the heights are the terrain's.
+    assert np.all(np.diff(f[..., 0], axis=0) >= -1e-9)
+    np.testing.assert_allclose(f[..., 2], terrain.height(f[..., 0], f[..., 1]))
+    with pytest.raises(ValueError, match="max_foothold_slope_deg"):
+        GaitParams(max_foothold_slope_deg=0.0)

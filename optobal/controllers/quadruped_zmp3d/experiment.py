@@ -22,7 +22,7 @@ from optobal.experiments.scenario import LEVELS
 from optobal.sim.disturbance import BALL_DIRECTIONS, PendulumBall, add_pendulum, ball_direction
 from optobal.sim.scene import DEFAULT_ROD_LENGTH_M, ball_mass_scaled_to
 
-from .gait import FootstepPlan
+from .gait import FootstepPlan, plan_trot_footholds
 from .moments import multibody_moments, plan_with_roll_adjustment, point_mass_moments
 from .params import BASE_BODY, GaitParams, RobotGeometry
 from .scene import SCENE_FLAT_XML, build_terrain_spec
@@ -59,6 +59,19 @@ DEFAULT_DROP_HEIGHT_M = LEVELS["moderate"]
 #: (lateral) or length (frontal) from the base centre, at the base centre's height [m].
 BASE_HALF_EXTENT_M = {"ball_lateral": 0.15, "ball_frontal": 0.4}
 MAX_STEPS = 40
+#: Foothold rule per terrain (ours; the paper's footholds for eq. 35 were chosen "by an
+#: expert user"): edge margin [m], steepest admissible ground within it [deg], how far
+#: a foothold may be moved [m], start of the body centre [m]. Default: 6 cm off edges
+#: (more than the ~3.5 mm/step open-loop lag accumulates over the step scenario), no
+#: slope rule. Profile (eq. 35): its flat-ish patches between the cosine ripples'
+#: 40-86 degree flanks are only 5-9 cm long, so the margin is the 2 cm foot radius;
+#: 25 degrees keeps the planned vertical load well inside the 1.2 friction cone
+#: (50 degrees) on ground sloping along x; they lie up to 0.3 m apart; and the front
+#: feet start at x = 0.3 m, off the sqrt cusp at x = 0.4 m where the slope is vertical.
+FOOTHOLD_RULES: dict[str, tuple[float, float, float, float]] = {
+    "default": (0.06, 90.0, 0.12, 0.0),
+    "profile": (0.02, 25.0, 0.30, -0.1),
+}
 
 
 @dataclass(frozen=True)
@@ -70,7 +83,10 @@ class TrotConfig(ScenarioIdentity):
     n_steps: trot steps, [2, 40]. step_time_s: (0.1, 2] s (paper 0.4).
     reduction: Table 2 method ("none", "double_step_time", "constant_velocity_swing",
         "roll_adjustment").
-    edge_margin_m: footholds kept this far off edges, [0, 0.2] m (ours; 0.06 default).
+    edge_margin_m: footholds kept this far off edges, [0, 0.2] m (ours; None: the
+        terrain's ``FOOTHOLD_RULES`` value).
+    max_foothold_slope_deg: footholds kept off ground steeper than this within the edge
+        margin, (0, 90] deg (90: no slope rule; None: ``FOOTHOLD_RULES``).
     vertical_landing: last swing waypoint above the foothold (ours).
     sag_compensation: servo pre-deflection by the planned load (ours; default off: it
         removes the early touch-downs that also steady the diagonal stance, see docs).
@@ -88,7 +104,8 @@ class TrotConfig(ScenarioIdentity):
     n_steps: int = 16
     step_time_s: float = 0.4
     reduction: str = "none"
-    edge_margin_m: float = 0.06
+    edge_margin_m: float | None = None
+    max_foothold_slope_deg: float | None = None
     vertical_landing: bool = True
     sag_compensation: bool = False
     body_feedback_gain: float = 0.0
@@ -112,6 +129,14 @@ class TrotConfig(ScenarioIdentity):
             raise invalid(
                 "reduction", self.reduction, f"allowed values are {', '.join(REDUCTIONS)}"
             )
+        rule = FOOTHOLD_RULES.get(self.terrain, FOOTHOLD_RULES["default"])
+        if self.edge_margin_m is None:
+            object.__setattr__(self, "edge_margin_m", rule[0])
+        if self.max_foothold_slope_deg is None:
+            object.__setattr__(self, "max_foothold_slope_deg", rule[1])
+        slope = self.max_foothold_slope_deg
+        if not (math.isfinite(slope) and 0.0 < slope <= 90.0):
+            raise invalid("max_foothold_slope_deg", slope, "allowed range (0, 90] deg")
         if not (math.isfinite(self.edge_margin_m) and 0.0 <= self.edge_margin_m <= 0.2):
             raise invalid("edge_margin_m", self.edge_margin_m, "allowed range [0, 0.2] m")
         for name in ("vertical_landing", "sag_compensation"):
@@ -159,6 +184,8 @@ class TrotConfig(ScenarioIdentity):
             step_time_s=step,
             n_steps=self.n_steps,
             edge_margin_m=self.edge_margin_m,
+            max_foothold_slope_deg=self.max_foothold_slope_deg,
+            foothold_search_m=FOOTHOLD_RULES.get(self.terrain, FOOTHOLD_RULES["default"])[2],
             vertical_landing=self.vertical_landing,
             swing_profile=(
                 "constant_velocity" if self.reduction == "constant_velocity_swing" else "spline"
@@ -167,8 +194,13 @@ class TrotConfig(ScenarioIdentity):
 
 
 def hand_footholds(config: TrotConfig, gait: GaitParams) -> FootstepPlan | None:
-    """Footholds for terrains the regular planner cannot handle (None: use it)."""
-    return None
+    """Footholds for terrains whose start differs from the regular plan's (None: the
+    regular plan from x = 0): the profile starts at ``FOOTHOLD_RULES``' x."""
+    start_x = FOOTHOLD_RULES.get(config.terrain, FOOTHOLD_RULES["default"])[3]
+    if start_x == 0.0:
+        return None
+    terrain = make_terrain(TERRAIN_NAMES[config.terrain])
+    return plan_trot_footholds(terrain, RobotGeometry(), gait, start_xy_m=(start_x, 0.0))
 
 
 def make_plan(config: TrotConfig) -> TrotPlan:

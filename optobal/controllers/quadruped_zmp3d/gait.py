@@ -124,20 +124,41 @@ def foothold_on_edge(terrain: Terrain, x_m: float, y_m: float, margin_m: float) 
     return bool(dev.max() > EDGE_TOLERANCE_M)
 
 
+def foothold_too_steep(
+    terrain: Terrain, x_m: float, y_m: float, margin_m: float, max_slope_rad: float
+) -> bool:
+    """Whether the terrain slope anywhere within margin_m of (x_m, y_m) (9 points along
+    x and along y) exceeds max_slope_rad (ours: the generalisation of the edge margin to
+    eq. 35's cosine ripples, whose flanks reach 60-86 degrees)."""
+    if max_slope_rad >= 0.5 * np.pi:
+        return False
+    r = np.linspace(-margin_m, margin_m, 9)
+    xs = np.concatenate([x_m + r, np.full_like(r, x_m)])
+    ys = np.concatenate([np.full_like(r, y_m), y_m + r])
+    g = terrain.gradient(xs, ys)
+    return bool(np.max(np.hypot(g[:, 0], g[:, 1])) > np.tan(max_slope_rad))
+
+
 def keep_off_edges(
-    footholds: np.ndarray, terrain: Terrain, margin_m: float, moved_legs: np.ndarray
+    footholds: np.ndarray,
+    terrain: Terrain,
+    margin_m: float,
+    moved_legs: np.ndarray,
+    max_slope_rad: float = 0.5 * np.pi,
+    search_m: float = EDGE_SEARCH_M,
 ) -> np.ndarray:
     """Footholds (n + 1, 4, 3) with every foothold of a swinging leg that lies on an edge
-    (``foothold_on_edge``) moved along x to the nearest position off it, trying
-    +-1 cm, +-2 cm, ... up to EDGE_SEARCH_M, nearer-to-the-hip-start first (backward
-    first). moved_legs (n, 4) bool: which legs land in each step; stance feet keep
-    their footholds. Heights are re-read from the terrain. Raises ValueError if no
-    position within the search range is off the edge.
+    (``foothold_on_edge``) or on ground steeper than max_slope_rad within margin_m
+    (``foothold_too_steep``) moved along x to the nearest position off it, trying
+    +-1 cm, +-2 cm, ... up to search_m, nearer-to-the-hip-start first (backward
+    first), never behind the leg's previous foothold. moved_legs (n, 4) bool: which
+    legs land in each step; stance feet keep their footholds. Heights are re-read from
+    the terrain. Raises ValueError if no position within the search range qualifies.
     """
     f = np.array(footholds, dtype=float)
     n = f.shape[0] - 1
     offsets = [0.0]
-    for k in range(1, int(round(EDGE_SEARCH_M / EDGE_SEARCH_STEP_M)) + 1):
+    for k in range(1, int(round(search_m / EDGE_SEARCH_STEP_M)) + 1):
         offsets += [-k * EDGE_SEARCH_STEP_M, k * EDGE_SEARCH_STEP_M]
     for k in range(1, n + 1):
         for leg in range(4):
@@ -146,13 +167,19 @@ def keep_off_edges(
                 continue
             x, y = f[k, leg, 0], f[k, leg, 1]
             for off in offsets:
-                if not foothold_on_edge(terrain, x + off, y, margin_m):
-                    f[k, leg, 0] = x + off
+                xo = x + off
+                if xo < f[k - 1, leg, 0] - 1e-9:
+                    continue
+                if not foothold_on_edge(terrain, xo, y, margin_m) and not foothold_too_steep(
+                    terrain, xo, y, margin_m, max_slope_rad
+                ):
+                    f[k, leg, 0] = xo
                     break
             else:
                 raise ValueError(
-                    f"infeasible footstep plan: no foothold within {EDGE_SEARCH_M} m of "
-                    f"x = {x:.3f} m for leg {leg + 1} in step {k} is {margin_m} m off an edge"
+                    f"infeasible footstep plan: no foothold within {search_m} m of "
+                    f"x = {x:.3f} m for leg {leg + 1} in step {k} is {margin_m} m off an edge "
+                    f"and no steeper than {np.degrees(max_slope_rad):.0f} degrees"
                 )
             f[k, leg, 2] = float(terrain.height(f[k, leg, 0], y))
     return f
@@ -173,7 +200,8 @@ def plan_trot_footholds(
     square. Foothold heights come from the terrain (the paper's "expert" footstep
     choice is replaced by this regular pattern). Raises ValueError if a step is longer
     than the leg reach (``validate_footstep_plan``). With gait.edge_margin_m > 0 the
-    landing footholds are moved off edges (``keep_off_edges``; ours, not the paper's).
+    landing footholds are moved off edges and off ground steeper than
+    gait.max_foothold_slope_deg (``keep_off_edges``; ours, not the paper's).
     """
     hips = geometry.hip_offsets_m()
     d = 0.5 * gait.stride_m
@@ -194,7 +222,14 @@ def plan_trot_footholds(
         moved = np.zeros((n, 4), dtype=bool)
         for k, pair in enumerate(pairs):
             moved[k, list(pair)] = True
-        f = keep_off_edges(f, terrain, gait.edge_margin_m, moved)
+        f = keep_off_edges(
+            f,
+            terrain,
+            gait.edge_margin_m,
+            moved,
+            np.radians(gait.max_foothold_slope_deg),
+            gait.foothold_search_m,
+        )
     plan = FootstepPlan(f, tuple(pairs))
     validate_footstep_plan(plan, geometry, gait)
     return plan

@@ -150,6 +150,11 @@ class GaitParams:
     # edge_margin_m: footholds are moved (by up to EDGE_SEARCH_M, gait.py) until the
     # terrain within this horizontal distance is planar (no step edge, no kink).
     edge_margin_m: float = 0.0
+    # max_foothold_slope_deg: with edge_margin_m > 0, footholds are also moved off ground
+    # steeper than this within edge_margin_m (90 = no slope rule); foothold_search_m:
+    # how far (along x) a foothold may be moved.
+    max_foothold_slope_deg: float = 90.0
+    foothold_search_m: float = 0.12
     # vertical_landing: the last swing waypoint before touch-down sits straight above
     # the foothold, so that a foot arriving early still lands on its foothold.
     vertical_landing: bool = False
@@ -177,6 +182,16 @@ class GaitParams:
             )
         if not (math.isfinite(self.edge_margin_m) and 0.0 <= self.edge_margin_m <= 0.2):
             raise ValueError(f"edge_margin_m must lie in [0, 0.2] m, got {self.edge_margin_m!r}")
+        if not (
+            math.isfinite(self.max_foothold_slope_deg) and 0.0 < self.max_foothold_slope_deg <= 90.0
+        ):
+            raise ValueError(
+                f"max_foothold_slope_deg must lie in (0, 90], got {self.max_foothold_slope_deg!r}"
+            )
+        if not (math.isfinite(self.foothold_search_m) and 0.0 <= self.foothold_search_m <= 0.5):
+            raise ValueError(
+                f"foothold_search_m must lie in [0, 0.5] m, got {self.foothold_search_m!r}"
+            )
         if not isinstance(self.vertical_landing, bool):
             raise ValueError(
                 f"vertical_landing must be True or False, got {self.vertical_landing!r}"

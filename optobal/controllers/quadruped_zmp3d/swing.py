@@ -35,13 +35,20 @@ def clamped_spline(times_s: np.ndarray, waypoints_m: np.ndarray) -> CubicSpline:
 
 
 def swing_waypoints(
-    p_start: np.ndarray, p_end: np.ndarray, height_m: float, vertical_landing: bool = False
+    p_start: np.ndarray,
+    p_end: np.ndarray,
+    height_m: float,
+    vertical_landing: bool = False,
+    lift_m: float = 0.0,
 ) -> np.ndarray:
     """The five waypoints [P_i, P_midi, P_mid, P_midf, P_f] (5, 3) of eq. 29-32.
 
-    P_mid = (P_i + P_f) / 2 + h n, n the unit normal of the chord in the vertical plane
-    containing it (eq. 30: n = (-sin theta_i, cos theta_i) in x-z, theta_i the chord's
-    angle of eq. 31); n = z for a vertical-plane-free (purely vertical) chord.
+    P_mid = (P_i + P_f) / 2 + h n + lift_m z, n the unit normal of the chord in the
+    vertical plane containing it (eq. 30: n = (-sin theta_i, cos theta_i) in x-z,
+    theta_i the chord's angle of eq. 31); n = z for a vertical-plane-free (purely
+    vertical) chord. lift_m (ours, 0 in the paper) raises the apex straight up: on a
+    steep chord (eq. 35's risers, up to 60 degrees) a larger h along n would move the
+    apex backwards, behind the lift-off point, by h sin theta_i.
     """
     p0 = np.asarray(p_start, dtype=float)
     p1 = np.asarray(p_end, dtype=float)
@@ -55,7 +62,7 @@ def swing_waypoints(
         normal = ez - (ez @ u) * u
         nn = float(np.linalg.norm(normal))
         normal = ez if nn < 1e-9 else normal / nn
-    mid = 0.5 * (p0 + p1) + height_m * normal
+    mid = 0.5 * (p0 + p1) + height_m * normal + lift_m * ez
     mid_f = 0.5 * (mid + p1)
     if vertical_landing:
         # Ours (not the paper's): P_midf straight above P_f, so the last quarter of the
@@ -92,6 +99,7 @@ class SwingPath:
     height_m: float
     spline: CubicSpline
     profile: str = "spline"
+    lift_m: float = 0.0  # extra vertical raise of the apex (``swing_waypoints``)
 
     @property
     def waypoint_times_s(self) -> np.ndarray:
@@ -138,9 +146,10 @@ def plan_swing(
     terrain by clearance_m x min(1, (phase / 0.25)^2), phase being the time from the
     nearer end as a fraction of the swing: full clearance between the quarter
     waypoints, shrinking quadratically (as the path does, leaving and meeting the
-    ground at rest) to zero at the ends. Where it does not, the apex is raised by
-    twice the worst deficit (at least 1 cm) and the spline recomputed (the paper picks
-    waypoints "based on the terrain equation" without a rule: this rule is ours).
+    ground at rest) to zero at the ends. Where it does not, the apex is raised straight
+    up (``lift_m``) by twice the worst deficit (at least 1 cm) and the spline
+    recomputed (the paper picks waypoints "based on the terrain equation" without a
+    rule: this rule is ours).
     Heights are those of the terrain dilated by foot_radius_m (its highest point
     within that horizontal distance), so that a foot sphere travelling past a step
     edge does not catch it. Raises ValueError if no apex up to 1 m above the chord
@@ -156,16 +165,17 @@ def plan_swing(
         tr = t_start_s + s * (t_end_s - t_start_s)
     required = required_clearance_m(tr, t_start_s, t_end_s, clearance_m)
     h = swing_height_m
+    lift = 0.0
     for _ in range(MAX_LIFT_ITERATIONS):
-        wps = swing_waypoints(p_start, p_end, h, vertical_landing)
+        wps = swing_waypoints(p_start, p_end, h, vertical_landing, lift)
         spline = clamped_spline(times, wps)
-        path = SwingPath(t_start_s, t_end_s, wps, h, spline, profile)(ts)
+        path = SwingPath(t_start_s, t_end_s, wps, h, spline, profile, lift)(ts)
         gap = path[:, 2] - dilated_height_m(terrain, path[:, 0], path[:, 1], foot_radius_m)
         deficit = float(np.max(required - gap))
         if deficit <= 0.0:
-            return SwingPath(t_start_s, t_end_s, wps, h, spline, profile)
-        h += max(2.0 * deficit, LIFT_STEP_M)
-        if h > 1.0:
+            return SwingPath(t_start_s, t_end_s, wps, h, spline, profile, lift)
+        lift += max(2.0 * deficit, LIFT_STEP_M)
+        if h + lift > 1.0:
             break
     raise ValueError(
         f"no swing path from {np.round(p_start, 3)} to {np.round(p_end, 3)} clears the "
