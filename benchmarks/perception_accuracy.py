@@ -23,8 +23,12 @@ plane through the ball's rest position at the bottom of the swing, normal +x. Bo
 time-to-impact predictors are scored: the filter's constant-acceleration path and the
 pendulum prior (``prediction.time_to_plane_pendulum``, rod length 1 m). Seeds start at
 --seed-offset (default 100: held out from the seeds 0-9 the fixes were developed on).
-Also printed: the velocity RMSE on the frames where both estimators have an estimate (the
-fair KF / finite-difference comparison) and the first estimate's delay after the release.
+Estimators: "kf" (constant acceleration), "pendulum" (``perception.pendulum``, the
+pendulum EKF; its own time-to-impact is ``prediction.time_to_plane_tracked``) and
+"finite-diff" (paper 003). Also printed: the velocity RMSE on the frames where all
+estimators have an estimate (the fair comparison with finite differences, which start two
+frames later), beyond 0.5 m and before impact at any range, and the first estimate's
+delay after the release.
 
     /work/venv/bin/python benchmarks/perception_accuracy.py --source sim [--seeds 10]
 """
@@ -68,7 +72,7 @@ def model_tti_error(pend, remaining_s: float = 0.3) -> float:
 
 ESTIMATORS_SIM = ("kf", "pendulum", "finite-diff")
 METRICS = ("pos", "vel", "velfar", "velc", "ca", "prior", "model", "nees", "neesfar", "n", "of",
-           "first")
+           "first", "velca")
 
 
 def score_run(samples, plane, release_time_s: float, kinds=ESTIMATORS_SIM,
@@ -109,6 +113,7 @@ def score_run(samples, plane, release_time_s: float, kinds=ESTIMATORS_SIM,
     for kind in kinds:
         ests = runs[kind]
         s_common = replay_summary(ests, (gt_t, gt_p), include=far & common)
+        s_common_all = replay_summary(ests, (gt_t, gt_p), include=before & common)
         stamps = [e.stamp_s for e in ests if e is not None]
         s_far = replay_summary(ests, (gt_t, gt_p), include=far)
         s_all = replay_summary(ests, (gt_t, gt_p), impact_plane=plane, include=before)
@@ -121,6 +126,7 @@ def score_run(samples, plane, release_time_s: float, kinds=ESTIMATORS_SIM,
         out[kind] = {
             "pos": s_far.position_rmse_m, "vel": s_all.velocity_rmse_mps,
             "velfar": s_far.velocity_rmse_mps, "velc": s_common.velocity_rmse_mps,
+            "velca": s_common_all.velocity_rmse_mps,
             "first": stamps[0] - release_time_s if stamps else math.nan,
             "ca": s_all.tti_error_s, "prior": s_prior.tti_error_s, "model": s_model.tti_error_s,
             "nees": s_all.nees_position, "neesfar": s_far.nees_position,
@@ -142,6 +148,7 @@ def print_table(results: dict[float, list[dict[str, dict[str, float]]]], kinds=E
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     common_totals: dict[str, list[float]] = {k: [] for k in kinds}
     far_totals: dict[str, list[float]] = {k: [] for k in kinds}
+    common_all_totals: dict[str, list[float]] = {k: [] for k in kinds}
 
     def tti(x: np.ndarray) -> str:
         if not np.any(np.isfinite(x)):
@@ -160,6 +167,7 @@ def print_table(results: dict[float, list[dict[str, dict[str, float]]]], kinds=E
             velfar, velc = rms(m["velfar"]) / v_imp, rms(m["velc"]) / v_imp
             far_totals[kind].append(velfar)
             common_totals[kind].append(velc)
+            common_all_totals[kind].append(rms(m["velca"]) / v_imp)
             print(f"| {dh:.2f} | {kind} | {1e3 * rms(m['pos']):.2f} | {100 * velfar:.2f} "
                   f"| {100 * velc:.2f} | {100 * rms(m['vel']) / v_imp:.2f} | {tti(m['ca'])} "
                   f"| {tti(m['prior'])} | {tti(m['model'])} "
@@ -172,9 +180,12 @@ def print_table(results: dict[float, list[dict[str, dict[str, float]]]], kinds=E
             continue
         ratio = np.array(far_totals["finite-diff"]) / np.array(far_totals[kind])
         ratio_c = np.array(common_totals["finite-diff"]) / np.array(common_totals[kind])
+        ratio_ca = np.array(common_all_totals["finite-diff"]) / np.array(common_all_totals[kind])
         print(f"finite-diff / {kind} velocity RMSE ratio per drop height, beyond 0.5 m: "
               + ", ".join(f"{r:.2f}" for r in ratio) + "; on the common frames: "
-              + ", ".join(f"{r:.2f}" for r in ratio_c) + " (target >= 2)")
+              + ", ".join(f"{r:.2f}" for r in ratio_c)
+              + "; on the common frames before impact, any range: "
+              + ", ".join(f"{r:.2f}" for r in ratio_ca) + " (target >= 2)")
 
 
 def sim_main(seeds: range) -> None:

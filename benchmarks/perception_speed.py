@@ -1,7 +1,8 @@
 """Per-frame cost of the perception chain at 640x480 on one core (not a test).
 
 Side by side in one run, on the same pre-rendered synthetic frames of a pendulum swing:
-  ours        detector (ROI once tracking) + 3D measurement + Kalman filter
+  ours        detector (ROI once tracking) + 3D measurement + Kalman filter (also with
+              the pendulum EKF, ``PipelineConfig(estimator="pendulum")``)
   naive       the paper's pipeline read literally: full-frame MOG2 with OpenCV defaults,
               erode / dilate / blur, colour filter, moments, median depth, five-frame
               differences, every frame
@@ -71,6 +72,8 @@ def main() -> None:
     run = [f for f in frames if f.stamp_s >= 0.0]
 
     ours = time_pipeline(PipelineConfig(), learn, run, args.repeats, only_tracking=True)
+    pendulum = time_pipeline(PipelineConfig(estimator="pendulum"), learn, run, args.repeats,
+                             only_tracking=True)
     naive_cfg = PipelineConfig(
         detector=DetectorConfig(nmixtures=5, learning_rate=-1.0), estimator="finite-diff",
         use_roi=False,
@@ -103,6 +106,7 @@ def main() -> None:
     print("| per 640x480 frame, one core | samples | median [ms] | p95 [ms] |")
     print("|---|---|---|---|")
     print(row("ours: ROI detector + 3D + KF, once tracking", ours))
+    print(row("ours with the pendulum EKF, once tracking", pendulum))
     print(row("naive: full-frame default MOG2 + 5-frame differences", naive))
     print(row("lower bound: one cv2.absdiff", lower_a))
     print(row("16-bit depth PNG encode", np.array(enc)))
@@ -111,7 +115,9 @@ def main() -> None:
     print()
     print(f"naive / ours = {m_naive / m_ours:.1f}x (target >= 3x); "
           f"ours / lower bound = {m_ours / m_low:.1f}x (target <= 10x); "
-          f"ours median {1e3 * m_ours:.2f} ms (target <= 2 ms)")
+          f"ours median {1e3 * m_ours:.2f} ms (target <= 2 ms); with the pendulum EKF "
+          f"{1e3 * np.median(pendulum):.2f} ms = {np.median(pendulum) / m_low:.1f}x the "
+          "lower bound")
 
 
 if __name__ == "__main__":

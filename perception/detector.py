@@ -190,6 +190,9 @@ class BallDetector:
         self._kernel = cv2.getStructuringElement(
             cv2.MORPH_ELLIPSE, (config.kernel_px, config.kernel_px)
         )
+        # how far the clean-up (erosion, dilation, blur) reaches from a foreground pixel
+        self._clean_reach_px = (config.kernel_px // 2) * (
+            config.erode_iterations + config.dilate_iterations) + config.blur_ksize_px // 2
         self._lower = np.array(config.hsv_lower, dtype=np.uint8)
         self._upper = np.array(config.hsv_upper, dtype=np.uint8)
         self.reset()
@@ -356,32 +359,22 @@ class BallDetector:
         if not use_roi:
             x0, y0, x1, y1 = 0, 0, w, h
         roi_rgb = frame.rgb[y0:y1, x0:x1]
-        colour = self._colour(roi_rgb)
         mode = self.mode
+        if mode is DetectorMode.MOG2 and not consumed and use_roi:
+            return self._detect_roi(roi_rgb, (x0, y0, x1, y1), (h, w))
+        colour = self._colour(roi_rgb)
         if mode is DetectorMode.MOG2 and not consumed:
             assert self._model is not None and self._background is not None
-            if use_roi:
-                d0, d1, d2 = cv2.split(cv2.absdiff(roi_rgb, self._background[y0:y1, x0:x1]))
-                diff = cv2.max(cv2.max(d0, d1), d2)
-                _, fg = cv2.threshold(diff, c.diff_threshold, 255, cv2.THRESH_BINARY)
-            else:
-                fg = self._model.apply(frame.rgb, learningRate=c.learning_rate)
+            fg = self._model.apply(frame.rgb, learningRate=c.learning_rate)
             fg = self._clean(fg)
             fraction = float(np.count_nonzero(fg)) / fg.size
             self.last_foreground_fraction = fraction
-            if not use_roi and fraction > c.flood_fraction:
+            if fraction > c.flood_fraction:
                 self._invalidate()
                 mode = DetectorMode.COLOUR_ONLY
                 mask = colour
             else:
-                mask = cv2.bitwise_and(fg, colour)
-                if self._held_mask is not None:  # background unknown under the held ball
-                    held = self._held_mask[y0:y1, x0:x1]
-                    # only once something ball-coloured moves outside the held region (a
-                    # static ball-coloured object stays background)
-                    moving = cv2.countNonZero(cv2.bitwise_and(mask, cv2.bitwise_not(held)))
-                    if moving >= c.min_area_px:
-                        mask = cv2.bitwise_and(cv2.bitwise_or(fg, held), colour)
+                mask = self._with_held_ball(fg, colour, (0, 0, w, h))
         else:
             self.last_foreground_fraction = float("nan")
             fraction = float("nan")
@@ -394,10 +387,64 @@ class BallDetector:
             return None
         return self._largest_blob(mask, (x0, y0, x1, y1), (h, w), mode, fraction)
 
+    def _with_held_ball(self, fg: NDArray[np.uint8], colour: NDArray[np.uint8],
+                        box: tuple[int, int, int, int]) -> NDArray[np.uint8]:
+        """fg AND colour, where the held ball's region counts as foreground once something
+        ball-coloured moves outside it (``DetectorConfig.mask_held_ball``); box: (x0, y0,
+        x1, y1) of fg in the frame."""
+        mask = cv2.bitwise_and(fg, colour)
+        if self._held_mask is None:
+            return mask
+        x0, y0, x1, y1 = box
+        held = self._held_mask[y0:y1, x0:x1]
+        # only once something ball-coloured moves outside the held region (a static
+        # ball-coloured object stays background)
+        moving = cv2.countNonZero(cv2.bitwise_and(mask, cv2.bitwise_not(held)))
+        if moving >= self.config.min_area_px:
+            mask = cv2.bitwise_and(cv2.bitwise_or(fg, held), colour)
+        return mask
+
+    def _detect_roi(self, roi_rgb: NDArray[np.uint8], roi: tuple[int, int, int, int],
+                    shape: tuple[int, int]) -> Detection | None:
+        """The tracked-frame path: difference to the learned background inside the ROI.
+
+        Same result as cleaning and colour-filtering the whole ROI, computed only on the
+        bounding box of the raw foreground (and of the held-ball region), grown by the
+        clean-up's reach: outside it the foreground is zero, and zero padding wider than
+        the erosion, dilation and blur kernels leaves the result inside unchanged. The
+        channel maximum of the difference is tested as "any channel above the
+        threshold" (per-channel threshold, then grey > 0), without splitting channels.
+        """
+        c = self.config
+        assert self._background is not None
+        x0, y0, x1, y1 = roi
+        diff = cv2.absdiff(roi_rgb, self._background[y0:y1, x0:x1])
+        _, diff = cv2.threshold(diff, c.diff_threshold, 255, cv2.THRESH_BINARY)
+        _, fg = cv2.threshold(cv2.cvtColor(diff, cv2.COLOR_RGB2GRAY), 0, 255,
+                              cv2.THRESH_BINARY)
+        area = (x1 - x0) * (y1 - y0)
+        held = None if self._held_mask is None else self._held_mask[y0:y1, x0:x1]
+        bx, by, bw, bh = cv2.boundingRect(fg if held is None else cv2.bitwise_or(fg, held))
+        if bw == 0 or bh == 0:
+            self.last_foreground_fraction = 0.0
+            return None
+        pad = self._clean_reach_px + 1
+        cx0, cy0 = max(bx - pad, 0), max(by - pad, 0)
+        cx1, cy1 = min(bx + bw + pad, x1 - x0), min(by + bh + pad, y1 - y0)
+        fg = self._clean(fg[cy0:cy1, cx0:cx1])
+        fraction = float(cv2.countNonZero(fg)) / area
+        self.last_foreground_fraction = fraction
+        colour = self._colour(roi_rgb[cy0:cy1, cx0:cx1])
+        mask = self._with_held_ball(fg, colour, (x0 + cx0, y0 + cy0, x0 + cx1, y0 + cy1))
+        return self._largest_blob(mask, roi, shape, DetectorMode.MOG2, fraction,
+                                  offset=(x0 + cx0, y0 + cy0))
+
     def _largest_blob(
         self, mask: NDArray[np.uint8], roi: tuple[int, int, int, int], shape: tuple[int, int],
-        mode: DetectorMode, fraction: float,
+        mode: DetectorMode, fraction: float, offset: tuple[int, int] | None = None,
     ) -> Detection | None:
+        """The largest blob of mask (whose top-left pixel is at offset in the frame, the
+        ROI's corner by default)."""
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         if not contours:
             return None
@@ -416,7 +463,7 @@ class BallDetector:
         area = int(round(m["m00"]))
         if area < self.config.min_area_px:
             return None
-        x0, y0 = roi[0], roi[1]
+        x0, y0 = (roi[0], roi[1]) if offset is None else offset
         # eq. 11 over pixel indices, + 0.5 to continuous coordinates (pixel centres)
         centroid = np.array(
             [x0 + bx + m["m10"] / m["m00"] + 0.5, y0 + by + m["m01"] / m["m00"] + 0.5]

@@ -242,13 +242,9 @@ def ball_measurement(
         config.depth_sigma_floor_m,
     )
     sigma_lat = centre_range * config.pixel_sigma_px / math.sqrt(intr.fx * intr.fy)
+    # sigma_lat^2 across the unit ray e, sigma_range^2 along it: s_l^2 I + (s_r^2 - s_l^2) e e^T
     e3 = direction
-    helper = np.array([1.0, 0.0, 0.0]) if abs(e3[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
-    e1 = np.cross(e3, helper)
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(e3, e1)
-    basis = np.column_stack([e1, e2, e3])  # (3, 3)
-    cov_cam = basis @ np.diag([sigma_lat**2, sigma_lat**2, sigma_range**2]) @ basis.T
+    cov_cam = sigma_lat**2 * np.eye(3) + (sigma_range**2 - sigma_lat**2) * np.outer(e3, e3)
     rot = frame.camera_to_world[:3, :3]
     return Measurement(
         position_world=transform_points(frame.camera_to_world, centre_cam),
@@ -269,6 +265,7 @@ def silhouette_measurement(
     range_sigma_fraction: float = 0.0,
     max_sigma_fraction: float = 0.03,
     hull_tolerance_px: float | None = 1.0,
+    bbox: tuple[int, int, int, int] | None = None,
 ) -> Measurement | None:
     """Ball centre from the outline of its image alone (no depth): the sphere's silhouette
     is a cone of rays at angle alpha around the centre ray c, r_i . c = cos(alpha), with
@@ -290,9 +287,12 @@ def silhouette_measurement(
     distance of the outline's convex hull are fitted (a sphere's image is convex: points
     inside the hull are a notch cut by something thin in front of the ball, such as the
     pendulum's rod, which put rendered fits 2.3 % too far); None fits every point.
+    bbox: (x, y, w, h) of the mask's pixels when known (``Detection.bbox``), which saves
+    scanning the whole mask for it.
     """
     h, w = mask.shape
-    bx, by, bw, bh = cv2.boundingRect(mask)  # trace the outline inside the blob's box only
+    # trace the outline inside the blob's box only
+    bx, by, bw, bh = cv2.boundingRect(mask) if bbox is None else bbox
     if bw == 0 or bh == 0:
         return None
     x0, y0 = max(bx - 1, 0), max(by - 1, 0)
@@ -313,13 +313,14 @@ def silhouette_measurement(
             defects = None
         if defects is not None:
             keep_hull = np.ones(total, dtype=bool)
-            for start, end, _, depth in defects.reshape(-1, 4):
-                if depth / 256.0 > hull_tolerance_px:  # a notch: drop the arc inside it
-                    if start < end:
-                        keep_hull[start + 1 : end] = False
-                    else:
-                        keep_hull[start + 1 :] = False
-                        keep_hull[:end] = False
+            defects = defects.reshape(-1, 4)
+            notches = defects[defects[:, 3] / 256.0 > hull_tolerance_px]
+            for start, end, _, _ in notches:  # a notch: drop the arc inside it
+                if start < end:
+                    keep_hull[start + 1 : end] = False
+                else:
+                    keep_hull[start + 1 :] = False
+                    keep_hull[:end] = False
             pts = pts[keep_hull]
     keep = ((pts[:, 0] >= border_px) & (pts[:, 0] < w - border_px)
             & (pts[:, 1] >= border_px) & (pts[:, 1] < h - border_px))

@@ -254,26 +254,39 @@ class PendulumBallTracker:
         x1, f = _jacobian(lambda s: propagate_pendulum(s, dt, g), x)
         return x1, f @ p @ f.T + self._process_noise(dt)
 
-    def _constrain(self) -> None:
-        """Rigid-rod pseudo-measurements: |r| = L (optional) and r . v / |r| = 0."""
+    def _constrain(self, iterations: int = 3) -> None:
+        """Rigid-rod pseudo-measurements: |r| = L (optional) and r . v / |r| = 0, as an
+        iterated EKF update (re-linearised at the updated state, Gauss-Newton on the same
+        pseudo-measurement: after a large measurement update the pivot can move by
+        decimetres, and one linearisation of |r| leaves centimetres of rod error)."""
         assert self._x is not None and self._p is not None
         c = self.config
-        x = self._x
-        r = x[:3] - x[6:]
-        v = x[3:6]
-        n = float(np.linalg.norm(r))
-        u = r / n
-        vr = float(u @ v)
-        rows, res, var = [], [], []
-        if c.rod_length_constraint:
-            rows.append(np.concatenate([u, np.zeros(3), -u]))
-            res.append(c.rod_length_m - n)
-            var.append(c.rod_length_sigma_m**2)
-        dvr_dp = (v - vr * u) / n
-        rows.append(np.concatenate([dvr_dp, u, -dvr_dp]))
-        res.append(-vr)
-        var.append(c.radial_velocity_sigma_mps**2)
-        self._linear_update(np.array(res), np.vstack(rows), np.diag(var))
+        x_prior, p_prior = self._x, self._p
+        x = x_prior
+        var = ([c.rod_length_sigma_m**2] if c.rod_length_constraint else []) + [
+            c.radial_velocity_sigma_mps**2
+        ]
+        r_cov = np.diag(var)
+        for _ in range(iterations):
+            r = x[:3] - x[6:]
+            v = x[3:6]
+            n = float(np.linalg.norm(r))
+            u = r / n
+            vr = float(u @ v)
+            rows, res = [], []
+            if c.rod_length_constraint:
+                rows.append(np.concatenate([u, np.zeros(3), -u]))
+                res.append(c.rod_length_m - n)
+            dvr_dp = (v - vr * u) / n
+            rows.append(np.concatenate([dvr_dp, u, -dvr_dp]))
+            res.append(-vr)
+            h = np.vstack(rows)
+            s = h @ p_prior @ h.T + r_cov
+            k = np.linalg.solve(s, h @ p_prior).T
+            x = x_prior + k @ (np.array(res) - h @ (x_prior - x))
+        ikh = np.eye(9) - k @ h
+        self._x = x
+        self._p = ikh @ p_prior @ ikh.T + k @ r_cov @ k.T
 
     def _linear_update(self, innovation: NDArray, h: NDArray, r: NDArray) -> None:
         assert self._x is not None and self._p is not None
@@ -378,7 +391,7 @@ class PendulumBallTracker:
             up /= np.linalg.norm(up, axis=1, keepdims=True)
             return p + c.rod_length_m * up
 
-        fit = self._release_fit(start.stamp_s) if self._starter.leaving_release else None
+        fit = self._release_fit(start.stamp_s) if self._starter.started_near_release else None
         self.started_from_release = fit is not None
         if fit is not None:
             x, cov = fit

@@ -174,6 +174,7 @@ class PerceptionPipeline:
         outline = silhouette_measurement(
             frame, detection.mask, self.config.measurement,
             hull_tolerance_px=1.0 if self.config.detector.convex_hull else None,
+            bbox=detection.bbox,
         )
         if outline is None:
             return
@@ -220,6 +221,7 @@ class PerceptionPipeline:
             frame, detection.mask, self.config.measurement,
             range_sigma_fraction=self.config.silhouette_range_sigma_fraction,
             hull_tolerance_px=1.0 if self.config.detector.convex_hull else None,
+            bbox=detection.bbox,
         )
         scale = self.outline_range_scale if self.config.calibrate_outline else None
         if m is None or scale is None:

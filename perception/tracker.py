@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Literal, Protocol
 
 import numpy as np
@@ -100,9 +101,19 @@ def white_jerk_process_noise(dt_s: float, jerk_psd: float) -> NDArray[np.float64
     return np.kron(q1 * jerk_psd, _I3)
 
 
+@lru_cache(maxsize=64)
+def _transition_and_noise(dt_s: float, jerk_psd: float) -> tuple[NDArray, NDArray]:
+    """F and Q for dt_s, cached (frames mostly come at one period); read-only arrays."""
+    f = constant_acceleration_transition(dt_s)
+    q = white_jerk_process_noise(dt_s, jerk_psd)
+    f.flags.writeable = False
+    q.flags.writeable = False
+    return f, q
+
+
 def _extrapolate(est: BallEstimate, stamp_s: float, q: NDArray | None) -> BallEstimate:
     dt = stamp_s - est.stamp_s
-    f = constant_acceleration_transition(dt)
+    f = _transition_and_noise(dt, 0.0)[0]
     x = f @ est.state
     p = f @ est.covariance @ f.T + (q if q is not None else 0.0)
     return BallEstimate(x[:3], x[3:6], x[6:], p, stamp_s, est.measurements_used)
@@ -240,6 +251,13 @@ class KalmanBallTracker:
         return self._release_point is not None and bool(self._tentative) and self._leaving
 
     @property
+    def started_near_release(self) -> bool:
+        """Whether the current track's first detection lay within release_gate_m of the
+        release point (whether or not it then moved away at every hit)."""
+        return (self._release_point is not None and bool(self._tentative)
+                and self._tentative[0] <= self.config.release_gate_m)
+
+    @property
     def release_point(self) -> NDArray[np.float64] | None:
         """The release point set by ``set_release_point`` (None: unknown)."""
         return None if self._release_point is None else self._release_point.copy()
@@ -284,7 +302,7 @@ class KalmanBallTracker:
             return None
         return _extrapolate(
             self._estimate(), stamp_s,
-            white_jerk_process_noise(max(stamp_s - self._stamp, 0.0), self.config.jerk_psd),
+            _transition_and_noise(max(stamp_s - self._stamp, 0.0), self.config.jerk_psd)[1],
         )
 
     def update(self, stamp_s: float, measurement: Measurement | None) -> BallEstimate | None:
@@ -303,8 +321,7 @@ class KalmanBallTracker:
         assert self._stamp is not None
         dt = stamp_s - self._stamp
         if dt > 0.0:
-            kf.F = constant_acceleration_transition(dt)
-            kf.Q = white_jerk_process_noise(dt, c.jerk_psd)
+            kf.F, kf.Q = _transition_and_noise(dt, c.jerk_psd)
             kf.predict()
         self._stamp = stamp_s
         accepted = False
