@@ -10,7 +10,7 @@ from pathlib import Path
 from optobal.errors import OptobalError
 from optobal.experiments.controllers import CONTROLLERS
 from optobal.experiments.recording import add_cli_commands as add_recording_commands
-from optobal.experiments.scenario import LEVELS, Scenario, level_drop_height
+from optobal.experiments.scenario import ESTIMATORS, LEVELS, Scenario, level_drop_height
 
 DEFAULT_LEVEL = "moderate"
 
@@ -139,8 +139,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--frame-drop", type=float, default=0.0, metavar="P",
                    help="probability that a camera frame is lost (default 0)")
     p.add_argument("--no-noise", action="store_true", help="noise-free camera")
-    p.add_argument("--estimator", choices=["kf", "finite-diff"], default="kf",
-                   help="ball state estimator: Kalman filter or the paper's 5-frame differences")
+    p.add_argument("--estimator", choices=list(ESTIMATORS), default=Scenario.estimator,
+                   help="ball state estimator: the pendulum-constrained filter (default), the "
+                        "constant-acceleration Kalman filter or the paper's 5-frame differences")
     p.add_argument("--rerun", type=Path, metavar="FILE.rrd",
                    help="also write a Rerun recording of the run")
     p.add_argument("--out", type=Path, help="output folder (default runs/impact-...)")

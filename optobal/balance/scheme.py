@@ -60,7 +60,7 @@ from optobal.model.reduction import DRIVE_INDEX, DoubleSupport
 from optobal.robots import coman
 from optobal.sim.state import RobotState
 from perception.prediction import threat as path_threat
-from perception.prediction import time_to_plane
+from perception.prediction import time_to_plane_model
 from perception.tracker import BallEstimate
 
 N_SEA = len(coman.SEA_JOINTS)
@@ -370,7 +370,9 @@ class OpticalImpedanceController(BalanceController):
         reaches = path_threat(
             estimate, self._com_now, self.config.threat_radius_m, self.config.threat_horizon_s
         )
-        crossing = time_to_plane(estimate, g.contact_plane_point, g.direction)
+        # eq. 15 with the estimator's own motion model (constant acceleration, or the
+        # tracked pendulum for the 'pendulum' estimator)
+        crossing = time_to_plane_model(estimate, g.contact_plane_point, g.direction)
         t_b = math.inf
         if crossing is not None:
             t_b = crossing.time_s - (time_s - estimate.stamp_s)  # from now, not from the stamp

@@ -76,10 +76,16 @@ class PerceptionFrontEnd:
         self._pending: tuple[float, Future] | None = None  # (capture stamp, job)
         if camera:
             from optobal.sim.camera import CameraNoise, RGBDCamera
+            from perception.pendulum import PendulumTrackerConfig
             from perception.pipeline import PerceptionPipeline, PipelineConfig
 
             noise = CameraNoise() if scenario.camera_noise else None
-            self.pipeline = PerceptionPipeline(PipelineConfig(estimator=scenario.estimator))
+            self.pipeline = PerceptionPipeline(
+                PipelineConfig(
+                    estimator=scenario.estimator,
+                    pendulum=PendulumTrackerConfig(rod_length_m=scenario.rod_length_m),
+                )
+            )
             self._snapshot = mujoco.MjData(world.model)
             # The GL context belongs to the thread that creates it: the worker owns it.
             self._executor = ThreadPoolExecutor(1, thread_name_prefix="optobal-render")

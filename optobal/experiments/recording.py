@@ -25,7 +25,12 @@ from pathlib import Path
 import numpy as np
 
 from optobal.errors import ConfigError, OptobalError
-from optobal.experiments.scenario import LEVELS, RELEASE_HEIGHT_SIGMA_M, level_drop_height
+from optobal.experiments.scenario import (
+    ESTIMATORS,
+    LEVELS,
+    RELEASE_HEIGHT_SIGMA_M,
+    level_drop_height,
+)
 from optobal.experiments.standing import StandingRobot
 from optobal.sim.camera import CameraNoise, RGBDCamera
 from optobal.sim.frame_source import SimulatedFrameSource
@@ -33,8 +38,9 @@ from optobal.sim.scene import PendulumConfig
 from perception.evaluation import replay_summary, true_crossing_time
 from perception.frame import Intrinsics
 from perception.geometry import MeasurementConfig
+from perception.pendulum import PendulumTrackerConfig
 from perception.pipeline import PerceptionPipeline, PipelineConfig
-from perception.prediction import time_to_plane, time_to_plane_pendulum
+from perception.prediction import time_to_plane, time_to_plane_model, time_to_plane_pendulum
 from perception.recording import (
     RecordingError,
     RecordingSource,
@@ -313,10 +319,27 @@ class ReplayReport:
         return out
 
 
-def _predictor(name: str, meta: dict, rod_length_m: float | None):
-    """The time-to-impact function named `name` and the name actually used."""
+def _rod_length(meta: dict, rod_length_m: float | None, needed_by: str) -> float:
+    """The pendulum's rod length: the argument, else camera.json's; ConfigError if neither."""
+    length = rod_length_m
+    if length is None:
+        length = (meta.get("pendulum") or {}).get("rod_length_m")
+    if length is None:
+        raise ConfigError(
+            f"{needed_by} needs the rod length: camera.json has no pendulum.rod_length_m; "
+            "pass --rod-length M"
+        )
+    return float(length)
+
+
+def _predictor(name: str, meta: dict, rod_length_m: float | None, estimator: str = "kf"):
+    """The time-to-impact function named `name` and the name actually used. "auto" is the
+    tracked swing for the pendulum estimator, else the pendulum prior where the rod length
+    is known, else constant acceleration."""
     known = rod_length_m is not None or (meta.get("pendulum") or {}).get("rod_length_m")
     if name == "auto":
+        if estimator == "pendulum":
+            return time_to_plane_model, "tracked pendulum"
         name = "pendulum" if known else "constant-acceleration"
     return _named_predictor(name, meta, rod_length_m), name
 
@@ -325,16 +348,9 @@ def _named_predictor(name: str, meta: dict, rod_length_m: float | None):
     if name == "constant-acceleration":
         return lambda est, point, normal: time_to_plane(est, point, normal)
     if name == "pendulum":
-        length = rod_length_m
-        if length is None:
-            length = (meta.get("pendulum") or {}).get("rod_length_m")
-        if length is None:
-            raise ConfigError(
-                "--predictor pendulum needs the rod length: camera.json has no "
-                "pendulum.rod_length_m; pass --rod-length M"
-            )
+        length = _rod_length(meta, rod_length_m, "--predictor pendulum")
         return lambda est, point, normal: time_to_plane_pendulum(
-            est, point, normal, float(length), with_uncertainty=False
+            est, point, normal, length, with_uncertainty=False
         )
     raise ConfigError(f"--predictor {name!r}: allowed values are {', '.join(PREDICTORS)}")
 
@@ -361,8 +377,8 @@ def replay(
     model (``PREDICTORS``). rerun_path: also write a Rerun recording (.rrd) there.
     """
     path = Path(path)
-    if estimator not in ("kf", "finite-diff"):
-        raise ConfigError(f"--estimator {estimator!r}: allowed values are kf, finite-diff")
+    if estimator not in ESTIMATORS:
+        raise ConfigError(f"--estimator {estimator!r}: allowed values are {', '.join(ESTIMATORS)}")
     if predictor not in PREDICTORS:
         raise ConfigError(f"--predictor {predictor!r}: allowed values are {', '.join(PREDICTORS)}")
     try:
@@ -391,10 +407,16 @@ def replay(
     if n_bg < 1:
         raise ConfigError(f"--background-frames {n_bg}: must be >= 1")
     radius = ball_radius_m or source.ball_radius_m or 0.1
+    pendulum = PendulumTrackerConfig()
+    if estimator == "pendulum":
+        length = _rod_length(meta, rod_length_m, "--estimator pendulum")
+        pendulum = PendulumTrackerConfig(rod_length_m=length)
     config = pipeline_config or PipelineConfig(
-        estimator=estimator, measurement=MeasurementConfig(ball_radius_m=float(radius))
-    )  # type: ignore[arg-type]
-    predict, predictor = _predictor(predictor, meta, rod_length_m)
+        estimator=estimator,  # type: ignore[arg-type]
+        measurement=MeasurementConfig(ball_radius_m=float(radius)),
+        pendulum=pendulum,
+    )
+    predict, predictor = _predictor(predictor, meta, rod_length_m, estimator)
     pipe = PerceptionPipeline(config)
     rec = None
     if rerun_path is not None:
@@ -583,7 +605,7 @@ def add_cli_commands(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--rerun", type=Path, default=None, metavar="FILE.rrd", help="also write a Rerun recording"
     )
-    p.add_argument("--estimator", choices=["kf", "finite-diff"], default="kf")
+    p.add_argument("--estimator", choices=list(ESTIMATORS), default="kf")
     p.add_argument(
         "--predictor",
         choices=list(PREDICTORS),

@@ -28,7 +28,10 @@ BALL_MASSES_KG = {"default": 6.0, "dysturbance": 3.5}
 #: (sigma 2 mm) and the release falls anywhere in a camera frame period (40 ms).
 RELEASE_HEIGHT_SIGMA_M = 0.002
 RELEASE_PHASE_MAX_S = 0.040
-ESTIMATORS = ("kf", "finite-diff")
+#: Perception estimators (`perception.pipeline.PipelineConfig.estimator`): the constant-
+#: acceleration Kalman filter, the paper's five-frame differences, and the pendulum-
+#: constrained filter (knows the rod length: `rod_length_m`, like the ball's mass).
+ESTIMATORS = ("kf", "finite-diff", "pendulum")
 
 
 def level_drop_height(level: str) -> float:
@@ -65,7 +68,10 @@ class Scenario(ScenarioIdentity):
     latency_s: float = 0.04
     frame_drop: float = 0.0
     camera_noise: bool = True
-    estimator: str = "kf"
+    #: The pendulum-constrained filter by default: it knows the impactor's rod length as
+    #: the controller knows its mass, and it predicts t_B within ~3 ms at 0.3 s to go
+    #: where constant acceleration errs by 30-47 ms (docs/perception.md).
+    estimator: str = "pendulum"
 
     def __post_init__(self) -> None:
         if self.robot not in ROBOTS:
@@ -109,4 +115,3 @@ class Scenario(ScenarioIdentity):
             rod_length_m=self.rod_length_m,
             azimuth_deg=self.azimuth_deg,
         )
-

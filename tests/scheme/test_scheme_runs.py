@@ -85,6 +85,19 @@ def test_rendering_on_the_second_thread_gives_the_same_run_as_rendering_inline()
     assert overlapped.controller.supervisor.log() == inline.controller.supervisor.log()
 
 
+def test_vision_tracks_with_the_pendulum_filter_of_the_scenario_rod_by_default():
+    from optobal.experiments.frontend import PerceptionFrontEnd
+
+    scenario = Scenario.at_level("vision", "moderate", rod_length_m=0.8)
+    world = World.pendulum_impact(scenario.pendulum, scenario.scene_path)
+    front = PerceptionFrontEnd(scenario, world, np.random.default_rng(0), camera=True)
+    try:
+        assert front.pipeline.config.estimator == "pendulum"
+        assert front.pipeline.config.pendulum.rod_length_m == 0.8
+    finally:
+        front.close()
+
+
 def test_oracle_with_100_ms_latency_and_dropped_frames_still_triggers_in_time():
     result = run_impact(
         Scenario.at_level(

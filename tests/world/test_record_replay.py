@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 from pathlib import Path
 
@@ -67,6 +68,21 @@ def test_record_then_replay_tracks_the_ball_within_a_few_cm(recording):
     assert report.estimates >= 3
     assert report.position_rmse_m < 0.03
     assert np.isfinite(report.latency_median_s)
+
+
+def test_replay_with_the_pendulum_filter_uses_the_recorded_rod_and_its_own_swing(
+    recording, tmp_path, capsys
+):
+    report = replay(recording, estimator="pendulum")
+    assert report.predictor == "tracked pendulum" and report.estimates >= 3
+    assert report.position_rmse_m < 0.03
+    bare = tmp_path / "norod"  # a recording that does not say how long the rod is
+    shutil.copytree(recording, bare)
+    meta = json.loads((bare / "camera.json").read_text())
+    del meta["pendulum"]["rod_length_m"]
+    (bare / "camera.json").write_text(json.dumps(meta))
+    assert main(["replay", str(bare), "--estimator", "pendulum"]) == 2
+    assert "--rod-length" in capsys.readouterr().err
 
 
 def test_record_refuses_to_overwrite_a_recording_without_force(recording, capsys):
