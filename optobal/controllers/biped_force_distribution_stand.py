@@ -47,8 +47,9 @@ from optobal.experiments.outcome import (
     Outcome,
 )
 from optobal.paths import SCENES_DIR
+from optobal.sim.disturbance import PendulumBall, configure_pendulum
 from optobal.sim.scene import (
-    BALL_PARK_M,
+    BALL_GEOM,
     BALL_WITHDRAW_S,
     CONTACT_GAP_M,
     DEFAULT_BALL_RADIUS_M,
@@ -100,9 +101,6 @@ DEFAULT_DROP_HEIGHT_M = 0.05
 #: Gap between ball and robot when the ball is put at the bottom of its swing [m]
 #: (positive, so the ball does not preload the robot).
 BALL_GAP_M = CONTACT_GAP_M
-PIVOT_BODY = "pendulum_pivot"
-PENDULUM_HINGE = "pendulum_hinge"
-BALL_GEOM = "ball"
 ROBOT_COLLISION_GROUP = 3  # robot.xml class "collision"
 RAY_START_M = 3.0  # the ray starts this far outside the robot [m]
 
@@ -261,9 +259,8 @@ def load_model(config: StandConfig) -> mujoco.MjModel:
     if config.kind != "ball" or config.disturbance == "none":
         return mujoco.MjModel.from_xml_path(str(SCENE_XML))
     spec = mujoco.MjSpec.from_file(str(SCENE_PENDULUM_XML))
-    spec.geom(BALL_GEOM).mass = config.ball_mass_kg
+    configure_pendulum(spec, config.ball_mass_kg, config.approach)
     spec.geom(BALL_GEOM).size = [BALL_RADIUS_M, 0.0, 0.0]
-    spec.joint(PENDULUM_HINGE).axis = np.cross(config.approach, [0.0, 0.0, 1.0])
     return spec.compile()
 
 
@@ -434,48 +431,6 @@ def _tilt(xmat: np.ndarray) -> float:
     return float(np.arccos(np.clip(xmat[8], -1.0, 1.0)))
 
 
-class _Ball:
-    """The pendulum ball: parked, put in place at the onset, withdrawn after one hit."""
-
-    def __init__(self, model: mujoco.MjModel) -> None:
-        self.mocap = int(model.body(PIVOT_BODY).mocapid[0])
-        hinge = model.joint(PENDULUM_HINGE)
-        self.q_adr, self.v_adr = int(hinge.qposadr[0]), int(hinge.dofadr[0])
-        self.geom = model.geom(BALL_GEOM).id
-        self.placed = False
-        self.withdrawn = False
-
-    def place(self, config: StandConfig, model: mujoco.MjModel, data: mujoco.MjData,
-              com_m: np.ndarray) -> None:  # fmt: skip
-        d = config.approach
-        _, surface = strike_point(model, data, com_m, d)
-        rest = surface + (BALL_RADIUS_M + BALL_GAP_M) * d
-        rest[2] = com_m[2]
-        data.mocap_pos[self.mocap] = rest + np.array([0.0, 0.0, BALL_ROD_M])
-        data.qpos[self.q_adr] = 0.0
-        data.qvel[self.v_adr] = -config.impact_speed_m_s / BALL_ROD_M  # toward the robot
-        self.placed = True
-
-    def withdraw(self, data: mujoco.MjData) -> None:
-        data.mocap_pos[self.mocap] = BALL_PARK_M
-        data.qpos[self.q_adr] = 0.0
-        data.qvel[self.v_adr] = 0.0
-        self.withdrawn = True
-
-    def force_on_robot(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
-        """Sum of the ball's contact forces on the robot, world frame (3,) [N]."""
-        total = np.zeros(3)
-        f6 = np.zeros(6)
-        for i in range(data.ncon):
-            c = data.contact[i]
-            if self.geom not in (c.geom1, c.geom2):
-                continue
-            mujoco.mj_contactForce(model, data, i, f6)
-            f_world = c.frame.reshape(3, 3).T @ f6[:3]  # force on geom2 from geom1
-            total += f_world if c.geom2 != self.geom else -f_world
-        return total
-
-
 def run_stand(config: StandConfig) -> StandResult:
     """Simulate ``config`` to its end (or shortly after a fall). Deterministic per seed."""
     wall0 = time.perf_counter()
@@ -499,7 +454,11 @@ def run_stand(config: StandConfig) -> StandResult:
     )
     torque_limit = model.actuator_ctrlrange[:, 1].copy()
     z0 = float(data.xpos[trunk, 2])
-    ball = _Ball(model) if config.kind == "ball" and config.disturbance != "none" else None
+    ball = None
+    if config.kind == "ball" and config.disturbance != "none":
+        ball = PendulumBall(
+            model, float(config.magnitude), config.approach, BALL_ROD_M, BALL_RADIUS_M, BALL_GAP_M
+        )
     push_force = -config.approach * (config.magnitude / config.push_duration_s)
     push_body, push_local = -1, np.zeros(3)
 
@@ -537,7 +496,11 @@ def run_stand(config: StandConfig) -> StandResult:
                 applied = push_force
         elif ball is not None:
             if k >= 0 and not ball.placed:
-                ball.place(config, model, data, data.subtree_com[trunk].copy())
+                com = data.subtree_com[trunk].copy()
+                _, surface = strike_point(model, data, com, config.approach)
+                rest = ball.rest_centre(surface)
+                rest[2] = com[2]  # the ball's centre at the CoM height
+                ball.place(data, rest)
                 mujoco.mj_forward(model, data)
             elif k >= withdraw_steps and not ball.withdrawn:
                 ball.withdraw(data)
