@@ -1,9 +1,9 @@
 """Reproduce paper 003 section V and write docs/results_paper003.md.
 
     python scripts/reproduce_paper003.py [--seeds 10] [--bisect-seeds 5] [--workers 2]
-                                         [--ball-mass 6] [--quick]
+                                         [--ball-mass 6] [--figures-only]
 
-1. The five impact levels x {vision, oracle, blind, fixed-high, fixed-low} x seeds:
+1. The five impact levels x {vision, vision-kf, oracle, blind, fixed-high, fixed-low} x seeds:
    survival counts, median peak CoP excursion and CoM displacement.
 2. CoP-vs-time figures like paper Fig. 6-8 (polygon edges, trigger and impact marked).
 3. The maximum survivable drop height per controller by bisection, each step decided by
@@ -26,22 +26,33 @@ from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
 
-CONTROLLERS = ("vision", "oracle", "blind", "fixed-high", "fixed-low")
+CONTROLLERS = ("vision", "vision-kf", "oracle", "blind", "fixed-high", "fixed-low")
+#: Rows that are a controller with other scenario settings: vision with the constant-
+#: acceleration Kalman filter instead of the default pendulum-constrained one.
+VARIANTS = {"vision-kf": {"controller": "vision", "estimator": "kf"}}
+#: Controllers drawn at the low level (vision is drawn at every level).
+FIGURE_LOW = ("fixed-high", "fixed-low", "blind", "oracle")
 FIG_DIR = Path("docs/figures/paper003")
 DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
 
-- **Vision survives all five paper levels, 10/10** (paper: 10/10), and so does the oracle.
-  Unlike the paper, the blind scheme and the fixed-high baseline also survive the five
-  levels with the default 6 kg ball: our robot stands centred (CoM over the middle of the
-  soles, 10 cm ahead of the heel) and MuJoCo's ball contact is nearly inelastic, so the
-  high level's ~13 N s is just within what a stiff robot pivoting on its heels absorbs
-  (README, "Scenario default"). Only fixed-low falls (at the two highest levels). The paper
-  does not give its ball mass or fixed gains.
+- **Vision survives the five paper levels {vision_levels}** (paper: 10/10 at every level).
+  Unlike the paper, the blind scheme and the fixed-high baseline also survive most or all
+  of the five levels with the default 6 kg ball: our robot stands centred (CoM over the
+  middle of the soles, 10 cm ahead of the heel) and MuJoCo's ball contact is nearly
+  inelastic, so the high level's ~13 N s is just within what a stiff robot pivoting on its
+  heels absorbs (README, "Scenario default"). The paper does not give its ball mass or
+  fixed gains.
 - **What vision buys shows above the paper's levels**: the maximum survivable drop height
-  (bisection, majority of 5 seeds) is 1.3-1.4x blind's for vision and ~1.6x for the oracle,
-  in impact energy. Perception costs the gap between vision and oracle: the first estimate
-  arrives ~0.13 s after the release plus one frame of latency, so vision triggers ~0.08 s
-  later than the oracle (lead 0.28-0.33 s against 0.40 s).
+  (bisection, majority of {bisect_seeds} seeds) gives vision {ratio:.2f}x blind's impact
+  energy and the oracle {oracle_ratio:.2f}x. Perception costs the gap between vision and the
+  oracle: the first estimate arrives only once the ball has left the held position and
+  been confirmed, plus one frame of latency, so vision triggers later than the oracle
+  (median lead at the moderate level {lead_vision:.2f} s against {lead_oracle:.2f} s).
+- **The estimator matters through t_B.** vision-kf is the same scheme with the
+  constant-acceleration Kalman filter instead of the pendulum-constrained one: its
+  predicted time to impact runs 30-47 ms early at 0.3 s to go (docs/perception.md), and
+  it survives up to {kf_drop:.3f} m against vision's {vision_drop:.3f} m ({kf_ratio:.2f}x
+  blind's energy).
 - **The lean is dynamic.** The scheme asks for a lean in capture-point form of eq. 12-14
   (`OpticalImpedanceController._plan_lean`, docs/balance.md): eq. 14 as printed saturates at
   the polygon edge for any realistic contact stiffness. No lean is reached before the
@@ -68,10 +79,11 @@ def _run(kwargs: dict) -> dict:
     from optobal.experiments.scenario import Scenario
 
     figure = kwargs.pop("_figure", None)
-    scenario = Scenario(**kwargs)
+    label = kwargs.pop("controller")
+    scenario = Scenario(**{**kwargs, **VARIANTS.get(label, {"controller": label})})
     result = run_impact(scenario)
     row = {
-        "controller": scenario.controller,
+        "controller": label,
         "drop": scenario.drop_height_m,
         "level": scenario.level,
         "seed": scenario.seed,
@@ -129,7 +141,8 @@ def main() -> None:
         FIG_DIR.mkdir(parents=True, exist_ok=True)
         jobs = [dict(controller=c, drop_height_m=dh, level=lv, seed=0,
                      ball_mass_kg=args.ball_mass, _figure=str(FIG_DIR / f"cop_{c}_{lv}.png"))
-                for c in CONTROLLERS for lv, dh in LEVELS.items() if c == "vision" or lv == "low"]
+                for c in CONTROLLERS for lv, dh in LEVELS.items()
+                if c == "vision" or (lv == "low" and c in FIGURE_LOW)]
         with _pool(args.workers) as pool:
             _runs(pool, jobs, "figures")
         return
@@ -149,7 +162,7 @@ def main() -> None:
                 for seed in range(args.seeds):
                     job = dict(controller=c, drop_height_m=dh, level=level, seed=seed,
                                ball_mass_kg=mass)
-                    if seed == 0 and (c == "vision" or level == "low"):
+                    if seed == 0 and (c == "vision" or (level == "low" and c in FIGURE_LOW)):
                         job["_figure"] = str(FIG_DIR / f"cop_{c}_{level}.png")
                     jobs.append(job)
         grid = _runs(pool, jobs, "levels")
@@ -187,7 +200,8 @@ def main() -> None:
         "",
         f"Ball {mass:g} kg, radius 0.1 m, rod 1.0 m, frontal impact at CoM height; seeds jitter",
         "the release height (sigma 2 mm) and phase. Vision: rendered 640x480 RGB-D at 25 fps",
-        "with the sensor noise model, one frame of latency.",
+        "with the sensor noise model, one frame of latency, the pendulum-constrained filter",
+        "(vision-kf: the constant-acceleration Kalman filter).",
         "",
         "## 1. Survival at the five paper levels",
         "",
@@ -206,15 +220,15 @@ def main() -> None:
             cells.append(f"{s}/{len(rows)}; {_median([r['cop'] for r in rows]):.2f}; "
                          f"{100 * _median([r['com'] for r in rows]):.1f}")
         lines.append(f"| {c} | " + " | ".join(cells) + " |")
-    lines += ["", "Trigger lead before impact (vision, oracle), median [s]:", ""]
-    for c in ("vision", "oracle"):
+    lines += ["", "Trigger lead before impact (vision, vision-kf, oracle), median [s]:", ""]
+    for c in ("vision", "vision-kf", "oracle"):
         leads = {lv: _median([r["impact"] - r["trigger"] for r in grid
                               if r["controller"] == c and r["level"] == lv]) for lv in LEVELS}
         lines.append(f"- {c}: " + ", ".join(f"{k} {v:.2f}" for k, v in leads.items()))
     lines += ["", "## 2. CoP against time (seed 0)", "",
               "Like paper 003 Fig. 6-8: the CoP along the approach with the polygon edges, the",
               "release, the lean trigger and the impact marked.", ""]
-    for c in ("fixed-high", "fixed-low", "blind", "oracle"):
+    for c in FIGURE_LOW:
         lines.append(f"![{c}, low](figures/paper003/cop_{c}_low.png)")
     for level in LEVELS:
         lines.append(f"![vision, {level}](figures/paper003/cop_vision_{level}.png)")
@@ -240,7 +254,20 @@ def main() -> None:
             s = sum(r["outcome"] == "survived" for r in rows)
             lead = _median([r["impact"] - r["trigger"] for r in rows])
             lines.append(f"| {lat * 1000:.0f} | {fd:.0%} | {s}/{len(rows)} | {lead:.2f} |")
-    lines += ["", DISCUSSION]
+    def _lead(c: str) -> float:
+        return _median([r["impact"] - r["trigger"] for r in grid
+                        if r["controller"] == c and r["level"] == "moderate"])
+
+    vision_counts = [sum(r["outcome"] == "survived" for r in grid
+                         if r["controller"] == "vision" and r["level"] == lv) for lv in LEVELS]
+    lines += ["", DISCUSSION.format(
+        vision_levels=("10/10 at every level" if all(n == args.seeds for n in vision_counts)
+                       else "with " + ", ".join(f"{n}/{args.seeds}" for n in vision_counts)),
+        bisect_seeds=args.bisect_seeds, ratio=ratio, oracle_ratio=oracle_ratio,
+        lead_vision=_lead("vision"), lead_oracle=_lead("oracle"),
+        kf_drop=bounds["vision-kf"][0], vision_drop=bounds["vision"][0],
+        kf_ratio=bounds["vision-kf"][0] / blind if blind > 0 else float("inf"),
+    )]
     args.out.write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out}")
 

@@ -375,7 +375,9 @@ class OpticalImpedanceController(BalanceController):
         crossing = time_to_plane_model(estimate, g.contact_plane_point, g.direction)
         t_b = math.inf
         if crossing is not None:
-            t_b = crossing.time_s - (time_s - estimate.stamp_s)  # from now, not from the stamp
+            # from now, not from the stamp; a crossing predicted inside the latency (the
+            # ball reaches the plane before its estimate arrives) is an impact now: 0
+            t_b = max(0.0, crossing.time_s - (time_s - estimate.stamp_s))
         if self.supervisor.mode in (Mode.IDLE, Mode.TRACKING):
             self._plan_lean(estimate, crossing)
         t_res = (

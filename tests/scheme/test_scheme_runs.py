@@ -231,3 +231,10 @@ def test_the_scheme_tracks_a_ball_coming_at_it_but_not_one_passing_beside_it():
         1.2, _estimate([0.6, 0.0, z], [-1.5, 0.0, 0.0], stamp=1.2), state
     )  # t_B ~ 0.27 s
     assert coming.supervisor.mode is Mode.LEANING
+    # an estimate delivered after the impact it predicts (crossing inside the latency):
+    # the impact is now, t_B = 0, and the scheme leans at once instead of failing
+    late = fresh()
+    x_plane = g.rest_ball_center_world[0]
+    late.observe(1.1, _estimate([x_plane + 0.02, 0.0, z], [-1.5, 0.0, 0.0], stamp=1.04), state)
+    assert late.telemetry_now.t_b_s == 0.0
+    assert late.supervisor.mode is Mode.LEANING
