@@ -1,6 +1,6 @@
 """Paper-003 scheme benchmark: control step against the physics step; wall / sim time.
 
-    python benchmarks/scheme_speed.py [--steps 2000] [--level moderate]
+    python benchmarks/scheme_speed.py [--steps 2000] [--level moderate] [--repeats 3]
 
 Control step = the scheme's supervisor tick (state read, energy, supervisor, gain
 schedule, Pinocchio gravity at reference changes) amortised over its 5 physics steps, plus
@@ -10,7 +10,9 @@ the SEA law of eq. 5 every step. All numbers of one table come from one run.
 from __future__ import annotations
 
 import argparse
+import os
 import platform
+import statistics
 import time
 
 import numpy as np
@@ -28,6 +30,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--steps", type=int, default=2000)
     parser.add_argument("--level", default="moderate")
+    parser.add_argument("--repeats", type=int, default=3, help="runs per controller (median)")
     args = parser.parse_args()
 
     world = World.pendulum_impact(PendulumConfig(0.13))
@@ -60,10 +63,22 @@ def main() -> None:
         robot_model().contact_consistent_gravity(q)
         t_pin.append(time.perf_counter() - t0)
 
-    runs = {}
-    for controller in ("blind", "oracle", "vision"):
-        r = run_impact(Scenario.at_level(controller, args.level, duration_s=3.0))
-        runs[controller] = (r.wall_time_s, float(r.trace.time_s[-1]), r)
+    # wall / sim: each run repeated, the median kept; vision with its frames rendered on a
+    # second thread (the default) and inline, alternated in the same process
+    variants = {
+        "blind": ("blind", True),
+        "oracle": ("oracle", True),
+        "vision (render thread)": ("vision", True),
+        "vision (render inline)": ("vision", False),
+    }
+    run_impact(Scenario.at_level("blind", args.level, duration_s=3.0))  # warm: cache, model
+    samples: dict[str, list] = {name: [] for name in variants}
+    for _ in range(args.repeats):
+        for name, (controller, overlap) in variants.items():
+            r = run_impact(
+                Scenario.at_level(controller, args.level, duration_s=3.0), overlap_render=overlap
+            )
+            samples[name].append((r.wall_time_s / float(r.trace.time_s[-1]), r))
 
     med = lambda xs: float(np.median(xs)) * 1e6  # noqa: E731
     per_step = med(tick) / TICK_STEPS + med(sea_law)
@@ -78,14 +93,21 @@ def main() -> None:
           f"({per_step / med(physics):.2f}x the physics step) |")
     print(f"| Pinocchio contact-consistent gravity (at each reference change) "
           f"| {med(t_pin):.0f} us |")
-    for name, (wall, sim, r) in runs.items():
+    for name, rows in samples.items():
+        ratios = sorted(x for x, _ in rows)
+        r = rows[0][1]
         extra = ""
         if r.perception is not None and r.perception.camera is not None:
             p = r.perception
             extra = (f"; render {1e3 * p.render_s / max(p.frames, 1):.1f} ms/frame, perception "
-                     f"{1e3 * p.perception_s / max(p.frames, 1):.1f} ms/frame")
-        print(f"| {name} run, {args.level}, 3 s: wall / sim | {wall / sim:.2f} "
-              f"({wall:.1f} s){extra} |")
+                     f"{1e3 * p.perception_s / max(p.frames, 1):.1f} ms/frame, main thread "
+                     f"waited {p.wait_s:.2f} s")
+        print(f"| {name} run, {args.level}, 3 s: wall / sim (median of {len(ratios)}) | "
+              f"{statistics.median(ratios):.2f} (range {ratios[0]:.2f}-{ratios[-1]:.2f}){extra} |")
+    thread = statistics.median(x for x, _ in samples["vision (render thread)"])
+    inline = statistics.median(x for x, _ in samples["vision (render inline)"])
+    print(f"| vision inline / render thread | {inline / thread:.2f}x |")
+    print(f"load average at the end: {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":
