@@ -168,11 +168,24 @@ def test_ssa_ends_when_the_capture_point_reaches_the_swing_foot_less_r() -> None
     assert out.epsilon == 1.0  # DS just began: x_p^des far from x_s
 
 
-def test_after_the_last_step_the_machine_stands() -> None:
+def test_after_the_last_step_a_ds_then_stop_until_the_com_rests_then_stand() -> None:
+    """The end of the walk (ours): the last landing's DS is an ordinary DS (eq. 4), then
+    STOP on the landed foot with SSD's law and criterion, then STAND."""
     m = EventFsm(EfsmParams(), 0.001, first_swing="right", n_steps=1)
     m.state, m.support = WalkState.SSA, "left"
     out = m.step({"left": FsmInputs(0.05, 1.0, 0.2, Z0), "right": _both(0, 0)["right"]})
-    assert out.state is WalkState.STAND
+    assert out.state is WalkState.DS and out.steps_landed == 1
+    for _ in range(300):
+        out = m.step(_both(0.1, 0.3, x_s=0.2))
+        if out.state is not WalkState.DS:
+            break
+    assert out.state is WalkState.STOP and out.support == "right" and out.footstep_event
+    assert not out.swing_raise and out.epsilon == 1.0
+    # the CoM still moves toward the landed (right) foot: STOP goes on, eq. 3's CoP
+    out = m.step({"right": FsmInputs(0.1, -0.2, 0.2, Z0), "left": FsmInputs(0.1, 0.2, 0.2, Z0)})
+    assert out.state is WalkState.STOP and out.x_p_des == 0.0
+    out = m.step({"right": FsmInputs(0.05, 0.0, 0.2, Z0), "left": FsmInputs(0.15, 0.0, 0.2, Z0)})
+    assert out.state is WalkState.STAND and out.transitioned
     assert EventFsm(EfsmParams(), 0.001, "left", n_steps=0).state is WalkState.STAND
 
 
@@ -372,6 +385,7 @@ def test_balancing_force_moves_the_expected_cop_to_the_polygon_edge(scene_model,
 
 
 # --- closed loop -----------------------------------------------------------------------
+from optobal.controllers.biped_efsm import walk  # noqa: E402
 from optobal.controllers.biped_efsm.walk import WalkConfig, run_walk  # noqa: E402
 
 
@@ -388,8 +402,42 @@ def test_five_forward_steps_without_a_fall(five_steps) -> None:
     assert r.metrics["ssd_omitted"] >= 1  # the first SSD (Fig. 8)
     s = r.series
     assert np.all(np.isfinite(s["torque"]))
-    assert set(np.unique(s["state"])) == {"SSD", "SSA", "DS", "STAND"}
+    assert set(np.unique(s["state"])) == {"SSD", "SSA", "DS", "STOP", "STAND"}
+    # the end of the walk holds: SETTLE_AFTER_STAND_S (3 s) in STAND, the feet flat and
+    # where they landed (the first version fell ~1 s into STAND, its rear foot sliding)
+    standing = s["state"] == "STAND"
+    assert s["t"][standing][-1] - s["t"][standing][0] >= walk.SETTLE_AFTER_STAND_S - 0.01
+    for side in ("r", "l"):
+        sole = s[f"sole_{side}"][standing]
+        assert np.ptp(sole, axis=0).max() < 0.005
+        assert s[f"tilt_{side}"][standing].max() < 0.02
     assert np.all((s["epsilon"] >= 0.0) & (s["epsilon"] <= 1.0))
+
+
+def test_a_swing_foot_counts_as_blocked_only_when_stopped_short_of_its_target() -> None:
+    from optobal.controllers.biped_efsm.controller import swing_foot_blocked
+    from optobal.controllers.biped_efsm.params import WbcParams
+
+    p = WbcParams()
+    e = np.array([0.1, 0.0])  # 10 cm short
+    assert swing_foot_blocked(e, np.zeros(2), p.blocked_after_s + 0.01, p)
+    assert not swing_foot_blocked(e, np.zeros(2), p.blocked_after_s - 0.01, p)  # at rest
+    assert not swing_foot_blocked(e, np.array([0.3, 0.0]), 0.2, p)  # moving toward it
+    assert not swing_foot_blocked(np.array([0.01, 0.0]), np.zeros(2), 0.2, p)  # arrived
+    assert swing_foot_blocked(e, np.array([0.0, 0.3]), 0.2, p)  # only sideways
+
+
+def test_a_blocked_swing_foot_lands_flat_in_front_of_the_obstacle() -> None:
+    """Experiment #2: the right foot meets the face at its second swing. Its reference is
+    then held where it is (ours): it lands flat (the paper's forward reference tipped it
+    0.23 rad toe-down at this landing and the run fell at the 7th step)."""
+    r = run_walk(WalkConfig(scenario="obstacle", steps=3, seed=1, duration_s=2.2))
+    assert str(r.outcome) == "survived", r.reason
+    assert r.metrics["blocked_swings"] == 1
+    right = [ld for ld in r.landings if ld["foot"] == "right"]
+    assert len(right) == 2 and right[1]["position"][0] < 0.28 - bp.FOOT_LENGTH_M / 2 + 0.005
+    assert r.metrics["landing_tilt_max_rad"] < 0.05
+    assert r.metrics["obstacle_force_swing_max_n"] > 20.0  # it did touch the face
 
 
 def test_expected_cop_follows_the_measured_one_mostly_within_2_cm(five_steps) -> None:

@@ -78,6 +78,19 @@ def support_rectangle(
     return Frame(origin, rot), (-half[0], half[0]), (-half[1], half[1])
 
 
+def swing_foot_blocked(
+    error_xy: Array, vel_xy: Array, time_in_swing_s: float, p: WbcParams
+) -> bool:
+    """Ours (the paper keeps the reference ahead of a blocked foot, Fig. 10): the swing foot
+    counts as blocked when, at least p.blocked_after_s into the single support, it is more
+    than p.blocked_error_m from its horizontal target and moves toward it slower than
+    p.blocked_speed_m_s."""
+    dist = float(np.hypot(*error_xy))
+    if time_in_swing_s < p.blocked_after_s or dist <= p.blocked_error_m:
+        return False
+    return float(vel_xy @ error_xy) / dist < p.blocked_speed_m_s
+
+
 @dataclasses.dataclass(frozen=True)
 class FootstepPlan:
     """Where each swing foot goes: step_length_m ahead of the support foot's actual
@@ -122,6 +135,7 @@ class Telemetry(NamedTuple):
     torque_swing: Array  # (12,) the swing-foot task's part of Gamma_2 (eq. 11) [N m]
     unloading_force_n: float  # DS: |expected force| on the foot being unloaded (eq. 8) [N]
     swing_force: Array  # (6,) epsilon F_s after saturation
+    swing_blocked: bool  # the swing foot is blocked, its xy reference held (ours)
     wbc_time_s: float  # wall time of this control step [s]
 
 
@@ -158,6 +172,8 @@ class EfsmWalkingController:
         self.fsm = EventFsm(self.efsm_params, self.dt, self.plan.first_swing, self.plan.n_steps)
         swing = self.plan.first_swing
         self.swing_xy = self.plan.target(swing, soles[other_side(swing)])
+        self.single_since = math.inf
+        self.swing_blocked = False
         self._sensor = {
             side: (
                 model.sensor(f"{side}_ankle_force").adr[0],
@@ -223,9 +239,29 @@ class EfsmWalkingController:
         out = self.fsm.step(inputs)
         support = out.support
         swing = other_side(support)
+        stop = out.state is WalkState.STOP
         if out.footstep_event:
-            self.swing_xy = self.plan.target(swing, kin.sole_pos[support])
-        single = out.state in (WalkState.SSD, WalkState.SSA)
+            self.swing_xy = (
+                kin.sole_pos[swing][:2].copy()
+                if stop
+                else self.plan.target(swing, kin.sole_pos[support])
+            )
+            self.single_since = float(data.time)
+            self.swing_blocked = False
+        single = out.state in (WalkState.SSD, WalkState.SSA, WalkState.STOP)
+        if single and not stop and p.hold_blocked_swing and not self.swing_blocked:
+            if swing_foot_blocked(
+                self.swing_xy - kin.sole_pos[swing][:2],
+                kin.sole_vel[swing][:2],
+                float(data.time) - self.single_since,
+                p,
+            ):
+                # ours: hold the reference where the blocked foot is along the walking
+                # direction (the support sole's heading); the lateral target stays (docs)
+                self.swing_blocked = True
+                heading = kin.sole_rot[support][:2, 0] / np.hypot(*kin.sole_rot[support][:2, 0])
+                ahead = float(heading @ (self.swing_xy - kin.sole_pos[swing][:2]))
+                self.swing_xy = self.swing_xy - ahead * heading
         contacts = [support] if single else [support, swing]
         fr = frames[support]
         ex, ey = fr.rotation[:, 0], fr.rotation[:, 1]
@@ -251,6 +287,8 @@ class EfsmWalkingController:
         swing_target = np.full(3, np.nan)
         if single:
             h = p.swing_raise_m if out.swing_raise else p.swing_land_m
+            if stop:
+                h = 0.0  # STOP (ours): the unloaded rear foot rests where it is
             swing_target = np.array([*self.swing_xy, kin.sole_pos[support][2] + h])
             e_pos = swing_target - kin.sole_pos[swing]
             e_rot = wbc.orientation_error(self.r_ub_des, kin.sole_rot[swing])
@@ -349,6 +387,7 @@ class EfsmWalkingController:
             torque_swing=gamma_swing,
             unloading_force_n=float(np.linalg.norm(lam_exp[:3])) if not single else math.nan,
             swing_force=swing_force,
+            swing_blocked=self.swing_blocked and single,
             wbc_time_s=time.perf_counter() - t0,
         )
         self.last_output: FsmOutput = out

@@ -21,12 +21,13 @@ STAND_CLIP_FRACTION = 0.1
 
 
 class WalkState(StrEnum):
-    """E-FSM states. STAND is ours: double support after the last planned step."""
+    """E-FSM states. STOP and STAND are ours: the end of the walk (see EventFsm)."""
 
     SSD = "SSD"  # single support, deceleration
     SSA = "SSA"  # single support, acceleration
     DS = "DS"  # double support, CoP moves to the next support foot
-    STAND = "STAND"
+    STOP = "STOP"  # after the last DS: SSD's law on the landed foot, the other one resting
+    STAND = "STAND"  # double support, the CoM regulated to the middle of the feet
 
 
 # --- equations ------------------------------------------------------------------------
@@ -143,9 +144,10 @@ class FsmOutput:
     x_p_des: float  # desired CoP on the O_w x-axis [m]
     x_cp: float  # capture point, eq. 2 [m]
     epsilon: float  # state-transition parameter in [0, 1]
-    swing_raise: bool  # SSD: raise the swing foot; SSA: land it
+    swing_raise: bool  # SSD: raise the swing foot; SSA: land it (STOP: neither)
     transitioned: bool  # the state changed at the start of this period
     footstep_event: bool  # DS just ended: the new swing foot needs its next target
+    # (in STOP: it stays where it is)
     steps_landed: int  # footsteps completed (SSA -> DS transitions)
 
 
@@ -154,8 +156,18 @@ class EventFsm:
 
     `step` takes the inputs for *both* choices of support foot (O_w differs), checks the
     termination criterion of the present state, transits if it holds, then computes the
-    present state's desired CoP and epsilon. After `n_steps` landings the DS moves the CoP
-    to the midpoint of the feet and the machine stays in STAND.
+    present state's desired CoP and epsilon.
+
+    The end of the walk (ours; the paper does not describe how its robot stops): the DS
+    after the `n_steps`-th landing is an ordinary DS (eq. 4: the CoP onto the landed
+    foot, the rear foot unloaded, epsilon as usual); it ends in STOP, single support on
+    the landed foot with SSD's law (eq. 3) and SSD's termination (the CoM no longer moves
+    toward the support foot), the rear foot kept where it is, on the ground, by the
+    swing-foot task; then STAND, double support with a capture-point regulator toward the
+    middle of the feet, started from a CoM at rest. A STAND straight after the last SSA
+    (the first version) starts with the capture point near x_s - r and still moving
+    toward the landed foot: its CoP had to pass the landed foot's centre, the rear foot
+    carried nothing, lifted and slid, and the robot fell ~1 s later (docs).
     """
 
     def __init__(
@@ -173,6 +185,7 @@ class EventFsm:
         self.state = WalkState.DS if n_steps > 0 else WalkState.STAND
         self.support = first_swing
         self.steps_landed = 0
+        self._last_ds = False  # the DS after the last landing (it ends in STOP)
         self.x_p_des: float | None = None  # set from the CoM at the first period
         self._x_p_target = math.nan  # eq. 4's target in the previous DS period
 
@@ -198,15 +211,19 @@ class EventFsm:
         elif self.state is WalkState.SSA and ssa_terminated(x_cp, inp.x_s, p.r_m):
             self.steps_landed += 1
             self.state, transitioned = WalkState.DS, True
-            if self.steps_landed >= self.n_steps:
-                self.state = WalkState.STAND
+            self._last_ds = self.steps_landed >= self.n_steps
         elif self.state is WalkState.DS and ds_terminated(self.x_p_des, self._x_p_target):
             self.support = other_side(self.support)
-            self.state, transitioned, footstep = WalkState.SSD, True, True
+            self.state = WalkState.STOP if self._last_ds else WalkState.SSD
+            transitioned, footstep = True, True
             inp = inputs_by_support[self.support]
             x_cp = capture_point(inp.x_m, inp.xd_m, inp.z_m0, p.gravity_m_s2)
+        elif self.state is WalkState.STOP and ssd_terminated(
+            inp.xd_m, p.ssd_velocity_tolerance_m_s
+        ):
+            self.state, transitioned = WalkState.STAND, True
 
-        if self.state in (WalkState.SSD, WalkState.SSA):
+        if self.state in (WalkState.SSD, WalkState.SSA, WalkState.STOP):
             self.x_p_des = desired_cop_single_support(inp.x_m, p.zeta_m)
         else:
             self._x_p_target = self._target(inp, x_cp)
@@ -216,7 +233,7 @@ class EventFsm:
             epsilon = transition_parameter(d, p.d_thr_m)
         else:
             epsilon = 1.0
-        if self.state is WalkState.STAND:
+        if self.state in (WalkState.STOP, WalkState.STAND):
             epsilon = 1.0
         return FsmOutput(
             state=self.state,

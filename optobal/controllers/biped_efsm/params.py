@@ -145,10 +145,24 @@ class WbcParams:
     # docs); "friction" (ours, default) = per unit of each foot's normal force, which
     # unloads the foot by itself. STAND always uses "friction".
     ds_distribution: str = "friction"
+    # Ours (the paper keeps the reference of a blocked swing foot ahead, Fig. 10): once
+    # the swing foot is blocked (controller.swing_foot_blocked) its horizontal reference
+    # is held where it is for the rest of that single support. Pushing on toward an
+    # unreachable reference tips the foot toe-down (the coupling moment of the commanded,
+    # unrealised x acceleration, Lambda_rl x''*, is not clipped with the x force) and
+    # cancels the landing descent (the same coupling in z): SSA then ends with the foot
+    # 5 cm up and 0.47 rad toe-down, and DS loads a foot on its toe (docs).
+    # blocked_error_m: 2 cm from the target (the landing errors of free steps are
+    # ~1.4 cm); blocked_speed_m_s: 2 cm/s toward it (free swings move at 0.3-0.6 m/s);
+    # blocked_after_s: 0.1 s into the single support (the foot starts at rest).
+    hold_blocked_swing: bool = True
+    blocked_error_m: float = 0.02
+    blocked_speed_m_s: float = 0.02
+    blocked_after_s: float = 0.1
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            if f.name in ("balancing", "ds_distribution"):
+            if f.name in ("balancing", "ds_distribution", "hold_blocked_swing"):
                 continue
             _finite_positive(f.name, getattr(self, f.name))
         if self.ds_distribution not in DS_DISTRIBUTIONS:

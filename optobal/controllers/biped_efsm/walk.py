@@ -53,9 +53,10 @@ STEP_LENGTH = {"forward": STEP_LENGTH_M, "obstacle": STEP_LENGTH_M, "push": 0.0,
                "in_place": 0.0, "stand": 0.0}  # fmt: skip
 #: Table I's r for this model [m] (paper: 0.08 m for DYROS RED)
 R_MODEL_M = 0.06
-#: a run ends this long after the machine stands [s]. Short on purpose: the STAND
-#: regulator (ours) is not robust; a foot can slide out ~1.5 s later (docs).
-SETTLE_AFTER_STAND_S = 0.5
+#: a run ends this long after the machine stands [s] (STOP then STAND, ours: measured
+#: to hold 10 s after 5 steps and 3 s after 2, 5, 11 steps forward, walking in place,
+#: the obstacle and the push, docs)
+SETTLE_AFTER_STAND_S = 3.0
 #: how long a pendulum run is watched after the release [s]
 PENDULUM_WATCH_S = 3.0
 #: vertical force above which a foot counts as loaded for the measured CoP [N]
@@ -211,8 +212,9 @@ def run_walk(
     rec: dict[str, list] = {k: [] for k in (
         "t", "state", "support", "x_p_des", "x_cp", "x_m", "xd_m", "x_s", "epsilon", "com",
         "cop_expected", "cop_measured", "cop_desired", "torque", "torque_swing",
-        "unloading_force_n", "sole_r", "sole_l",
-        "swing_target", "balancing", "wbc_s", "push_n", "obstacle_force_n", "ball_force_n",
+        "unloading_force_n", "sole_r", "sole_l", "tilt_r", "tilt_l",
+        "swing_target", "swing_blocked", "balancing", "wbc_s", "push_n", "obstacle_force_n",
+        "ball_force_n",
     )}  # fmt: skip
     landings: list[dict[str, Any]] = []
     verdict: tuple[Outcome, str] | None = None
@@ -275,6 +277,7 @@ def run_walk(
                 "t": t, "foot": foot,
                 "position": data.site_xpos[sole_ids[foot]].copy(),
                 "target": rec["swing_target"][-1].copy() if rec["swing_target"] else None,
+                "tilt_rad": _tilt(data, sole_ids[foot]),
             })  # fmt: skip
         prev_state = tl.state
         for key, val in (
@@ -285,7 +288,9 @@ def run_walk(
             ("torque_swing", tl.torque_swing), ("unloading_force_n", tl.unloading_force_n),
             ("sole_r", data.site_xpos[sole_ids["right"]].copy()),
             ("sole_l", data.site_xpos[sole_ids["left"]].copy()),
-            ("swing_target", tl.swing_target), ("balancing", tl.balancing),
+            ("tilt_r", _tilt(data, sole_ids["right"])), ("tilt_l", _tilt(data, sole_ids["left"])),
+            ("swing_target", tl.swing_target), ("swing_blocked", tl.swing_blocked),
+            ("balancing", tl.balancing),
             ("wbc_s", tl.wbc_time_s), ("push_n", push), ("obstacle_force_n", obstacle_f),
             ("ball_force_n", ball_f),
         ):  # fmt: skip
@@ -329,6 +334,11 @@ def run_walk(
     )
 
 
+def _tilt(data: mujoco.MjData, site: int) -> float:
+    """Angle between a sole's normal and the world vertical [rad] (0: the foot is flat)."""
+    return math.acos(float(np.clip(data.site_xmat[site][8], -1.0, 1.0)))
+
+
 def state_durations(t: np.ndarray, state: np.ndarray) -> list[tuple[str, float, float]]:
     """Consecutive runs of the E-FSM state: (state, start [s], duration [s])."""
     out: list[tuple[str, float, float]] = []
@@ -369,7 +379,9 @@ def _metrics(
             if ld["target"] is not None and np.all(np.isfinite(ld["target"]))
         ]
         m["landing_error_mean_m"] = float(np.mean(err)) if err else nan
+        m["landing_tilt_max_rad"] = float(max(ld["tilt_rad"] for ld in landings))
     else:
+        m["landing_tilt_max_rad"] = nan
         m["walk_distance_m"] = m["walk_time_s"] = m["walk_speed_m_s"] = nan
         m["landing_error_mean_m"] = nan
     # expected vs measured CoP (Fig. 15), while walking (not in STAND)
@@ -400,19 +412,27 @@ def _metrics(
     ends = [
         s["unloading_force_n"][c - 1]
         for c in np.flatnonzero(s["state"][1:] != s["state"][:-1]) + 1
-        if s["state"][c - 1] == "DS" and s["state"][c] == "SSD"
+        if s["state"][c - 1] == "DS" and s["state"][c] in ("SSD", "STOP")
     ]
     m["unloading_force_at_switch_max_n"] = float(np.max(ends)) if ends else nan
+    blocked = s["swing_blocked"].astype(bool)
+    m["blocked_swings"] = float(
+        np.count_nonzero(blocked[1:] & ~blocked[:-1]) + int(blocked[:1].sum())
+    )
     m["balancing_fraction"] = float(np.mean(s["balancing"])) if t.size else nan
     m["wbc_step_ms_mean"] = float(np.mean(s["wbc_s"]) * 1e3) if t.size else nan
     m["physics_step_ms_mean"] = physics_s / max(t.size, 1) * 1e3
     m["obstacle_force_max_n"] = float(s["obstacle_force_n"].max()) if t.size else 0.0
-    # the sustained push of a blocked swing foot (what the swing-force bound limits; the
-    # max is the impact when the foot meets the face): median over the samples in contact
+    # what the paper reports (~32 N, Experiment #2) is the force on the blocked *swing*
+    # foot: samples in single support with the foot touching; the max includes the
+    # impact when the foot meets the face. In DS the landed foot can also rest against
+    # the face (the WBC's internal force between the feet then loads it), reported apart.
     touching = s["obstacle_force_n"] > 1.0
-    m["obstacle_force_median_n"] = (
-        float(np.median(s["obstacle_force_n"][touching])) if touching.any() else 0.0
-    )
+    single = np.isin(s["state"], ["SSD", "SSA", "STOP"])
+    for name, mask in (("swing", touching & single), ("ds", touching & ~single)):
+        f = s["obstacle_force_n"][mask]
+        m[f"obstacle_force_{name}_median_n"] = float(np.median(f)) if f.size else 0.0
+        m[f"obstacle_force_{name}_max_n"] = float(f.max()) if f.size else 0.0
     m["ball_force_max_n"] = float(s["ball_force_n"].max()) if t.size else 0.0
     m["right_foot_max_x_m"] = float(s["sole_r"][:, 0].max()) if t.size else nan
     m["com_final_x_m"] = float(s["com"][-1, 0]) if t.size else nan
