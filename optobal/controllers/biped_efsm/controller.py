@@ -52,7 +52,7 @@ def rotating_frame(support_sole: Array, other_sole: Array) -> Frame:
     of the other foot, z against gravity."""
     dx = other_sole[:2] - support_sole[:2]
     ex = np.array([dx[0], dx[1], 0.0]) / max(float(np.hypot(*dx)), 1e-9)
-    ey = np.cross(EZ, ex)
+    ey = wbc.cross3(EZ, ex)
     return Frame(support_sole.copy(), np.column_stack([ex, ey, EZ]))
 
 
@@ -64,7 +64,7 @@ def support_rectangle(
     Returns (frame at the box centre, (x_lo, x_hi), (y_lo, y_hi)) in that frame."""
     ex = np.array([heading[0], heading[1], 0.0])
     ex /= np.linalg.norm(ex)
-    rot = np.column_stack([ex, np.cross(EZ, ex), EZ])
+    rot = np.column_stack([ex, wbc.cross3(EZ, ex), EZ])
     corners = []
     for pos, r in soles:
         for sx in (-0.5, 0.5):
@@ -206,8 +206,8 @@ class EfsmWalkingController:
             f = -f_par - weight
             n = (
                 -n_par
-                - np.cross(data.site_xpos[site] - sole_p, f_par)
-                - np.cross(data.xipos[body] - sole_p, weight)
+                - wbc.cross3(data.site_xpos[site] - sole_p, f_par)
+                - wbc.cross3(data.xipos[body] - sole_p, weight)
             )
             out[side] = np.concatenate([f, n])
         return out

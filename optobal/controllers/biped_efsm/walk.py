@@ -40,6 +40,7 @@ from optobal.controllers.biped_efsm.params import (
     WbcParams,
     sole_site,
 )
+from optobal.controllers.biped_efsm.wbc import cross3
 from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.experiments.outcome import FALL_PELVIS_DROP_M, FALL_TORSO_TILT_RAD, Outcome
 
@@ -257,9 +258,7 @@ def run_walk(
         cop_meas = np.full(2, np.nan)
         if loaded:
             f_tot = sum(wr[s][:3] for s in loaded)
-            m_tot = sum(
-                np.cross(data.site_xpos[sole_ids[s]], wr[s][:3]) + wr[s][3:] for s in loaded
-            )
+            m_tot = sum(cross3(data.site_xpos[sole_ids[s]], wr[s][:3]) + wr[s][3:] for s in loaded)
             cop_meas = np.array([-m_tot[1] / f_tot[2], m_tot[0] / f_tot[2]])
         obstacle_f = ball_f = 0.0
         for i in range(data.ncon):
@@ -296,7 +295,7 @@ def run_walk(
         ):  # fmt: skip
             rec[key].append(val)
         # --- outcome (thresholds in optobal.experiments.outcome)
-        warnings = int(sum(w.number for w in data.warning))
+        warnings = int(data.warning.number.sum())
         if not np.all(np.isfinite(data.qpos)) or warnings:
             verdict = (Outcome.DIVERGED, "non-finite state" if warnings == 0 else "MuJoCo warning")
             break

@@ -121,10 +121,19 @@ class TaskMaps(NamedTuple):
 
 
 def task_maps(j: Array, cd: ContactDynamics, s: Array) -> TaskMaps:
-    phi = j @ cd.p @ s.T  # (m, k)
-    lam = np.linalg.inv(j @ cd.p @ j.T)
-    t = cd.w_pinv @ phi.T @ np.linalg.inv(phi @ cd.w_pinv @ phi.T)
-    return TaskMaps(phi, lam, t, t @ np.linalg.inv(lam), np.eye(s.shape[0]) - t @ phi)
+    jp = j @ cd.p  # (m, n)
+    phi = jp @ s.T  # (m, k)
+    lam_inv = jp @ j.T  # J P J^T = Lambda^-1 (eq. 12)
+    wp = cd.w_pinv @ phi.T  # (k, m)
+    t = wp @ np.linalg.inv(phi @ wp)
+    return TaskMaps(phi, np.linalg.inv(lam_inv), t, t @ lam_inv, np.eye(s.shape[0]) - t @ phi)
+
+
+def cross3(a: Array, b: Array) -> Array:
+    """a x b for 3-vectors (np.cross costs ~15 us a call, most of it argument handling)."""
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
 
 
 def skew(v: Array) -> Array:
