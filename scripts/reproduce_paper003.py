@@ -48,11 +48,17 @@ DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
   oracle: the first estimate arrives only once the ball has left the held position and
   been confirmed, plus one frame of latency, so vision triggers later than the oracle
   (median lead at the moderate level {lead_vision:.2f} s against {lead_oracle:.2f} s).
-- **The estimator matters through t_B.** vision-kf is the same scheme with the
-  constant-acceleration Kalman filter instead of the pendulum-constrained one: its
-  predicted time to impact runs 30-47 ms early at 0.3 s to go (docs/perception.md), and
-  it survives up to {kf_drop:.3f} m against vision's {vision_drop:.3f} m ({kf_ratio:.2f}x
-  blind's energy).
+- **What the estimator changes.** vision-kf is the same scheme with the constant-
+  acceleration Kalman filter instead of the pendulum-constrained one. Its predicted time
+  to impact runs 30-47 ms early at 0.3 s to go and its predicted impact speed high
+  (docs/perception.md), so it leans further than the impact needs: at the low
+  level the pendulum filter predicts an impact the robot absorbs standing (the post-impact
+  capture point stays inside the polygon: no lean), where vision-kf leans by 2-3 cm. The
+  limit is the same, {kf_drop:.3f} m for vision-kf against {vision_drop:.3f} m
+  ({kf_ratio:.2f}x blind's energy): near it every lean is the full one, longer than the
+  swing leaves (t_res > gamma_M t_B at the first estimate), so both trigger at their first
+  estimate, and what separates vision from the oracle is when that estimate arrives
+  (track confirmation after the release, plus the latency), not how good it is.
 - **The lean is dynamic.** The scheme asks for a lean in capture-point form of eq. 12-14
   (`OpticalImpedanceController._plan_lean`, docs/balance.md): eq. 14 as printed saturates at
   the polygon edge for any realistic contact stiffness. No lean is reached before the
@@ -220,11 +226,18 @@ def main() -> None:
             cells.append(f"{s}/{len(rows)}; {_median([r['cop'] for r in rows]):.2f}; "
                          f"{100 * _median([r['com'] for r in rows]):.1f}")
         lines.append(f"| {c} | " + " | ".join(cells) + " |")
-    lines += ["", "Trigger lead before impact (vision, vision-kf, oracle), median [s]:", ""]
+    lines += ["", "Trigger lead before impact (vision, vision-kf, oracle), median over the runs "
+              "that leaned [s] (runs that leaned / runs; a run leans only when the predicted "
+              "impact needs it):", ""]
     for c in ("vision", "vision-kf", "oracle"):
-        leads = {lv: _median([r["impact"] - r["trigger"] for r in grid
-                              if r["controller"] == c and r["level"] == lv]) for lv in LEVELS}
-        lines.append(f"- {c}: " + ", ".join(f"{k} {v:.2f}" for k, v in leads.items()))
+        cells = []
+        for lv in LEVELS:
+            rows = [r for r in grid if r["controller"] == c and r["level"] == lv]
+            leaned = [r for r in rows if r["trigger"] == r["trigger"]]
+            lead = _median([r["impact"] - r["trigger"] for r in leaned])
+            cells.append(f"{lv} " + (f"{lead:.2f}" if leaned else "-")
+                         + f" ({len(leaned)}/{len(rows)})")
+        lines.append(f"- {c}: " + ", ".join(cells))
     lines += ["", "## 2. CoP against time (seed 0)", "",
               "Like paper 003 Fig. 6-8: the CoP along the approach with the polygon edges, the",
               "release, the lean trigger and the impact marked.", ""]
