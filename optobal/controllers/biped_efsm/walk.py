@@ -363,6 +363,8 @@ def _metrics(
         d = [r[2] for r in runs if r[0] == name]
         m[f"{name.lower()}_mean_s"] = float(np.mean(d)) if d else nan
         m[f"{name.lower()}_max_s"] = float(np.max(d)) if d else nan
+    # how long the run stood at its end (STAND after STOP; the scenario stand: all of it)
+    m["stand_s"] = runs[-1][2] if runs and runs[-1][0] == WalkState.STAND else 0.0
     m["ssd_omitted"] = float(sum(1 for r in runs if r[0] == "SSD" and r[2] <= 0.0015))
     m["steps_landed"] = float(len(landings))
     if landings:
