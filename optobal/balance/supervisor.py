@@ -142,7 +142,9 @@ class Supervisor:
             return
         if not threat.reaches_robot:
             self._go(time_s, Mode.IDLE, "predicted path no longer reaches the robot")
-        elif trigger_condition(threat.t_res_s, threat.time_to_impact_s, self.config.gamma_m):
+        elif threat.t_res_s > 0.0 and trigger_condition(
+            threat.t_res_s, threat.time_to_impact_s, self.config.gamma_m
+        ):  # t_res = 0: the impact needs no lean (eq. 12-14 target = balanced): no trigger
             self.trigger_time_s = time_s
             self.expected_impact_s = time_s + threat.time_to_impact_s
             self.posture = Posture.LEAN

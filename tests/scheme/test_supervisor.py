@@ -41,6 +41,14 @@ def test_the_lean_triggers_at_the_first_estimate_where_t_res_reaches_gamma_times
     assert "trigger" in sup.transitions[-1].cause
 
 
+def test_an_impact_that_needs_no_lean_never_triggers_one_even_when_it_is_due():
+    sup = Supervisor(SupervisorConfig(gamma_m=0.8))
+    for i, t_b in enumerate((0.3, 0.1, 0.0)):  # t_res 0: the balanced posture absorbs it
+        sup.on_threat(0.04 * i, _coming(t_b, t_res=0.0))
+    assert sup.mode is Mode.TRACKING and sup.posture is Posture.BALANCED
+    assert math.isnan(sup.trigger_time_s)
+
+
 def test_a_ball_that_never_moves_never_triggers_a_lean():
     sup = Supervisor()
     for i in range(100):
