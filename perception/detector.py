@@ -195,7 +195,34 @@ class BallDetector:
             config.erode_iterations + config.dilate_iterations) + config.blur_ksize_px // 2
         self._lower = np.array(config.hsv_lower, dtype=np.uint8)
         self._upper = np.array(config.hsv_upper, dtype=np.uint8)
+        self._buffers: dict[str, NDArray[np.uint8]] = {}
+        self._moved_cache: dict[bytes, bool] = {}
         self.reset()
+
+    def _buf(self, name: str, shape: tuple[int, ...]) -> NDArray[np.uint8]:
+        """A reused, C-contiguous uint8 work array of this shape (contents undefined): the
+        tracked-frame path's intermediates, written by OpenCV through dst=, so a frame
+        allocates (and page-faults) no fresh images for them. Never returned to callers."""
+        size = shape[0] * shape[1] * (shape[2] if len(shape) == 3 else 1)
+        store = self._buffers.get(name)
+        if store is None or store.size < size:
+            store = np.empty(max(size, 1), dtype=np.uint8)
+            self._buffers[name] = store
+        return store[:size].reshape(shape)
+
+    def _moved(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+        """Whether pose b is farther than max_rotation_rad or max_translation_m from pose a
+        (``_pose_change``); the decision is cached by the poses' bytes (a static camera
+        repeats the same pair every frame)."""
+        key = a.tobytes() + b.tobytes()
+        moved = self._moved_cache.get(key)
+        if moved is None:
+            rot, trans = _pose_change(a, b)
+            moved = rot > self.config.max_rotation_rad or trans > self.config.max_translation_m
+            if len(self._moved_cache) >= 8:
+                self._moved_cache.clear()
+            self._moved_cache[key] = moved
+        return moved
 
     def _new_model(self) -> cv2.BackgroundSubtractorMOG2:
         c = self.config
@@ -211,6 +238,7 @@ class BallDetector:
         self._background: NDArray[np.uint8] | None = None
         self._background_pose: NDArray[np.float64] | None = None
         self._held_mask: NDArray[np.uint8] | None = None
+        self._held_bbox: tuple[int, int, int, int] | None = None  # (x0, y0, x1, y1)
         self._held_blob: NDArray[np.uint8] | None = None
         self._relearn_model: cv2.BackgroundSubtractorMOG2 | None = None
         self._relearn_count = 0
@@ -241,6 +269,10 @@ class BallDetector:
         self._background = model.getBackgroundImage()
         self._background_pose = pose.copy()
         self._held_mask = self._held_ball_mask(self._background)
+        self._held_bbox = None
+        if self._held_mask is not None:
+            hx, hy, hw, hh = cv2.boundingRect(self._held_mask)
+            self._held_bbox = (hx, hy, hx + hw, hy + hh)
         self._relearn_model = None
         self._relearn_count = 0
         self.mode = DetectorMode.MOG2
@@ -292,12 +324,10 @@ class BallDetector:
         pose = frame.camera_to_world
         steady = True
         if self._last_pose is not None:
-            rot, trans = _pose_change(self._last_pose, pose)
-            steady = rot <= c.max_rotation_rad and trans <= c.max_translation_m
+            steady = not self._moved(self._last_pose, pose)
         self._last_pose = pose
         if self.mode is DetectorMode.MOG2 and self._background_pose is not None:
-            rot, trans = _pose_change(self._background_pose, pose)
-            if rot > c.max_rotation_rad or trans > c.max_translation_m:
+            if self._moved(self._background_pose, pose):
                 self._invalidate()
         if self.mode is not DetectorMode.COLOUR_ONLY:
             return False
@@ -313,25 +343,38 @@ class BallDetector:
         return True
 
     # ---------------------------------------------------------------- detection
-    def _clean(self, fg: NDArray[np.uint8]) -> NDArray[np.uint8]:
+    def _clean(self, fg: NDArray[np.uint8], binary: bool = False,
+               reuse: bool = False) -> NDArray[np.uint8]:
+        """Erosion, dilation, blur, threshold. binary: fg is already 0 / 255 (the ROI's
+        difference mask), so the shadow threshold, which maps it to itself, is skipped;
+        reuse: write into the detector's work buffers (the result is one of them)."""
         c = self.config
         # MOG2 marks shadows 127. Its shadow test also fires on a saturated colour over a
         # brighter grey background, so shadow pixels stay candidates by default and the
         # colour filter removes the real shadows, as in paper 003.
-        level = 100 if c.keep_shadow_pixels else 200
-        _, fg = cv2.threshold(fg, level, 255, cv2.THRESH_BINARY)
+        if not binary:
+            level = 100 if c.keep_shadow_pixels else 200
+            _, fg = cv2.threshold(fg, level, 255, cv2.THRESH_BINARY)
+        shape = fg.shape
         if c.erode_iterations:
-            fg = cv2.erode(fg, self._kernel, iterations=c.erode_iterations)
+            fg = cv2.erode(fg, self._kernel, iterations=c.erode_iterations,
+                           dst=self._buf("erode", shape) if reuse else None)
         if c.dilate_iterations:
-            fg = cv2.dilate(fg, self._kernel, iterations=c.dilate_iterations)
+            fg = cv2.dilate(fg, self._kernel, iterations=c.dilate_iterations,
+                            dst=self._buf("dilate", shape) if reuse else None)
         if c.blur_ksize_px > 1:
-            fg = cv2.GaussianBlur(fg, (c.blur_ksize_px, c.blur_ksize_px), 0)
-        _, fg = cv2.threshold(fg, 64, 255, cv2.THRESH_BINARY)
+            fg = cv2.GaussianBlur(fg, (c.blur_ksize_px, c.blur_ksize_px), 0,
+                                  dst=self._buf("blur", shape) if reuse else None)
+        _, fg = cv2.threshold(fg, 64, 255, cv2.THRESH_BINARY,
+                              dst=self._buf("clean", shape) if reuse else None)
         return fg
 
-    def _colour(self, rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
-        hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
-        return cv2.inRange(hsv, self._lower, self._upper)
+    def _colour(self, rgb: NDArray[np.uint8], reuse: bool = False) -> NDArray[np.uint8]:
+        if not reuse:
+            return cv2.inRange(cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), self._lower, self._upper)
+        h, w = rgb.shape[:2]
+        hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV, dst=self._buf("hsv", (h, w, 3)))
+        return cv2.inRange(hsv, self._lower, self._upper, dst=self._buf("colour", (h, w)))
 
     def detect(
         self,
@@ -388,21 +431,34 @@ class BallDetector:
         return self._largest_blob(mask, (x0, y0, x1, y1), (h, w), mode, fraction)
 
     def _with_held_ball(self, fg: NDArray[np.uint8], colour: NDArray[np.uint8],
-                        box: tuple[int, int, int, int]) -> NDArray[np.uint8]:
+                        box: tuple[int, int, int, int],
+                        reuse: bool = False) -> NDArray[np.uint8]:
         """fg AND colour, where the held ball's region counts as foreground once something
         ball-coloured moves outside it (``DetectorConfig.mask_held_ball``); box: (x0, y0,
-        x1, y1) of fg in the frame."""
-        mask = cv2.bitwise_and(fg, colour)
-        if self._held_mask is None:
+        x1, y1) of fg in the frame. reuse: write into the work buffers."""
+        shape = fg.shape
+        mask = cv2.bitwise_and(fg, colour, dst=self._buf("mask", shape) if reuse else None)
+        if self._held_mask is None or not self._held_overlaps(box):
+            # (no held-ball pixel in box: OR-ing the empty region changes nothing)
             return mask
         x0, y0, x1, y1 = box
         held = self._held_mask[y0:y1, x0:x1]
         # only once something ball-coloured moves outside the held region (a static
         # ball-coloured object stays background)
-        moving = cv2.countNonZero(cv2.bitwise_and(mask, cv2.bitwise_not(held)))
+        outside = cv2.bitwise_not(held, dst=self._buf("not_held", shape) if reuse else None)
+        moving = cv2.countNonZero(cv2.bitwise_and(mask, outside, dst=outside))
         if moving >= self.config.min_area_px:
-            mask = cv2.bitwise_and(cv2.bitwise_or(fg, held), colour)
+            grown = cv2.bitwise_or(fg, held, dst=outside)
+            mask = cv2.bitwise_and(grown, colour, dst=mask)
         return mask
+
+    def _held_overlaps(self, box: tuple[int, int, int, int]) -> bool:
+        """Whether the held ball's bounding box meets box (x0, y0, x1, y1)."""
+        if self._held_bbox is None:
+            return False
+        hx0, hy0, hx1, hy1 = self._held_bbox
+        x0, y0, x1, y1 = box
+        return hx0 < x1 and x0 < hx1 and hy0 < y1 and y0 < hy1
 
     def _detect_roi(self, roi_rgb: NDArray[np.uint8], roi: tuple[int, int, int, int],
                     shape: tuple[int, int]) -> Detection | None:
@@ -418,58 +474,73 @@ class BallDetector:
         c = self.config
         assert self._background is not None
         x0, y0, x1, y1 = roi
-        diff = cv2.absdiff(roi_rgb, self._background[y0:y1, x0:x1])
-        _, diff = cv2.threshold(diff, c.diff_threshold, 255, cv2.THRESH_BINARY)
-        _, fg = cv2.threshold(cv2.cvtColor(diff, cv2.COLOR_RGB2GRAY), 0, 255,
-                              cv2.THRESH_BINARY)
-        area = (x1 - x0) * (y1 - y0)
-        held = None if self._held_mask is None else self._held_mask[y0:y1, x0:x1]
-        bx, by, bw, bh = cv2.boundingRect(fg if held is None else cv2.bitwise_or(fg, held))
+        rh, rw = y1 - y0, x1 - x0
+        diff = cv2.absdiff(roi_rgb, self._background[y0:y1, x0:x1],
+                           dst=self._buf("diff", (rh, rw, 3)))
+        cv2.threshold(diff, c.diff_threshold, 255, cv2.THRESH_BINARY, dst=diff)
+        fg = cv2.cvtColor(diff, cv2.COLOR_RGB2GRAY, dst=self._buf("fg", (rh, rw)))
+        cv2.threshold(fg, 0, 255, cv2.THRESH_BINARY, dst=fg)
+        area = rw * rh
+        if self._held_mask is not None and self._held_overlaps(roi):
+            both = cv2.bitwise_or(fg, self._held_mask[y0:y1, x0:x1],
+                                  dst=self._buf("fg_held", (rh, rw)))
+            bx, by, bw, bh = cv2.boundingRect(both)
+        else:  # no held-ball pixel in the ROI: the OR is fg itself
+            bx, by, bw, bh = cv2.boundingRect(fg)
         if bw == 0 or bh == 0:
             self.last_foreground_fraction = 0.0
             return None
         pad = self._clean_reach_px + 1
         cx0, cy0 = max(bx - pad, 0), max(by - pad, 0)
-        cx1, cy1 = min(bx + bw + pad, x1 - x0), min(by + bh + pad, y1 - y0)
-        fg = self._clean(fg[cy0:cy1, cx0:cx1])
+        cx1, cy1 = min(bx + bw + pad, rw), min(by + bh + pad, rh)
+        fg = self._clean(fg[cy0:cy1, cx0:cx1], binary=True, reuse=True)
         fraction = float(cv2.countNonZero(fg)) / area
         self.last_foreground_fraction = fraction
-        colour = self._colour(roi_rgb[cy0:cy1, cx0:cx1])
-        mask = self._with_held_ball(fg, colour, (x0 + cx0, y0 + cy0, x0 + cx1, y0 + cy1))
+        colour = self._colour(roi_rgb[cy0:cy1, cx0:cx1], reuse=True)
+        mask = self._with_held_ball(fg, colour, (x0 + cx0, y0 + cy0, x0 + cx1, y0 + cy1),
+                                    reuse=True)
         return self._largest_blob(mask, roi, shape, DetectorMode.MOG2, fraction,
-                                  offset=(x0 + cx0, y0 + cy0))
+                                  offset=(x0 + cx0, y0 + cy0), reuse=True)
 
     def _largest_blob(
         self, mask: NDArray[np.uint8], roi: tuple[int, int, int, int], shape: tuple[int, int],
         mode: DetectorMode, fraction: float, offset: tuple[int, int] | None = None,
+        reuse: bool = False,
     ) -> Detection | None:
         """The largest blob of mask (whose top-left pixel is at offset in the frame, the
-        ROI's corner by default)."""
+        ROI's corner by default). reuse: draw the hull into a work buffer."""
         contours, _ = cv2.findContours(mask, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
         if not contours:
             return None
         best = max(contours, key=cv2.contourArea)
         bx, by, bw, bh = cv2.boundingRect(best)
-        blob = np.zeros((bh, bw), dtype=np.uint8)
-        cv2.drawContours(blob, [best], -1, 255, thickness=cv2.FILLED, offset=(-bx, -by))
         if self.config.convex_hull:  # moments of the hull (holes and notches filled)
-            hull = np.zeros_like(blob)
+            if reuse:
+                hull = self._buf("hull", (bh, bw))
+                hull.fill(0)
+            else:
+                hull = np.zeros((bh, bw), dtype=np.uint8)
             cv2.drawContours(hull, [cv2.convexHull(best)], -1, 255, thickness=cv2.FILLED,
                              offset=(-bx, -by))
             m = cv2.moments(hull, binaryImage=True)
-        blob = cv2.bitwise_and(blob, mask[by : by + bh, bx : bx + bw])
+            area = int(round(m["m00"]))
+            if area < self.config.min_area_px:
+                return None
+        x0, y0 = (roi[0], roi[1]) if offset is None else offset
+        # the blob: its filled contour AND the mask, drawn straight into the full-frame mask
+        full = np.zeros(shape, dtype=np.uint8)
+        cv2.drawContours(full, [best], -1, 255, thickness=cv2.FILLED, offset=(x0, y0))
+        blob = full[y0 + by : y0 + by + bh, x0 + bx : x0 + bx + bw]
+        cv2.bitwise_and(blob, mask[by : by + bh, bx : bx + bw], dst=blob)
         if not self.config.convex_hull:
             m = cv2.moments(blob, binaryImage=True)
-        area = int(round(m["m00"]))
-        if area < self.config.min_area_px:
-            return None
-        x0, y0 = (roi[0], roi[1]) if offset is None else offset
+            area = int(round(m["m00"]))
+            if area < self.config.min_area_px:
+                return None
         # eq. 11 over pixel indices, + 0.5 to continuous coordinates (pixel centres)
         centroid = np.array(
             [x0 + bx + m["m10"] / m["m00"] + 0.5, y0 + by + m["m01"] / m["m00"] + 0.5]
         )
-        full = np.zeros(shape, dtype=np.uint8)
-        full[y0 + by : y0 + by + bh, x0 + bx : x0 + bx + bw] = blob
         return Detection(
             centroid_px=centroid, area_px=area, mask=full, bbox=(x0 + bx, y0 + by, bw, bh),
             roi=roi, mode=mode, foreground_fraction=fraction,

@@ -43,6 +43,9 @@ def depth_sigma_m(z_m: NDArray[np.floating] | float) -> NDArray[np.float64] | fl
     Nguyen, Izadi, Lovell (2012), fitted for a Kinect between 0.4 m and 3.5 m.
     z_m: depth [m]; returns the standard deviation [m].
     """
+    if type(z_m) is float:  # the per-frame scalar: the same operations without numpy
+        d = z_m - 0.4
+        return 0.0012 + 0.0019 * d**2  # as numpy's 0-d power: the same value
     z = np.asarray(z_m, dtype=np.float64)
     sigma = 0.0012 + 0.0019 * (z - 0.4) ** 2
     return float(sigma) if sigma.ndim == 0 else sigma

@@ -133,12 +133,40 @@ def robust_depth(
             valid = np.isfinite(patch) & (patch > 0.0)
             if mask is not None:
                 valid &= mask[r0:r1, c0:c1] > 0
-            n = int(np.count_nonzero(valid))
+            values = patch[valid]
+            n = values.size
             if n >= config.min_valid:
-                return float(np.median(patch[valid])), n
+                return _median(values), n
         if half >= config.max_half_window_px:
             return None
         half = min(max(2 * half, half + 1), config.max_half_window_px)
+
+
+def _median(values: NDArray[np.floating]) -> float:
+    """np.median of a small 1-D array without NaN, the same value (the middle element, or
+    the mean of the two middle ones in the array's dtype, as np.mean computes it), without
+    np.median's overhead (~10 us)."""
+    s = np.sort(values)
+    k = s.size // 2
+    if s.size % 2:
+        return float(s[k])
+    return float((s[k - 1] + s[k]) / 2)
+
+
+def _largest_eigenvalue_exceeds(cov: NDArray[np.float64], limit_sq: float,
+                                 limit: float) -> bool:
+    """Whether sqrt(largest eigenvalue of the symmetric cov) > limit, as
+    ``math.sqrt(max(np.linalg.eigvalsh(cov))) > limit`` decides it, but without the
+    eigendecomposition when the Frobenius norm (>= every |eigenvalue|) is clearly below
+    limit^2 (the usual case: a relative margin of 1e-9 covers the rounding of both)."""
+    if math.sqrt(float(np.add.reduce(cov * cov, axis=None))) < limit_sq * (1.0 - 1e-9):
+        return False
+    return math.sqrt(float(np.max(np.linalg.eigvalsh(cov)))) > limit
+
+
+def _norm3(v: NDArray[np.float64]) -> float:
+    """np.linalg.norm of a 1-D float64 vector, the same value (it is sqrt(v.dot(v)))."""
+    return math.sqrt(v.dot(v))
 
 
 def sphere_centre_direction(
@@ -152,10 +180,16 @@ def sphere_centre_direction(
     direction, so its centroid sits at (tan(theta + alpha) + tan(theta - alpha)) / 2
     (normalised image coordinates), not at tan(theta). Solved for theta by Newton steps.
     """
-    ray = pixel_rays(intrinsics, centroid_uv)
+    return _centre_direction(pixel_rays(intrinsics, centroid_uv), centre_range_m, radius_m,
+                             iterations)
+
+
+def _centre_direction(ray: NDArray[np.float64], centre_range_m: float, radius_m: float,
+                      iterations: int = 3) -> NDArray[np.float64]:
+    """``sphere_centre_direction`` from the centroid's ray (x, y, 1)."""
     rho_c = math.hypot(ray[0], ray[1])
     if rho_c < 1e-12 or centre_range_m <= radius_m:
-        return ray / np.linalg.norm(ray)
+        return ray / _norm3(ray)
     alpha = math.asin(radius_m / centre_range_m)
     theta = math.atan(rho_c)
     for _ in range(iterations):
@@ -164,7 +198,7 @@ def sphere_centre_direction(
         theta -= g / dg
     rho = math.tan(theta)
     centre_ray = np.array([ray[0] * rho / rho_c, ray[1] * rho / rho_c, 1.0])
-    return centre_ray / np.linalg.norm(centre_ray)
+    return centre_ray / _norm3(centre_ray)
 
 
 @dataclass(frozen=True)
@@ -227,24 +261,30 @@ def ball_measurement(
             return None
     z, n = found
     intr = frame.intrinsics
-    ray = pixel_rays(intr, centroid_uv)
-    surface_range = z * float(np.linalg.norm(ray))
+    # pixel_rays for one point, as plain floats (the same IEEE operations)
+    ray = np.array([(float(centroid_uv[0]) - intr.cx) / intr.fx,
+                    (float(centroid_uv[1]) - intr.cy) / intr.fy, 1.0])
+    ray_norm = _norm3(ray)
+    surface_range = z * ray_norm
     centre_range = surface_range + config.ball_radius_m
     if config.perspective_correction:
-        direction = sphere_centre_direction(intr, centroid_uv, centre_range, config.ball_radius_m)
+        direction = _centre_direction(ray, centre_range, config.ball_radius_m)
     else:
-        direction = ray / np.linalg.norm(ray)
+        direction = ray / ray_norm
     centre_cam = direction * centre_range
     # Covariance: range noise from the depth model (median of n samples: 1.2533 sigma/sqrt n),
     # lateral noise from the centroid's pixel noise.
     sigma_range = max(
-        float(depth_sigma_m(z)) * 1.2533 / math.sqrt(n) * float(np.linalg.norm(ray)),
+        float(depth_sigma_m(z)) * 1.2533 / math.sqrt(n) * ray_norm,
         config.depth_sigma_floor_m,
     )
     sigma_lat = centre_range * config.pixel_sigma_px / math.sqrt(intr.fx * intr.fy)
     # sigma_lat^2 across the unit ray e, sigma_range^2 along it: s_l^2 I + (s_r^2 - s_l^2) e e^T
+    # (the outer product scaled, then s_l^2 added on the diagonal: the same sums)
     e3 = direction
-    cov_cam = sigma_lat**2 * np.eye(3) + (sigma_range**2 - sigma_lat**2) * np.outer(e3, e3)
+    cov_cam = np.multiply.outer(e3, e3)
+    cov_cam *= sigma_range**2 - sigma_lat**2
+    cov_cam.flat[::4] += sigma_lat**2
     rot = frame.camera_to_world[:3, :3]
     return Measurement(
         position_world=transform_points(frame.camera_to_world, centre_cam),
@@ -328,15 +368,20 @@ def silhouette_measurement(
     if len(pts) < min_points or len(pts) < min_visible_fraction * total:
         return None
     intr = frame.intrinsics
-    centre_px = pts.mean(axis=0)
+    # (np.mean, np.linalg.norm(axis=1), pixel_rays and np.std spelled out as the same
+    # ufunc calls, without their per-call overhead)
+    npts = len(pts)
+    centre_px = np.add.reduce(pts, axis=0) / npts
     # contour pixels are inside the blob: its edge lies half a pixel further out
     out = pts + 0.5 - centre_px
-    out /= np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-9)
+    out /= np.maximum(np.sqrt(np.add.reduce(out * out, axis=1, keepdims=True)), 1e-9)
     uv = pts + 0.5 + 0.5 * out
-    rays = pixel_rays(intr, uv)
-    rays /= np.linalg.norm(rays, axis=1, keepdims=True)
-    wv, *_ = np.linalg.lstsq(rays, np.ones(len(rays)), rcond=None)
-    norm_w = float(np.linalg.norm(wv))
+    rays = np.ones((npts, 3))
+    rays[:, 0] = (uv[:, 0] - intr.cx) / intr.fx
+    rays[:, 1] = (uv[:, 1] - intr.cy) / intr.fy
+    rays /= np.sqrt(np.add.reduce(rays * rays, axis=1, keepdims=True))
+    wv, *_ = np.linalg.lstsq(rays, np.ones(npts), rcond=None)
+    norm_w = _norm3(wv)
     if not (norm_w > 1.0):
         return None
     cos_a = 1.0 / norm_w
@@ -347,26 +392,31 @@ def silhouette_measurement(
     # covariance of w from the residuals, then of the centre by a numerical Jacobian
     f = math.sqrt(intr.fx * intr.fy)
     resid = rays @ wv - 1.0
-    sigma_ang = max(float(np.std(resid)) * cos_a, config.pixel_sigma_px / f)  # [rad]
-    n_eff = max(len(rays) / 4.0, 4.0)
-    ata = rays.T @ rays * (n_eff / len(rays))
+    resid -= np.add.reduce(resid) / npts
+    resid *= resid
+    std = math.sqrt(np.add.reduce(resid) / npts)  # np.std
+    sigma_ang = max(std * cos_a, config.pixel_sigma_px / f)  # [rad]
+    n_eff = max(npts / 4.0, 4.0)
+    ata = rays.T @ rays * (n_eff / npts)
     try:
         cov_w = (sigma_ang / cos_a) ** 2 * np.linalg.inv(ata)
     except np.linalg.LinAlgError:
         return None
 
     def centre_of(wx: NDArray[np.float64]) -> NDArray[np.float64]:
-        nw = float(np.linalg.norm(wx))
+        nw = _norm3(wx)
         sa = math.sqrt(max(1.0 - 1.0 / (nw * nw), 1e-12))
         return wx / nw * (r / sa)
 
-    jac = np.zeros((3, 3))
+    jac = np.empty((3, 3))
+    h = 1e-6 * norm_w
     for i in range(3):
         step = np.zeros(3)
-        step[i] = 1e-6 * norm_w
-        jac[:, i] = (centre_of(wv + step) - centre_of(wv - step)) / (2 * step[i])
+        step[i] = h
+        jac[:, i] = (centre_of(wv + step) - centre_of(wv - step)) / (2 * h)
     cov_cam = jac @ cov_w @ jac.T
-    if math.sqrt(float(np.max(np.linalg.eigvalsh(cov_cam)))) > max_sigma_fraction * centre_range:
+    if _largest_eigenvalue_exceeds(cov_cam, (max_sigma_fraction * centre_range) ** 2,
+                                   max_sigma_fraction * centre_range):
         return None
     if range_sigma_fraction > 0.0:
         e3 = centre_cam / centre_range

@@ -21,9 +21,10 @@ from perception.frame import Frame
 from perception.geometry import (
     Measurement,
     MeasurementConfig,
+    _norm3,
     ball_measurement,
-    project_world_points,
     silhouette_measurement,
+    world_to_camera,
 )
 from perception.pendulum import PendulumTrackerConfig
 from perception.tracker import (
@@ -117,6 +118,9 @@ class PerceptionPipeline:
                    "pendulum": config.pendulum}[config.estimator]
         self.estimator = make_estimator(config.estimator, est_cfg)
         self._outline_ratios: deque[float] = deque(maxlen=config.outline_calibration_frames)
+        self._outline_scale: float | None = None  # median of _outline_ratios, kept current
+        self._w2c_key: bytes | None = None  # camera_to_world bytes of the cached inverse
+        self._w2c: np.ndarray | None = None
         self.release_point: np.ndarray | None = None
         self.release_covariance: np.ndarray | None = None
 
@@ -164,11 +168,12 @@ class PerceptionPipeline:
         self.detector.reset()
         self.estimator.reset()
         self._outline_ratios.clear()
+        self._outline_scale = None
 
     @property
     def outline_range_scale(self) -> float | None:
         """Depth range over outline range from recent whole-ball frames (None: none yet)."""
-        return float(np.median(self._outline_ratios)) if self._outline_ratios else None
+        return self._outline_scale
 
     def _calibrate_outline(self, frame: Frame, detection: Detection, depth: Measurement) -> None:
         outline = silhouette_measurement(
@@ -179,17 +184,17 @@ class PerceptionPipeline:
         if outline is None:
             return
         cam = frame.camera_to_world[:3, 3]
-        ratio = float(np.linalg.norm(depth.position_world - cam)
-                      / np.linalg.norm(outline.position_world - cam))
+        ratio = _norm3(depth.position_world - cam) / _norm3(outline.position_world - cam)
         if 0.9 < ratio < 1.1:  # a wild ratio is a bad fit, not a calibration
             self._outline_ratios.append(ratio)
+            self._outline_scale = float(np.median(self._outline_ratios))
 
     def completeness(self, frame: Frame, detection: Detection, measurement: Measurement) -> float:
         """Blob area over the area of the sphere's image at the measured position."""
         r = self.config.measurement.ball_radius_m
         c2w = frame.camera_to_world
         centre_cam = (measurement.position_world - c2w[:3, 3]) @ c2w[:3, :3]
-        d = float(np.linalg.norm(centre_cam))
+        d = _norm3(centre_cam)
         if d <= r:
             return 0.0
         f = math.sqrt(frame.intrinsics.fx * frame.intrinsics.fy)
@@ -206,15 +211,25 @@ class PerceptionPipeline:
         pred = self.estimator.predict(frame.stamp_s)
         if pred is None:
             return None, None
-        uv, z = project_world_points(frame.intrinsics, frame.camera_to_world, pred.position[None])
+        # project_world_points for one point: the same products, the division as floats
+        intr = frame.intrinsics
+        key = frame.camera_to_world.tobytes()
+        if key != self._w2c_key:  # the inverse pose, once per camera pose
+            self._w2c_key, self._w2c = key, world_to_camera(frame.camera_to_world)
+        w2c = self._w2c
+        x, y, z = (pred.position[None] @ w2c[:3, :3].T + w2c[:3, 3])[0].tolist()
         r = self.config.measurement.ball_radius_m
-        if not (z[0] > r) or not np.all(np.isfinite(uv)):
+        if not (z > r):
             return None, None
-        f = math.sqrt(frame.intrinsics.fx * frame.intrinsics.fy)
+        u = intr.fx * x / z + intr.cx
+        v = intr.fy * y / z + intr.cy
+        if not (math.isfinite(u) and math.isfinite(v)):
+            return None, None
+        f = math.sqrt(intr.fx * intr.fy)
         sigma_m = math.sqrt(float(np.max(np.linalg.eigvalsh(pred.covariance[:3, :3]))))
-        radius_px = f * r / float(z[0])
-        margin_px = f * self.config.roi_sigma_gain * sigma_m / float(z[0])
-        return uv[0], radius_px + margin_px / self.config.detector.roi_margin
+        radius_px = f * r / z
+        margin_px = f * self.config.roi_sigma_gain * sigma_m / z
+        return np.array([u, v]), radius_px + margin_px / self.config.detector.roi_margin
 
     def _silhouette(self, frame: Frame, detection: Detection) -> Measurement | None:
         m = silhouette_measurement(

@@ -25,7 +25,7 @@ import numpy as np
 from filterpy.kalman import KalmanFilter
 from numpy.typing import NDArray
 
-from perception.geometry import Measurement
+from perception.geometry import Measurement, _largest_eigenvalue_exceeds
 
 __all__ = [
     "BallEstimate",
@@ -41,6 +41,35 @@ __all__ = [
 ]
 
 _I3 = np.eye(3)
+_I9 = np.eye(9)
+
+
+def _kf_predict(kf: KalmanFilter, f: NDArray[np.float64], q: NDArray[np.float64]) -> None:
+    """``kf.predict()`` with F = f, Q = q: filterpy's arithmetic (no control input, fading
+    memory alpha 1, and 1.0 * M is M), without its x_prior / P_prior copies."""
+    kf.F, kf.Q = f, q
+    kf.x = np.dot(f, kf.x)
+    kf.P = np.dot(np.dot(f, kf.P), f.T) + q
+
+
+def _kf_update(kf: KalmanFilter, z: NDArray[np.float64], r: NDArray[np.float64]) -> None:
+    """``kf.update(z, R=r)`` for H = [I 0] (position measured), the same values as
+    filterpy's: its products with H only pick entries (H x = x[:3], P H^T = P[:, :3],
+    K H = [K 0], exact: every other term is a product with 0), and the remaining
+    products are the same numpy calls on the same layouts. Skips filterpy's
+    reshaping, deep copy of z and x_post / P_post copies."""
+    x, p = kf.x, kf.P
+    y = z - x[:3]
+    pht = np.ascontiguousarray(p[:, :3])
+    s = pht[:3] + r
+    si = np.linalg.inv(s)
+    k = np.dot(pht, si)
+    kf.y, kf.S, kf.SI, kf.K = y, s, si, k
+    kf.x = x + np.dot(k, y)
+    kh = np.zeros((9, 9))
+    kh[:, :3] = k
+    i_kh = _I9 - kh
+    kf.P = np.dot(np.dot(i_kh, p), i_kh.T) + np.dot(np.dot(k, r), k.T)
 
 
 @dataclass(frozen=True, eq=False)
@@ -300,10 +329,14 @@ class KalmanBallTracker:
     def predict(self, stamp_s: float) -> BallEstimate | None:
         if self._kf is None or self._stamp is None:
             return None
-        return _extrapolate(
-            self._estimate(), stamp_s,
-            _transition_and_noise(max(stamp_s - self._stamp, 0.0), self.config.jerk_psd)[1],
-        )
+        # _extrapolate(self._estimate(), ...) without the estimate's copies: the same
+        # products on the same (C-contiguous) state and covariance
+        kf = self._kf
+        f = _transition_and_noise(stamp_s - self._stamp, 0.0)[0]
+        q = _transition_and_noise(max(stamp_s - self._stamp, 0.0), self.config.jerk_psd)[1]
+        x = f @ kf.x
+        p = f @ np.ascontiguousarray(kf.P) @ f.T + q
+        return BallEstimate(x[:3], x[3:6], x[6:], p, stamp_s, self._used)
 
     def update(self, stamp_s: float, measurement: Measurement | None) -> BallEstimate | None:
         c = self.config
@@ -321,8 +354,7 @@ class KalmanBallTracker:
         assert self._stamp is not None
         dt = stamp_s - self._stamp
         if dt > 0.0:
-            kf.F, kf.Q = _transition_and_noise(dt, c.jerk_psd)
-            kf.predict()
+            _kf_predict(kf, *_transition_and_noise(dt, c.jerk_psd))
         self._stamp = stamp_s
         accepted = False
         if measurement is not None:
@@ -336,7 +368,7 @@ class KalmanBallTracker:
                 if not self._confirmed and self._leaving:
                     self._leaving = self._leaving_release(z)
                     self._tentative.append(float(np.linalg.norm(z - self._release_point)))
-                kf.update(z, R=r)
+                _kf_update(kf, z, r)
                 accepted = True
                 self._used += 1
                 self._hits += 1
@@ -365,8 +397,8 @@ class KalmanBallTracker:
                     self._stamp = stamp_s
                 return None
             self._misses += 1
-        position_sigma = math.sqrt(float(np.max(np.linalg.eigvalsh(kf.P[:3, :3]))))
-        if self._misses > c.max_misses or position_sigma > c.max_position_sigma_m:
+        if self._misses > c.max_misses or _largest_eigenvalue_exceeds(
+                kf.P[:3, :3], c.max_position_sigma_m**2, c.max_position_sigma_m):
             self.reset()
             return None
         return self._estimate() if self._confirmed else None
