@@ -1,11 +1,11 @@
 """Sweep throughput: runs per minute with 1 and 2 local workers, and Ray vs local.
 
     /work/venv/bin/python benchmarks/sweep_speed.py [--repeats 2] [--duration 3.5]
-        [--backends local1,local2,ray2]
+        [--backends local1,local2,ray2] [--controllers fixed-high,fixed-low]
 
-The same product (fixed-high and fixed-low x the five levels x `repeats` seeds, default
-3.5 s simulated per run) is run into a fresh temporary store per backend, one after the
-other. Reported per backend: total wall time from the call to the last row (pool or Ray
+The same product (`--controllers`, default fixed-high and fixed-low, x the five levels x
+`repeats` seeds, default 3.5 s simulated per run) is run into a fresh temporary store per
+backend, one after the other. Reported per backend: total wall time from the call to the last row (pool or Ray
 start included), runs per minute, and the start-up cost (time to the first row minus
 that run's own wall time), and for the local pool the CPU seconds its workers got per
 wall second (the cores the sweep really had: on a loaded machine, fewer). Targets
@@ -70,9 +70,12 @@ def main() -> None:
     p.add_argument("--duration", type=float, default=3.5, help="simulated s per run")
     p.add_argument("--backends", default="local1,local2,ray2", help=",".join(BACKENDS))
     p.add_argument("--rounds", type=int, default=1, help="run the backends this many times")
+    p.add_argument("--controllers", default="fixed-high,fixed-low",
+                   help="comma-separated controllers of the product (default fixed-high,"
+                        "fixed-low: short runs, where per-run overhead shows most)")
     args = p.parse_args()
     axes = {
-        "controller": ["fixed-high", "fixed-low"],
+        "controller": args.controllers.split(","),
         "level": ["low", "low-moderate", "moderate", "high-moderate", "high"],
         "duration_s": [args.duration],
     }
