@@ -45,9 +45,10 @@ DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
 - **What vision buys shows above the paper's levels**: the maximum survivable drop height
   (bisection, majority of {bisect_seeds} seeds) gives vision {ratio:.2f}x blind's impact
   energy and the oracle {oracle_ratio:.2f}x. Perception costs the gap between vision and the
-  oracle: the first estimate arrives only once the ball has left the held position and
-  been confirmed, plus one frame of latency, so vision triggers later than the oracle
-  (median lead at the moderate level {lead_vision:.2f} s against {lead_oracle:.2f} s).
+  oracle: the first estimate arrives only once the ball has left the held position (and
+  is in view) and been confirmed, plus one frame of latency, so vision triggers later than
+  the oracle (median lead at the moderate level {lead_vision:.2f} s against
+  {lead_oracle:.2f} s).
 - **What the estimator changes.** vision-kf is the same scheme with the constant-
   acceleration Kalman filter instead of the pendulum-constrained one. Its predicted time
   to impact runs 30-47 ms early at 0.3 s to go and its predicted impact speed high
@@ -57,8 +58,17 @@ DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
   limit is the same, {kf_drop:.3f} m for vision-kf against {vision_drop:.3f} m
   ({kf_ratio:.2f}x blind's energy): near it every lean is the full one, longer than the
   swing leaves (t_res > gamma_M t_B at the first estimate), so both trigger at their first
-  estimate, and what separates vision from the oracle is when that estimate arrives
-  (track confirmation after the release, plus the latency), not how good it is.
+  estimate, and what separates vision from the oracle is when that estimate arrives,
+  not how good it is.
+- **Near the limit the head camera's field of view decides.** The camera (58 x 45 deg,
+  30 deg below the horizon) sees the held ball whole at a 0.13 m drop (centre on row 141
+  of 480, radius 90 px), cut by the top edge at 0.21 m (row 44) and not at all at 0.344 m
+  (row -84, above the image). At 0.344 m (seed 100) the oracle's first estimate
+  is 0.04 s after the release, vision's 0.28 s, when the ball swings into view; vision
+  then triggers at once (0.21-0.24 s before the impact) where the oracle could wait for
+  its trigger condition (0.32 s). Starting tracks on one detection instead of two changed
+  nothing there (same leads and outcomes, 5 seeds at 0.344-0.375 m). A wider or higher
+  view, not a better filter, would close the gap to the oracle.
 - **The lean is dynamic.** The scheme asks for a lean in capture-point form of eq. 12-14
   (`OpticalImpedanceController._plan_lean`, docs/balance.md): eq. 14 as printed saturates at
   the polygon edge for any realistic contact stiffness. No lean is reached before the
