@@ -42,7 +42,6 @@ from optobal.balance.lyapunov import (
     energy_sign,
     gravity_stiffness_bound,
     link_side_stiffness,
-    min_eigenvalue,
 )
 from optobal.balance.supervisor import (
     Mode,
@@ -156,8 +155,33 @@ class ImpactGeometry:
 TresLookup = Callable[[NDArray[np.float64]], float]
 
 
+#: gravity_hessians results by (model, home posture, ranges): a pure function of them that
+#: costs ~9 ms of Pinocchio per run, the same for every run of a sweep worker.
+_HESSIANS: dict[tuple, list[NDArray[np.float64]]] = {}
+_HESSIANS_MAX = 8
+
+
 def gravity_hessians(ds: DoubleSupport, config: SchemeConfig) -> list[NDArray[np.float64]]:
-    """d^2 U / dq_r^2 (3, 3) at postures sampled over the operating range (leans, knees)."""
+    """d^2 U / dq_r^2 (3, 3) at postures sampled over the operating range (leans, knees).
+
+    Memoised per process (the key holds the model object itself, so it cannot be reused
+    by another model); callers get fresh copies."""
+    key = (
+        ds.model,
+        ds.home.q_pin.tobytes(),
+        tuple(config.alpha_lean_range_rad),
+        tuple(config.alpha_knee_range_rad),
+    )
+    cached = _HESSIANS.get(key)
+    if cached is None:
+        cached = _gravity_hessians(ds, config)
+        if len(_HESSIANS) >= _HESSIANS_MAX:
+            _HESSIANS.pop(next(iter(_HESSIANS)))
+        _HESSIANS[key] = cached
+    return [h.copy() for h in cached]
+
+
+def _gravity_hessians(ds: DoubleSupport, config: SchemeConfig) -> list[NDArray[np.float64]]:
     home = ds.home_reduced()
     out = []
     for d in np.linspace(*config.alpha_lean_range_rad, 5):
@@ -186,9 +210,12 @@ def k_p_min_static(
     model, so the condition is applied as it is.
     """
 
+    stack = np.stack([np.asarray(h, dtype=float) for h in hessians])  # (n, j, j)
+
     def worst(k: float) -> float:
-        k_link = link_side_stiffness(s_m, k_spring, k * w_k)
-        return min(min_eigenvalue(k_link + h) for h in hessians)
+        # min over postures of min_eigenvalue(k_link + h), all postures in one LAPACK call
+        a = link_side_stiffness(s_m, k_spring, k * w_k)[None] + stack
+        return float(np.linalg.eigvalsh(0.5 * (a + a.transpose(0, 2, 1)))[:, 0].min())
 
     if worst(k_hi) < margin:
         return math.inf
