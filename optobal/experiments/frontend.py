@@ -89,9 +89,14 @@ class PerceptionFrontEnd:
             self._snapshot = mujoco.MjData(world.model)
             # The GL context belongs to the thread that creates it: the worker owns it.
             self._executor = ThreadPoolExecutor(1, thread_name_prefix="optobal-render")
-            self.camera = self._executor.submit(
-                RGBDCamera, world.model, coman.CAMERA, noise=noise, rng=rng
-            ).result()
+            try:
+                self.camera = self._executor.submit(
+                    RGBDCamera, world.model, coman.CAMERA, noise=noise, rng=rng
+                ).result()
+            except BaseException:  # no GL: stop the worker before the error goes up
+                self._executor.shutdown(wait=True)
+                self._executor = None
+                raise
 
     # --- capture -------------------------------------------------------------------
     def on_frame(self, released: bool) -> None:
