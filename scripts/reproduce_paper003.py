@@ -66,9 +66,11 @@ DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
   (row -84, above the image). At 0.344 m (seed 100) the oracle's first estimate
   is 0.04 s after the release, vision's 0.28 s, when the ball swings into view; vision
   then triggers at once (0.21-0.24 s before the impact) where the oracle could wait for
-  its trigger condition (0.32 s). The ball's image is whole (its top on row >= 0) from
-  0.80 s, the stamp of vision's first estimate: a partly visible ball gives no
-  measurement. A wider or higher view, not a better filter, would close the gap.
+  its trigger condition (0.32 s). The ball enters the image at 0.60 s, gives its first
+  measurement at 0.72 s (an outline fit of a ball cut by the top edge) and, since the
+  track does not start at the held position (out of view), is confirmed after three
+  hits, at 0.80 s. A wider or higher view would close most of the gap; a faster
+  confirmation of a ball entering along the expected path would gain up to two frames.
 - **The lean is dynamic.** The scheme asks for a lean in capture-point form of eq. 12-14
   (`OpticalImpedanceController._plan_lean`, docs/balance.md): eq. 14 as printed saturates at
   the polygon edge for any realistic contact stiffness. No lean is reached before the
