@@ -691,3 +691,27 @@ def test_the_slope_rule_puts_profile_footholds_on_its_gentle_patches_only():
     np.testing.assert_allclose(f[..., 2], terrain.height(f[..., 0], f[..., 1]))
     with pytest.raises(ValueError, match="max_foothold_slope_deg"):
         GaitParams(max_foothold_slope_deg=0.0)
+
+
+def test_body_feedback_acts_on_the_height_only():
+    # Horizontal body feedback on point feet cannot move the CoM off the diagonal
+    # support line, it only rolls the body; it made the flat trot fall (docs).
+    from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, make_plan
+    from optobal.controllers.quadruped_zmp3d.simulate import _targets
+
+    plan = make_plan(TrotConfig(terrain="flat", n_steps=2))
+    t = 1.2
+    p, _ = plan.base_pose(t)
+    q_ff = plan.joint_targets(t)
+    shifted = p + np.array([-0.02, 0.03, 0.0])
+    assert np.allclose(_targets(plan, t, shifted, 0.5), q_ff)
+    sagged = p - np.array([0.0, 0.0, 0.01])
+    assert not np.allclose(_targets(plan, t, sagged, 0.5), q_ff)
+
+
+def test_a_flat_trot_with_body_feedback_does_not_fall():
+    from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, run_experiment
+
+    r = run_experiment(TrotConfig(terrain="flat", n_steps=12, body_feedback_gain=0.5))
+    assert r.outcome == "survived", r.reason
+    assert r.metrics["max_tilt_rad"] < 0.05

@@ -120,9 +120,9 @@ def run_trot(
     """Simulate the plan feed-forward; stop early when the robot falls.
 
     sag_compensation: add ``SagCompensation`` offsets to the joint targets.
-    body_feedback_gain: beyond the paper (0 = off): the planned base position is
-    shifted by gain x (planned - measured base position), i.e. the legs are commanded
-    to push the body toward its plan; a dimensionless gain in [0, 1].
+    body_feedback_gain: beyond the paper (0 = off): the planned base *height* is
+    shifted by gain x (planned - measured base height), i.e. the legs are commanded
+    to lift the body back to its plan (``_targets``); a dimensionless gain in [0, 1].
     hook: called before every physics step (disturbances).
     """
     if not 0.0 <= body_feedback_gain <= 1.0:
@@ -226,12 +226,22 @@ def run_trot(
 
 
 def _targets(plan: TrotPlan, t: float, base_m: np.ndarray, gain: float) -> np.ndarray:
-    """Joint targets of the plan at t; with gain > 0 the base target is moved by
-    gain x (planned - measured) so the stance legs push the body back to its plan."""
+    """Joint targets of the plan at t; with gain > 0 the base target is raised by
+    gain x (planned - measured base height), so the legs push the body back up to its
+    planned height (the servos' sag under load; what the step traverse needs).
+
+    Height only, by design: on point feet in a diagonal stance the ground forces act
+    on the support line, so moving the body sideways or along x relative to the stance
+    feet cannot move the CoM relative to that line (eq. 37: only gravity has a moment
+    about it); it only rolls the body, and the base's measured horizontal deviation is
+    itself mostly that roll. Horizontal feedback closed that loop and made the flat trot
+    fall without any push (gain 0.5: at 5.72 s, see docs/controllers/quadruped_zmp3d.md).
+    """
     if gain <= 0.0:
         return plan.joint_targets(t)
     from .kinematics import whole_body_ik
 
     p, rot = plan.base_pose(t)
-    p_cmd = p + gain * (p - np.asarray(base_m))
+    p_cmd = p.copy()
+    p_cmd[2] += gain * (p[2] - float(base_m[2]))
     return whole_body_ik(p_cmd, rot, plan.foot_centres_m(t), plan.geometry)
