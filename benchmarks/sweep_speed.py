@@ -5,10 +5,11 @@
 
 The same product (`--controllers`, default fixed-high and fixed-low, x the five levels x
 `repeats` seeds, default 3.5 s simulated per run) is run into a fresh temporary store per
-backend, one after the other. Reported per backend: total wall time from the call to the last row (pool or Ray
-start included), runs per minute, and the start-up cost (time to the first row minus
-that run's own wall time), and for the local pool the CPU seconds its workers got per
-wall second (the cores the sweep really had: on a loaded machine, fewer). Targets
+backend, one after the other. Reported per backend: total wall time from the call to the
+last row (pool or Ray start included), runs per minute, and the start-up cost (time to
+the first row minus that run's own wall time), and for the local pool the CPU seconds its
+workers got per wall second (the cores the sweep really had: on a loaded machine, fewer).
+Targets
 (docs/benchmarks.md, "Sweeps"): 2 local workers >= 1.8x the runs per minute of 1 on 2
 cores; Ray within 10 % of the local pool.
 """
