@@ -38,6 +38,19 @@ from optobal.sim.world import World
 #: Slack when comparing a delivery time with the tick's time [s] (float sums of 1 ms).
 _TIME_EPS_S = 1e-9
 
+#: Hits that confirm a new track in vision runs with the pendulum filter (the perception
+#: package's default is 3, for constant acceleration). A ball released above the head
+#: camera's view (drops above ~0.2 m) cannot start from its release point; two positions
+#: already make the pendulum's state observable (p, v; the rod places the pivot), and the
+#: scheme needs the first estimate more than a refined one: near the survivable limit
+#: every lean is the full one and the trigger fires at the first estimate
+#: (t_res > gamma_M t_B). Measured, 5 seeds each (docs/results_paper003.md): at 0.344 m
+#: 1/5 -> 5/5 survive, at 0.36 m 0/5 -> 3/5. The price is rougher early estimates: on a
+#: synthetic swing without a release point (4 seeds) the first estimate comes 40 ms
+#: earlier and the velocity RMSE over all estimates is 8.6 % of the impact speed against
+#: 2.7 % with three hits. The false-track tests run with this setting (tests/perception).
+VISION_CONFIRM_HITS = 2
+
 
 class PerceptionFrontEnd:
     """Frames -> (delayed) ball estimates for vision; ground truth for the oracle.
@@ -78,12 +91,16 @@ class PerceptionFrontEnd:
             from optobal.sim.camera import CameraNoise, RGBDCamera
             from perception.pendulum import PendulumTrackerConfig
             from perception.pipeline import PerceptionPipeline, PipelineConfig
+            from perception.tracker import TrackerConfig
 
             noise = CameraNoise() if scenario.camera_noise else None
             self.pipeline = PerceptionPipeline(
                 PipelineConfig(
                     estimator=scenario.estimator,
-                    pendulum=PendulumTrackerConfig(rod_length_m=scenario.rod_length_m),
+                    pendulum=PendulumTrackerConfig(
+                        rod_length_m=scenario.rod_length_m,
+                        start=TrackerConfig(confirm_hits=VISION_CONFIRM_HITS),
+                    ),
                 )
             )
             self._snapshot = mujoco.MjData(world.model)

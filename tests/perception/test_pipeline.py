@@ -6,8 +6,10 @@ from perception_scenes import camera_pose, linear_path
 
 from perception.detector import DetectorConfig, DetectorMode
 from perception.frame import Frame
+from perception.pendulum import PendulumTrackerConfig
 from perception.pipeline import PerceptionPipeline, PipelineConfig
 from perception.synthetic import SyntheticBall, SyntheticFrameSource, look_at
+from perception.tracker import TrackerConfig
 
 DT = 0.04
 STAMPS = np.arange(0.0, 1.2, DT)
@@ -40,23 +42,41 @@ def test_track_of_an_approaching_ball_is_accurate_under_sensor_noise(noisy_scene
     assert np.linalg.norm(est.velocity - [-1.2, 0.0, -0.05]) < 0.1
 
 
-def test_empty_scene_never_starts_a_track(noisy_scene):
+#: The no-false-track tests run for the constant-acceleration filter (confirmation after
+#: three hits) and for the pendulum filter as the vision runs use it, confirmed after two
+#: (``optobal.experiments.frontend.VISION_CONFIRM_HITS``).
+FILTERS = pytest.mark.parametrize("estimator", ["kf", "pendulum"])
+
+
+def _pipeline(estimator: str) -> PerceptionPipeline:
+    if estimator == "pendulum":
+        start = TrackerConfig(confirm_hits=2)
+        return PerceptionPipeline(
+            PipelineConfig(estimator="pendulum", pendulum=PendulumTrackerConfig(start=start))
+        )
+    return PerceptionPipeline(PipelineConfig(estimator=estimator))
+
+
+@FILTERS
+def test_empty_scene_never_starts_a_track(noisy_scene, estimator):
     src = SyntheticFrameSource(STAMPS, None, camera_pose(), noisy_scene)
-    _, results = run(list(src.frames()))
+    _, results = run(list(src.frames()), _pipeline(estimator))
     assert all(r.estimate is None and r.detection is None for r in results)
 
 
-def test_a_second_moving_object_of_another_colour_is_not_tracked(noisy_scene):
+@FILTERS
+def test_a_second_moving_object_of_another_colour_is_not_tracked(noisy_scene, estimator):
     other_path = linear_path([1.3, -0.35, 0.5], [-0.3, -0.2, 0.1])  # never occludes
     other = SyntheticBall(other_path, radius_m=0.12, rgb=(40, 170, 60))
-    src = SyntheticFrameSource(STAMPS, ball_after(APPROACH), camera_pose(), noisy_scene,
-                               distractors=[other])
-    _, results = run(list(src.frames()))
-    errs = errors(results, APPROACH)
-    assert len(errs) >= 20 and max(errs) < 0.03
+    if estimator == "kf":  # the synthetic approach is a straight line, not a pendulum
+        src = SyntheticFrameSource(STAMPS, ball_after(APPROACH), camera_pose(), noisy_scene,
+                                   distractors=[other])
+        _, results = run(list(src.frames()))
+        errs = errors(results, APPROACH)
+        assert len(errs) >= 20 and max(errs) < 0.03
     # and the green ball alone gives nothing
     src = SyntheticFrameSource(STAMPS, None, camera_pose(), noisy_scene, distractors=[other])
-    _, results = run(list(src.frames()))
+    _, results = run(list(src.frames()), _pipeline(estimator))
     assert all(r.estimate is None for r in results)
 
 
@@ -64,11 +84,12 @@ STATIC_PROP = SyntheticBall(lambda t: np.array([1.6, -0.45, 0.35]), radius_m=0.1
 """A still, ball-coloured object: part of the background, never a ball to track."""
 
 
-def test_sudden_illumination_change_starts_no_false_track(noisy_scene):
+@FILTERS
+def test_sudden_illumination_change_starts_no_false_track(noisy_scene, estimator):
     src = SyntheticFrameSource(STAMPS, None, camera_pose(), noisy_scene,
                                distractors=[STATIC_PROP],
                                illumination=lambda t: 1.0 if t < 0.5 else 0.6)
-    pipeline, results = run(list(src.frames()))
+    pipeline, results = run(list(src.frames()), _pipeline(estimator))
     assert pipeline.detector.relearn_events >= 1  # the flood was noticed
     assert all(r.estimate is None for r in results)
     assert pipeline.detector.mode is DetectorMode.MOG2  # relearned at the new light
@@ -80,9 +101,12 @@ def lean(t: float) -> np.ndarray:
     return camera_pose(tilt)
 
 
-def test_camera_ego_motion_neither_floods_the_foreground_nor_starts_a_false_track(noisy_scene):
+@FILTERS
+def test_camera_ego_motion_neither_floods_the_foreground_nor_starts_a_false_track(
+    noisy_scene, estimator
+):
     src = SyntheticFrameSource(STAMPS, None, lean, noisy_scene, distractors=[STATIC_PROP])
-    pipeline, results = run(list(src.frames()))
+    pipeline, results = run(list(src.frames()), _pipeline(estimator))
     assert all(r.estimate is None for r in results)
     moving = [r for r in results if 0.45 <= r.stamp_s <= 0.8]
     assert all(r.detection is None for r in moving)

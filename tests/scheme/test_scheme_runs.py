@@ -94,6 +94,7 @@ def test_vision_tracks_with_the_pendulum_filter_of_the_scenario_rod_by_default()
     try:
         assert front.pipeline.config.estimator == "pendulum"
         assert front.pipeline.config.pendulum.rod_length_m == 0.8
+        assert front.pipeline.config.pendulum.start.confirm_hits == 2  # VISION_CONFIRM_HITS
     finally:
         front.close()
 
