@@ -64,13 +64,15 @@ DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
   30 deg below the horizon) sees the held ball whole at a 0.13 m drop (centre on row 141
   of 480, radius 90 px), cut by the top edge at 0.21 m (row 44) and not at all at 0.344 m
   (row -84, above the image). At 0.344 m (seed 100) the oracle's first estimate
-  is 0.04 s after the release, vision's 0.28 s, when the ball swings into view; vision
-  then triggers at once (0.21-0.24 s before the impact) where the oracle could wait for
-  its trigger condition (0.32 s). The ball enters the image at 0.60 s, gives its first
-  measurement at 0.72 s (an outline fit of a ball cut by the top edge) and, since the
-  track does not start at the held position (out of view), is confirmed after three
-  hits, at 0.80 s. A wider or higher view would close most of the gap; a faster
-  confirmation of a ball entering along the expected path would gain up to two frames.
+  is 0.04 s after the release, vision's 0.24 s, when the ball has swung into view;
+  vision then triggers at once (0.25-0.28 s before the impact over seeds 100-104) where
+  the oracle could wait for its trigger condition (0.32 s). The ball enters the image at
+  0.60 s and gives its first measurement at 0.72 s (an outline fit of a ball cut by the
+  top edge); since the track cannot start at the held position (out of view), vision
+  confirms it after two hits, at 0.76 s (`VISION_CONFIRM_HITS` in
+  `optobal/experiments/frontend.py`; the perception package's three hits gave 0.80 s
+  and, at 0.344 m, 1/5 survivals instead of 5/5). A wider or higher view would close
+  most of the remaining gap.
 - **The lean is dynamic.** The scheme asks for a lean in capture-point form of eq. 12-14
   (`OpticalImpedanceController._plan_lean`, docs/balance.md): eq. 14 as printed saturates at
   the polygon edge for any realistic contact stiffness. No lean is reached before the
