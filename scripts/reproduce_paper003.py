@@ -50,16 +50,17 @@ DISCUSSION = """## 5. Reading the results (and where they differ from the paper)
   the oracle (median lead at the moderate level {lead_vision:.2f} s against
   {lead_oracle:.2f} s).
 - **What the estimator changes.** vision-kf is the same scheme with the constant-
-  acceleration Kalman filter instead of the pendulum-constrained one. Its predicted time
-  to impact runs 30-47 ms early at 0.3 s to go and its predicted impact speed high
-  (docs/perception.md), so it leans further than the impact needs: at the low
-  level the pendulum filter predicts an impact the robot absorbs standing (the post-impact
-  capture point stays inside the polygon: no lean), where vision-kf leans by 2-3 cm. The
-  limit is the same, {kf_drop:.3f} m for vision-kf against {vision_drop:.3f} m
-  ({kf_ratio:.2f}x blind's energy): near it every lean is the full one, longer than the
-  swing leaves (t_res > gamma_M t_B at the first estimate), so both trigger at their first
-  estimate, and what separates vision from the oracle is when that estimate arrives,
-  not how good it is.
+  acceleration Kalman filter (a track confirmed after three hits) instead of the
+  pendulum-constrained one (two hits, `VISION_CONFIRM_HITS`). Its predicted time to
+  impact runs 30-47 ms early at 0.3 s to go and its predicted impact speed high
+  (docs/perception.md), so it leans further than the impact needs: at the low level the
+  pendulum filter predicts an impact the robot absorbs standing (the post-impact capture
+  point stays inside the polygon: no lean), where vision-kf leans by 2-3 cm. Its limit
+  is {kf_drop:.3f} m against vision's {vision_drop:.3f} m ({kf_ratio:.2f}x blind's
+  energy against {ratio:.2f}x): near the limit every lean is the full one, longer than
+  the swing leaves (t_res > gamma_M t_B at the first estimate), so both trigger at their
+  first estimate, and what separates them, and vision from the oracle, is when that
+  estimate arrives, not how good it is.
 - **Near the limit the head camera's field of view decides.** The camera (58 x 45 deg,
   30 deg below the horizon) sees the held ball whole at a 0.13 m drop (centre on row 141
   of 480, radius 90 px), cut by the top edge at 0.21 m (row 44) and not at all at 0.344 m
