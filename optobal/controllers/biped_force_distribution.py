@@ -37,6 +37,8 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
+from optobal.controllers.orientation import body_angles_from_quat
+
 GRAVITY_M_S2 = 9.81  # standard gravity [m/s^2]; the scene uses MuJoCo's default 9.81
 
 # Table 1 of paper 004: the weights w1..w12 of W (eq. 52), in the order of u.
@@ -439,15 +441,6 @@ def ground_wrench_from_ankle_sensor(
         - np.cross(np.asarray(foot_com_m) - sole_pos_m, weight)
     )
     return np.concatenate([f_ground, n_ground])
-
-
-def body_angles_from_quat(quat_wxyz: np.ndarray) -> np.ndarray:
-    """Roll, pitch, yaw [rad] (Z-Y-X Euler angles) of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = np.asarray(quat_wxyz, dtype=float) / np.linalg.norm(quat_wxyz)
-    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return np.array([roll, pitch, yaw])
 
 
 def admittance_step(

@@ -37,9 +37,9 @@ import json
 import logging
 import os
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -379,10 +379,16 @@ def _probe_writable(folder: Path) -> None:
 
 
 def _write_atomic(path: Path, data: bytes) -> None:
+    _replace_atomically(path, lambda fh: fh.write(data))
+
+
+def _replace_atomically(path: Path, write: Callable[[BinaryIO], object]) -> None:
+    """Write `path` through a hidden temporary file in its folder (fsynced, then renamed
+    over it): a reader sees the old file or the whole new one, never a part."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
+            write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)
@@ -401,15 +407,4 @@ def _write_table_atomic(table: pa.Table, path: Path) -> None:
                 f"column {field.name!r} has type {field.type}; rows hold only strings, "
                 "numbers, booleans and nulls"
             )
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            pq.write_table(table, fh)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
-    _fsync_dir(path.parent)
+    _replace_atomically(path, lambda fh: pq.write_table(table, fh))

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from optobal.controllers.orientation import body_angles_from_quat
+
 from . import decoupling as dc
 from . import gait
 from .kinematics import contact_jacobian, foot_jacobian, foot_position, leg_gravity_torques
@@ -35,15 +37,6 @@ from .params import (
     VmcGains,
     joint_name,
 )
-
-
-def body_angles_from_quat(quat_wxyz: np.ndarray) -> np.ndarray:
-    """Roll, pitch, yaw [rad] (Z-Y-X Euler angles) of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = np.asarray(quat_wxyz, dtype=float) / np.linalg.norm(quat_wxyz)
-    roll = np.arctan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = np.arcsin(np.clip(2.0 * (w * y - z * x), -1.0, 1.0))
-    yaw = np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    return np.array([roll, pitch, yaw])
 
 
 def limit_torques(

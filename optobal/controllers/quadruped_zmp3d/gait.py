@@ -419,6 +419,17 @@ class CogPlan:
         )
 
 
+def _sampled_zmp_reference(
+    plan: FootstepPlan, gait: GaitParams
+) -> tuple[Timeline, np.ndarray, np.ndarray]:
+    """The step timeline, the sample times (gait.sample_time_s apart, end included) and the
+    3D ZMP reference (eq. 20-24) at them."""
+    timeline = Timeline(gait.dwell_s, gait.step_time_s, plan.n_steps)
+    n = int(round(timeline.duration_s / gait.sample_time_s)) + 1
+    t = np.arange(n) * gait.sample_time_s
+    return timeline, t, zmp_reference(plan, timeline).sample(t)
+
+
 def plan_cog(
     plan: FootstepPlan, gait: GaitParams, cog_start_m: np.ndarray | None = None
 ) -> CogPlan:
@@ -429,12 +440,8 @@ def plan_cog(
     The CoG starts at rest at cog_start_m (default: cog_height_m above the first ZMP
     reference point) and the terminal ZMP equals the last reference value (Y_N = y_f).
     """
-    timeline = Timeline(gait.dwell_s, gait.step_time_s, plan.n_steps)
-    ref_path = zmp_reference(plan, timeline)
-    t_step = gait.sample_time_s
-    n = int(round(timeline.duration_s / t_step)) + 1
-    t = np.arange(n) * t_step
-    ref = ref_path.sample(t)
+    _, t, ref = _sampled_zmp_reference(plan, gait)
+    t_step, n = gait.sample_time_s, len(t)
     omega = gait.omega_s2
     g = gait.gravity_m_s2
     if cog_start_m is None:
@@ -482,12 +489,8 @@ def plan_cog_ground(
     point mass's real ZMP on z = 0 (where its gravito-inertial line meets the plane);
     zmp_reference_m has z = 0.
     """
-    timeline = Timeline(gait.dwell_s, gait.step_time_s, plan.n_steps)
-    ref_path = zmp_reference(plan, timeline)
-    t_step = gait.sample_time_s
-    n = int(round(timeline.duration_s / t_step)) + 1
-    t = np.arange(n) * t_step
-    ref = ref_path.sample(t)
+    timeline, t, ref = _sampled_zmp_reference(plan, gait)
+    t_step, n = gait.sample_time_s, len(t)
     ref[:, 2] = 0.0
     omega = gait.omega_s2
     g = gait.gravity_m_s2
