@@ -21,6 +21,7 @@ from perception.frame import Frame
 from perception.geometry import (
     Measurement,
     MeasurementConfig,
+    _median,
     _norm3,
     ball_measurement,
     silhouette_measurement,
@@ -187,7 +188,7 @@ class PerceptionPipeline:
         ratio = _norm3(depth.position_world - cam) / _norm3(outline.position_world - cam)
         if 0.9 < ratio < 1.1:  # a wild ratio is a bad fit, not a calibration
             self._outline_ratios.append(ratio)
-            self._outline_scale = float(np.median(self._outline_ratios))
+            self._outline_scale = _median(np.array(self._outline_ratios))
 
     def completeness(self, frame: Frame, detection: Detection, measurement: Measurement) -> float:
         """Blob area over the area of the sphere's image at the measured position."""
