@@ -7,9 +7,12 @@ Side by side in one run, on the same pre-rendered synthetic frames of a pendulum
               erode / dilate / blur, colour filter, moments, median depth, five-frame
               differences, every frame
   lower bound one cv2.absdiff pass over the frame
-plus 16-bit depth PNG encode / decode per frame. Prints a markdown table.
+plus 16-bit depth PNG encode / decode per frame. Prints a markdown table; with
+--breakdown a second one: ours per drop height and per frame kind (whole ball with depth,
+plus an outline calibration fit, or measured from its outline), each beside the lower
+bound of the same frames.
 
-    /work/venv/bin/python benchmarks/perception_speed.py [--repeats 5]
+    /work/venv/bin/python benchmarks/perception_speed.py [--repeats 5] [--breakdown]
 """
 
 from __future__ import annotations
@@ -46,24 +49,83 @@ def scene(drop_height_m: float, seed: int):
     return pend, SyntheticFrameSource(stamps, SyntheticBall(pend, radius_m=0.1), cam, cfg)
 
 
-def time_pipeline(config: PipelineConfig, learn, frames, repeats: int, only_tracking: bool):
+#: What a tracked frame cost besides detection, depth measurement and filter step
+KINDS = {
+    "depth": "whole ball with depth",
+    "calibration": "whole ball with depth + outline calibration fit",
+    "outline": "outline measurement (ball cut by the border or inside the minimum range)",
+}
+
+
+def time_pipeline(config: PipelineConfig, learn, frames, repeats: int, only_tracking: bool,
+                  kinds: list | None = None):
+    """Per-frame times; kinds, when given, receives each kept frame's KINDS key (or
+    "none": no measurement)."""
     times = []
     for _ in range(repeats):
         pipe = PerceptionPipeline(config)
         pipe.learn_background(learn)
         for f in frames:
             tracking = pipe.estimator.is_tracking
+            calibrations = pipe.outline_calibrations
             t0 = time.perf_counter()
-            pipe.process(f)
+            result = pipe.process(f)
             dt = time.perf_counter() - t0
             if tracking or not only_tracking:
                 times.append(dt)
+                if kinds is not None:
+                    m = result.measurement
+                    kinds.append("none" if m is None else "outline" if m.n_depth_pixels == 0
+                                 else "calibration" if pipe.outline_calibrations > calibrations
+                                 else "depth")
     return np.array(times)
+
+
+def lower_bound(learn, frames, repeats: int) -> np.ndarray:
+    """One cv2.absdiff of each frame against the background, repeated."""
+    background = learn[-1].rgb.copy()
+    lower = []
+    for _ in range(repeats):
+        for f in frames:
+            t0 = time.perf_counter()
+            cv2.absdiff(f.rgb, background)
+            lower.append(time.perf_counter() - t0)
+    return np.array(lower)
+
+
+def print_breakdown(repeats: int) -> None:
+    """Ours once tracking per frame kind and per drop height, with the lower bound of the
+    same frames (ratios within a row are fair)."""
+    print()
+    print("| dh [m] | tracked frames per swing | kinds (d depth, c calibration, o outline) "
+          "| ours median [ms] | / lower bound | whole ball with depth only [ms] | "
+          "/ lower bound | with an outline fit [ms] | / lower bound |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for dh in (0.05, 0.09, 0.13, 0.17, 0.21):
+        _, src = scene(dh, seed=0)
+        frames = list(src.frames())
+        learn = [f for f in frames if f.stamp_s < 0.0]
+        run = [f for f in frames if f.stamp_s >= 0.0]
+        kinds: list[str] = []
+        t = time_pipeline(PipelineConfig(), learn, run, repeats, True, kinds)
+        low = float(np.median(lower_bound(learn, run, repeats)))
+        k = np.array(kinds)
+        depth = t[k == "depth"]
+        fit = t[(k == "calibration") | (k == "outline")]
+        letters = "".join({"depth": "d", "calibration": "c", "outline": "o"}.get(x, "-")
+                          for x in kinds[: len(kinds) // repeats])
+
+        cells = " | ".join(
+            f"{1e3 * np.median(x):.3f} | {np.median(x) / low:.1f}x" if x.size else "- | -"
+            for x in (t, depth, fit))
+        print(f"| {dh:.2f} | {len(t) // repeats} | {letters} | {cells} |")
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--breakdown", action="store_true",
+                        help="also time each drop height's swing per frame kind")
     args = parser.parse_args()
     cv2.setNumThreads(1)
     pend, src = scene(0.21, seed=0)
@@ -79,14 +141,7 @@ def main() -> None:
         use_roi=False,
     )
     naive = time_pipeline(naive_cfg, learn, run, args.repeats, only_tracking=False)
-    background = learn[-1].rgb.copy()
-    lower = []
-    for _ in range(args.repeats):
-        for f in run:
-            t0 = time.perf_counter()
-            cv2.absdiff(f.rgb, background)
-            lower.append(time.perf_counter() - t0)
-    lower_a = np.array(lower)
+    lower_a = lower_bound(learn, run, args.repeats)
     enc, dec = [], []
     for _ in range(args.repeats):
         for f in run:
@@ -118,6 +173,8 @@ def main() -> None:
           f"ours median {1e3 * m_ours:.2f} ms (target <= 2 ms); with the pendulum EKF "
           f"{1e3 * np.median(pendulum):.2f} ms = {np.median(pendulum) / m_low:.1f}x the "
           "lower bound")
+    if args.breakdown:
+        print_breakdown(args.repeats)
 
 
 if __name__ == "__main__":

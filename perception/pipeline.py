@@ -172,6 +172,12 @@ class PerceptionPipeline:
         self._outline_scale = None
 
     @property
+    def outline_calibrations(self) -> int:
+        """Outline calibration fits kept since the last reset (at most
+        ``PipelineConfig.outline_calibration_frames``)."""
+        return len(self._outline_ratios)
+
+    @property
     def outline_range_scale(self) -> float | None:
         """Depth range over outline range from recent whole-ball frames (None: none yet)."""
         return self._outline_scale

@@ -76,6 +76,11 @@ def test_outline_measurements_are_scaled_by_the_depth_calibration(quiet_scene, m
         if calibrate:
             assert pipe.outline_range_scale == pytest.approx(1 / 1.01, abs=0.002)
             assert abs(error) < tolerance
+            # the calibration stops after its frames, and a reset starts it again
+            assert pipe.outline_calibrations == pipe.config.outline_calibration_frames
+            pipe.reset()
+            assert pipe.outline_calibrations == 0 and pipe.outline_range_scale is None
         else:
             assert pipe.outline_range_scale is None
+            assert pipe.outline_calibrations == 0
             assert error > 0.008
