@@ -40,9 +40,13 @@ _MAX_DOUBLINGS = 200
 
 def _vector_norm(name: str, value: ArrayLike) -> float:
     arr = np.asarray(value, dtype=float)
-    if not np.all(np.isfinite(arr)):
+    flat = arr.ravel()
+    # np.linalg.norm's own arithmetic (sqrt of the BLAS dot) without its dispatch; a
+    # finite sum of squares needs finite entries, so only an inf / NaN sum is checked
+    sq = float(flat.dot(flat))
+    if not math.isfinite(sq) and not np.isfinite(arr).all():
         raise ValueError(f"{name} must be finite, got {arr}")
-    return float(np.linalg.norm(arr.ravel()))
+    return math.sqrt(sq)
 
 
 def _diag_vector(name: str, value: ArrayLike, size: int | None = None) -> FloatArray:
@@ -55,14 +59,14 @@ def _diag_vector(name: str, value: ArrayLike, size: int | None = None) -> FloatA
         arr = np.full(size if size is not None else 1, float(arr))
     if arr.ndim != 1 or (size is not None and arr.shape != (size,)):
         raise ValueError(f"{name} must be ({size},) or ({size}, {size}), got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():  # the ndarray method: half the cost of np.all
         raise ValueError(f"{name} must be finite, got {arr}")
     return arr
 
 
 def _inertia_diag(motor_inertia: ArrayLike) -> FloatArray:
     j = _diag_vector("motor_inertia", motor_inertia)
-    if np.any(j <= 0.0):
+    if (j <= 0.0).any():
         raise ValueError(f"motor_inertia must be > 0 [kg m^2], got {j}")
     return j
 
@@ -128,16 +132,38 @@ def k_p_max_from_saturation(
         k_p_floor: lower clamp >= 0 [N m/rad] (e.g. k_P,min).
         k_p_ceiling: upper clamp >= floor [N m/rad].
     """
+    _check_k_p_clamps(xi_d, k_p_floor, k_p_ceiling)
+    e = _vector_norm("position_error", position_error)
+    w = _vector_norm("motor_velocity", motor_velocity)
+    u = _vector_norm("gravity_compensation", gravity_compensation)
+    t = _vector_norm("torque_limit", torque_limit)
+    j_norm = float(_inertia_diag(motor_inertia).max())
+    return k_p_max_from_norms(e, w, u, t, j_norm, xi_d, k_p_floor, k_p_ceiling)
+
+
+def _check_k_p_clamps(xi_d: float, k_p_floor: float, k_p_ceiling: float) -> None:
     _check_xi(xi_d)
     if not (math.isfinite(k_p_floor) and k_p_floor >= 0.0):
         raise ValueError(f"k_p_floor must be finite and >= 0 [N m/rad], got {k_p_floor}")
     if math.isnan(k_p_ceiling) or k_p_ceiling < k_p_floor:
         raise ValueError(f"k_p_ceiling must be >= k_p_floor = {k_p_floor}, got {k_p_ceiling}")
-    e = _vector_norm("position_error", position_error)
-    w = _vector_norm("motor_velocity", motor_velocity)
-    u = _vector_norm("gravity_compensation", gravity_compensation)
-    t = _vector_norm("torque_limit", torque_limit)
-    j_norm = float(np.max(_inertia_diag(motor_inertia)))
+
+
+def k_p_max_from_norms(
+    e: float,
+    w: float,
+    u: float,
+    t: float,
+    j_norm: float,
+    xi_d: float = 1.0,
+    k_p_floor: float = 0.0,
+    k_p_ceiling: float = math.inf,
+) -> KpMax:
+    """:func:`k_p_max_from_saturation` from the norms it takes of its arrays: ``||q_E||``,
+    ``||dtheta||``, ``||u_gc||``, ``||tau_m||`` (>= 0, as ``np.linalg.norm`` gives them) and
+    ``||J||`` (> 0), for a caller that holds them (the scheme's tick, whose ``||u_gc||``,
+    ``||tau_m||`` and ``||J||`` change only with its reference). The same arithmetic."""
+    _check_k_p_clamps(xi_d, k_p_floor, k_p_ceiling)
     b = 2.0 * xi_d * math.sqrt(j_norm) * w
     c = u - t
     disc = xi_d**2 * w**2 * j_norm - e * u + e * t  # eq. (22) = (b^2 - 4 a c) / 4
@@ -426,9 +452,9 @@ def rate_limited_stiffness(
     e = _diag_vector("motor_position_error", motor_position_error, n)
     v = _diag_vector("motor_velocity", motor_velocity, n)
     damp = _diag_vector("motor_damping", motor_damping, n)
-    if np.any(kp0 < 0.0) or np.any(kp1 < 0.0):
+    if (kp0 < 0.0).any() or (kp1 < 0.0).any():
         raise ValueError("k_p_now and k_p_target must be >= 0 [N m/rad]")
-    if np.any(damp < 0.0):
+    if (damp < 0.0).any():
         raise ValueError(f"motor_damping must be >= 0 [N m s/rad], got {damp}")
     if not (math.isfinite(dt_s) and dt_s > 0.0):
         raise ValueError(f"dt_s must be finite and > 0 [s], got {dt_s}")
@@ -436,6 +462,29 @@ def rate_limited_stiffness(
         raise ValueError(f"dissipation_fraction must lie in [0, 1], got {dissipation_fraction}")
     if not (math.isfinite(allowance_j) and allowance_j >= 0.0):
         raise ValueError(f"allowance_j must be finite and >= 0 [J], got {allowance_j}")
+    return rate_limited_stiffness_unchecked(
+        kp0, kp1, e, v, damp, dt_s, rise_allowed, dissipation_fraction, allowance_j
+    )
+
+
+def rate_limited_stiffness_unchecked(
+    k_p_now: FloatArray,
+    k_p_target: FloatArray,
+    motor_position_error: FloatArray,
+    motor_velocity: FloatArray,
+    motor_damping: FloatArray,
+    dt_s: float,
+    rise_allowed: bool = True,
+    dissipation_fraction: float = 1.0,
+    allowance_j: float = 0.0,
+) -> StiffnessStep:
+    """:func:`rate_limited_stiffness` without its argument checks (they cost twice the
+    step), for a caller whose arguments pass them by construction: (n,) float arrays, all
+    finite, gains and damping >= 0, dt_s > 0, the fraction in [0, 1], allowance_j >= 0 (the
+    scheme's tick on a finite state). Anything else: :func:`rate_limited_stiffness`."""
+    kp0, kp1, e, v = k_p_now, k_p_target, motor_position_error, motor_velocity
+    damp = motor_damping
+    n = kp0.shape[0]
     delta = kp1 - kp0  # (n,)
     rise = np.maximum(delta, 0.0) if rise_allowed else np.zeros(n)  # (n,)
     fall = np.minimum(delta, 0.0)  # (n,)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,9 +32,11 @@ from numpy.typing import NDArray
 from optobal.balance.fixed_gain import DAMPING_RATIO, K_P_HIGH, rotor_damping
 from optobal.balance.impact import predict_impact
 from optobal.balance.impedance import (
+    k_p_max_from_norms,
     k_p_max_from_saturation,
     k_p_min_from_eigenvalue_bound,
     rate_limited_stiffness,
+    rate_limited_stiffness_unchecked,
     stiffness_may_rise,
     stiffness_weights,
 )
@@ -226,6 +229,41 @@ def k_p_min_static(
     return hi
 
 
+#: (`k_p_min_from_eigenvalue_bound`, `k_p_min_static`) results of `reset` by their inputs
+#: (as bytes): pure functions of them that cost ~7 ms of bisection per run, the same for
+#: every run of a sweep worker.
+_K_P_MIN: dict[tuple, tuple[float, float]] = {}
+_K_P_MIN_MAX = 8
+
+
+def _k_p_min_bounds(
+    hessians: list[NDArray[np.float64]],
+    alpha: float,
+    s_m: NDArray[np.float64],
+    k_drive: NDArray[np.float64],
+    w_k: NDArray[np.float64],
+    margin_fraction: float,
+) -> tuple[float, float]:
+    """(k_P,min of the norm bound alpha (eq. 24-25), k_P,min of the Hessians with the margin
+    `margin_fraction` alpha (`k_p_min_static`)), memoised per process."""
+    arrays = [*hessians, s_m, k_drive, w_k]
+    key = (
+        tuple((a.dtype.str, a.shape, a.tobytes()) for a in map(np.asarray, arrays)),
+        float(alpha).hex(),
+        float(margin_fraction).hex(),
+    )
+    cached = _K_P_MIN.get(key)
+    if cached is None:
+        cached = (
+            k_p_min_from_eigenvalue_bound(alpha, s_m, k_drive, w_k).k_p_min,
+            k_p_min_static(hessians, s_m, k_drive, w_k, margin_fraction * alpha),
+        )
+        if len(_K_P_MIN) >= _K_P_MIN_MAX:
+            _K_P_MIN.pop(next(iter(_K_P_MIN)))
+        _K_P_MIN[key] = cached
+    return cached
+
+
 def lipm_lean_fraction(t_s: float, distance_m: float, omega: float, push_m: float) -> float:
     """Share s in [0, 1] of a lean of `distance_m` that the CoM reference has covered `t_s`
     after the trigger: the time-optimal shape of the linear inverted pendulum with a bounded
@@ -255,6 +293,16 @@ def lean_error(state: RobotState, target_xy: NDArray[np.float64]) -> float:
     com = state.com[:2]
     cp = com + state.com_velocity[:2] / omega
     return float(max(np.linalg.norm(com - target_xy), np.linalg.norm(cp - target_xy)))
+
+
+class _GainTerms(NamedTuple):
+    """`OpticalImpedanceController._gain_terms`: what one gains array K_P implies."""
+
+    k_p: NDArray[np.float64]  # (12,) the array itself
+    k_d: NDArray[np.float64]  # (12,) K_D of `_damping`
+    drive_damping: NDArray[np.float64]  # (6,) D + K_D on the sagittal drives
+    drive_k_p: NDArray[np.float64]  # (6,) K_P on the sagittal drives
+    drive_k_p_mean: float  # their mean (telemetry, gain log)
 
 
 @dataclass
@@ -314,11 +362,8 @@ class OpticalImpedanceController(BalanceController):
         self.k_scalar_nominal = c.k_p_nominal / float(np.max(self.w_k))
         self.k_scalar_ceiling = c.k_p_ceiling / float(np.max(self.w_k))
         # eq. 24-25 as printed (norm bound), kept for the record: infeasible below nominal
-        self.k_scalar_min_norm_bound = k_p_min_from_eigenvalue_bound(
-            self.alpha, self.s_m, k_drive, self.w_k
-        ).k_p_min
-        k_min = k_p_min_static(
-            hessians, self.s_m, k_drive, self.w_k, c.stiffness_margin_fraction * self.alpha
+        self.k_scalar_min_norm_bound, k_min = _k_p_min_bounds(
+            hessians, self.alpha, self.s_m, k_drive, self.w_k, c.stiffness_margin_fraction
         )
         if not math.isfinite(k_min):
             raise ConfigError(
@@ -332,6 +377,17 @@ class OpticalImpedanceController(BalanceController):
         self.rise_allowance_j = 0.1 * self.supervisor.config.energy_deadband_j
         self.k_scalar = self.k_scalar_nominal
         self._k_p = self._gains(self.k_scalar)
+        self._k_p_scalar = self.k_scalar  # the scalar `_k_p` was made from
+        self._gain_terms_now: _GainTerms | None = None  # `_gain_terms` of `_k_p`
+        self._ref_now: JointReference | None = None  # `_reference`'s last reference
+        self._hold_drive_now: tuple | None = None  # `_hold_drive` of `_tau_hold`
+        # constant inputs of eq. 20-22 (`_k_rise_target`)
+        self._tau_max_drive = np.array(
+            [coman.torque_limit(coman.SEA_JOINTS[i]) for i in DRIVE_INDEX]
+        )
+        self._rotor_inertia_drive = np.full(len(DRIVE_INDEX), coman.ROTOR_INERTIA)
+        self._tau_max_norm = float(np.linalg.norm(self._tau_max_drive))  # ||tau_m||
+        self._rotor_inertia_norm = float(self._rotor_inertia_drive.max())  # ||J||, diagonal
         self._v_prev: float | None = None
         self._set_reference(self.ds.home, state)
         self._next_tick = -math.inf
@@ -487,7 +543,7 @@ class OpticalImpedanceController(BalanceController):
         """The robot state the next decisions use (CoM, CoP, support polygon)."""
         self._state_now = state
         self._com_now = state.com
-        self._cop_now = state.cop if np.all(np.isfinite(state.cop)) else state.com
+        self._cop_now = state.cop if np.isfinite(state.cop).all() else state.com
         self._polygon_now = (
             state.support_polygon if len(state.support_polygon) else (np.zeros((1, 2)))
         )
@@ -499,8 +555,22 @@ class OpticalImpedanceController(BalanceController):
         if t >= self._next_tick:
             self._next_tick = t + c.tick_s - 1e-9
             self._tick(state)
-        k_d = self._damping()
-        return JointReference(q_d=self._q_d, k_p=self._k_p, k_d=k_d, tau_hold=self._tau_hold)
+        return self._reference()
+
+    def _reference(self) -> JointReference:
+        """The reference of the present q_d, K_P and hold torques (K_D follows K_P): the same
+        object while they are the same arrays (the SEA law computes its feed-forward once per
+        object), built without re-validating the scheme's own (12,) arrays (gains >= 0)."""
+        ref = self._ref_now
+        if (
+            ref is None
+            or ref.q_d is not self._q_d
+            or ref.k_p is not self._k_p
+            or ref.tau_hold is not self._tau_hold
+        ):
+            ref = JointReference.trusted(self._q_d, self._k_p, self._damping(), self._tau_hold)
+            self._ref_now = ref
+        return ref
 
     def _tick(self, state: RobotState) -> None:
         c = self.config
@@ -524,9 +594,9 @@ class OpticalImpedanceController(BalanceController):
         # restored: back at the standing stiffness (k_P,max at rest is the ceiling)
         k_restored = self.k_scalar >= 0.98 * self.k_scalar_ceiling
         if self._forced_lean is None:
-            sup.on_tick(
-                t, e_sgn, lean_err, float(np.linalg.norm(state.com_velocity[:2])), k_restored
-            )
+            v_xy = state.com_velocity[:2]
+            # |v_xy| as np.linalg.norm computes it (sqrt of the dot), without its dispatch
+            sup.on_tick(t, e_sgn, lean_err, math.sqrt(v_xy.dot(v_xy)), k_restored)
         if sup.posture is not posture_before:
             if sup.posture is Posture.LEAN:
                 self._set_reference(self._lean_posture, state, lean_start_s=t)
@@ -536,13 +606,19 @@ class OpticalImpedanceController(BalanceController):
             self._follow_lean(state)
         k_before = self._k_p
         self._schedule_stiffness(state, e_sgn)
-        if self._v_prev is not None and not np.array_equal(k_before, self._k_p):
+        # (the same array: same gains, `_schedule_stiffness` keeps it for the same scalar)
+        if (
+            self._v_prev is not None
+            and k_before is not self._k_p
+            and not (k_before == self._k_p).all()  # np.array_equal for equal shapes
+        ):
             e = state.theta - self._theta_d  # V_T's K_P term moved with the gains
             self._v_prev += 0.5 * float((self._k_p - k_before) @ (e * e))
-        self.telemetry_now.mode = str(sup.mode)
-        self.telemetry_now.k_p_sagittal_mean = float(np.mean(self._k_p[DRIVE_INDEX]))
-        if not self.gain_log or self.gain_log[-1][1] != str(sup.mode):
-            self.gain_log.append((t, str(sup.mode), self.telemetry_now.k_p_sagittal_mean))
+        mode = str(sup.mode)
+        self.telemetry_now.mode = mode
+        self.telemetry_now.k_p_sagittal_mean = self._gain_terms().drive_k_p_mean
+        if not self.gain_log or self.gain_log[-1][1] != mode:
+            self.gain_log.append((t, mode, self.telemetry_now.k_p_sagittal_mean))
 
     def _k_rise_target(self, state: RobotState) -> float:
         """k_P,max from actuator saturation (eq. 20-22), clamped to [k_min, ceiling].
@@ -553,13 +629,12 @@ class OpticalImpedanceController(BalanceController):
         the quadratic of eq. 22 is exact.
         """
         idx = DRIVE_INDEX
-        tau_max = np.array([coman.torque_limit(coman.SEA_JOINTS[i]) for i in idx])
         k_max = k_p_max_from_saturation(
             self._theta_d[idx] - state.theta[idx],
             state.dtheta[idx],
-            self._tau_hold[idx],
-            tau_max,
-            np.full(6, coman.ROTOR_INERTIA),
+            self._hold_drive()[0],
+            self._tau_max_drive,
+            self._rotor_inertia_drive,
             self.config.xi_d,
             k_p_floor=self.k_scalar_min,
             k_p_ceiling=self.k_scalar_ceiling,
@@ -577,29 +652,92 @@ class OpticalImpedanceController(BalanceController):
                 else max(self.k_scalar, self.k_scalar_min)
             )
         else:  # RISING toward k_P,max, gated by eq. 19 and rate limited by eq. 10
+            c = self.config
             idx = DRIVE_INDEX
-            e = state.theta[idx] - self._theta_d[idx]
-            target = self._k_rise_target(state)
-            allowed = stiffness_may_rise(self._last_e_sgn, e, self.config.rise_tolerance_rad)
-            k_now = self._k_p[idx]
-            step = rate_limited_stiffness(
-                k_now,
-                target * self.w_k,
-                e,
-                state.dtheta[idx],
-                coman.ROTOR_DAMPING + self._damping()[idx],
-                self.config.tick_s,
-                rise_allowed=allowed,
-                allowance_j=self.rise_allowance_j,
+            theta_d, theta, dtheta = self._theta_d[idx], state.theta[idx], state.dtheta[idx]
+            e = theta - theta_d
+            q_e = theta_d - theta
+            # the norms of eq. 20-22 as np.linalg.norm computes them (sqrt of the dot)
+            e_sq, w_sq = float(q_e.dot(q_e)), float(dtheta.dot(dtheta))
+            u = self._hold_drive()[1]
+            gains = self._gain_terms()
+            k_now, drive_damping = gains.drive_k_p, gains.drive_damping
+            if math.isfinite(e_sq) and math.isfinite(w_sq) and math.isfinite(u):
+                # A finite state (and the scheme's own gains, >= 0) passes every check of
+                # the impedance functions: their arithmetic without the checks (half the
+                # tick's cost). The same numbers as the checked path below.
+                target = k_p_max_from_norms(
+                    math.sqrt(e_sq),
+                    math.sqrt(w_sq),
+                    u,
+                    self._tau_max_norm,
+                    self._rotor_inertia_norm,
+                    c.xi_d,
+                    self.k_scalar_min,
+                    self.k_scalar_ceiling,
+                ).k_p_max
+                allowed = stiffness_may_rise(self._last_e_sgn, e, c.rise_tolerance_rad)
+                step = rate_limited_stiffness_unchecked(
+                    k_now,
+                    target * self.w_k,
+                    e,
+                    dtheta,
+                    drive_damping,
+                    c.tick_s,
+                    allowed,
+                    1.0,
+                    self.rise_allowance_j,
+                )
+            else:  # checked: a non-finite state raises there as it always did
+                target = self._k_rise_target(state)
+                allowed = stiffness_may_rise(self._last_e_sgn, e, c.rise_tolerance_rad)
+                step = rate_limited_stiffness(
+                    k_now,
+                    target * self.w_k,
+                    e,
+                    dtheta,
+                    drive_damping,
+                    c.tick_s,
+                    rise_allowed=allowed,
+                    allowance_j=self.rise_allowance_j,
+                )
+            self.k_scalar = float((step.k_p / self.w_k).max())
+        if self.k_scalar != self._k_p_scalar:  # the same scalar keeps the same gains array
+            self._k_p = self._gains(self.k_scalar)
+            self._k_p_scalar = self.k_scalar
+
+    def _hold_drive(self) -> tuple[NDArray[np.float64], float]:
+        """(tau_hold on the six drives, its norm as np.linalg.norm computes it), taken once
+        per hold-torque array."""
+        cached = self._hold_drive_now
+        if cached is None or cached[0] is not self._tau_hold:
+            drive = self._tau_hold[DRIVE_INDEX]
+            norm = math.sqrt(float(drive.dot(drive)))
+            cached = self._hold_drive_now = (self._tau_hold, drive, norm)
+        return cached[1], cached[2]
+
+    def _gain_terms(self) -> _GainTerms:
+        """What the tick derives from the present gains array, computed once per array."""
+        terms = self._gain_terms_now
+        if terms is None or terms.k_p is not self._k_p:
+            k_p = self._k_p
+            k_d = rotor_damping(k_p, self.k_spring, DAMPING_RATIO)
+            k_p_drive = k_p[DRIVE_INDEX]
+            terms = _GainTerms(
+                k_p,
+                k_d,
+                coman.ROTOR_DAMPING + k_d[DRIVE_INDEX],
+                k_p_drive,
+                float(k_p_drive.sum()) / k_p_drive.size,  # np.mean's reduction, no dispatch
             )
-            self.k_scalar = float(np.max(step.k_p / self.w_k))
-        self._k_p = self._gains(self.k_scalar)
+            self._gain_terms_now = terms
+        return terms
 
     def _damping(self) -> NDArray[np.float64]:
         """K_D per drive: eq. 20 and 28-29 give 2 xi sqrt(J k_P) distributed by W_D; the rotor
         actually rides on K_P + K (eq. 2), so the damping is taken against both, with the
         fixed-gain baselines' ratio: at nominal gains the scheme damps like fixed-high."""
-        return rotor_damping(self._k_p, self.k_spring, DAMPING_RATIO)
+        return self._gain_terms().k_d
 
     def telemetry(self) -> dict[str, float]:
         t = self.telemetry_now

@@ -43,8 +43,25 @@ class JointReference:
             value = np.asarray(getattr(self, name))
             if value.shape != (n,):
                 raise ConfigError(f"JointReference.{name} has shape {value.shape}: expected ({n},)")
-        if np.any(np.asarray(self.k_p) < 0) or np.any(np.asarray(self.k_d) < 0):
+        # ndarray.any: half the cost of np.any's dispatch
+        if (np.asarray(self.k_p) < 0).any() or (np.asarray(self.k_d) < 0).any():
             raise ConfigError("JointReference.k_p and k_d must be >= 0 (positive semi-definite)")
+
+    @classmethod
+    def trusted(
+        cls,
+        q_d: NDArray[np.float64],
+        k_p: NDArray[np.float64],
+        k_d: NDArray[np.float64],
+        tau_hold: NDArray[np.float64],
+    ) -> JointReference:
+        """A reference from arrays the caller guarantees valid ((n,) each, gains >= 0), built
+        without `__post_init__`'s checks: for a controller that builds references every tick
+        from its own validated arrays. Anything else goes through `JointReference(...)`."""
+        ref = object.__new__(cls)
+        for name, value in (("q_d", q_d), ("k_p", k_p), ("k_d", k_d), ("tau_hold", tau_hold)):
+            object.__setattr__(ref, name, value)  # a frozen dataclass's own __init__ does this
+        return ref
 
 
 def gravity_feedforward(
@@ -84,6 +101,8 @@ class SEAController:
         self.saturated_steps = 0
         self._ref: JointReference | None = None
         self._u_gc = np.zeros_like(self.k_spring)
+        self._tau = np.zeros_like(self.k_spring)  # scratch buffers of `command`
+        self._damp = np.zeros_like(self.k_spring)
 
     def command(
         self, ref: JointReference, theta: NDArray[np.float64], dtheta: NDArray[np.float64]
@@ -94,8 +113,16 @@ class SEAController:
         if ref is not self._ref:
             self._ref = ref
             self._u_gc = gravity_feedforward(ref.tau_hold, ref.k_p, self.k_spring)
-        tau = ref.k_p * (ref.q_d - theta) - ref.k_d * dtheta + self._u_gc
-        clipped = np.minimum(np.maximum(tau, self._tau_min), self.tau_max)
-        if (clipped != tau).any():
+        # tau = K_P (q_d - theta) - K_D dtheta + u_gc, the same operations in the same order,
+        # in two scratch buffers (a fresh array per operation costs more than the arithmetic)
+        tau, damp = self._tau, self._damp
+        np.subtract(ref.q_d, theta, out=tau)
+        np.multiply(ref.k_p, tau, out=tau)
+        np.multiply(ref.k_d, dtheta, out=damp)
+        np.subtract(tau, damp, out=tau)
+        np.add(tau, self._u_gc, out=tau)
+        clipped = np.maximum(tau, self._tau_min)  # a fresh array: the caller may keep it
+        np.minimum(clipped, self.tau_max, out=clipped)
+        if np.count_nonzero(clipped != tau):  # any(): count_nonzero costs half as much
             self.saturated_steps += 1
         return clipped
