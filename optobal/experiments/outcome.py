@@ -59,7 +59,8 @@ class OutcomeDetector:
     def check(self, state: RobotState) -> Verdict | None:
         if self.verdict is not None:
             return self.verdict
-        if not (np.all(np.isfinite(state.qpos)) and np.all(np.isfinite(state.com))):
+        # ndarray.all: half the cost of np.all's dispatch
+        if not (np.isfinite(state.qpos).all() and np.isfinite(state.com).all()):
             self.verdict = Verdict(Outcome.DIVERGED, "non-finite state", state.time_s)
             return self.verdict
         drop = self.pelvis_height_ref_m - state.base_position[2]

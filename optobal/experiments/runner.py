@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -150,6 +151,7 @@ def run_impact(
     stop_at = n_steps
     n = 0
     ref = None
+    mean_ref, k_p_mean = None, 0.0  # mean K_P of `mean_ref` (a reference is immutable)
     tau = np.zeros(12)
     saturated_since_tick = False
     try:
@@ -171,11 +173,14 @@ def run_impact(
                 rows_cop[n] = state.cop
                 rows_com[n] = state.com
                 rows_ball[n] = ball.position
-                rows_speed[n] = np.linalg.norm(ball.velocity)
+                v = ball.velocity
+                rows_speed[n] = math.sqrt(v.dot(v))  # np.linalg.norm's arithmetic, no dispatch
                 rows_contact[n] = ball.in_contact_with_robot
                 rows_tau[n] = tau
                 rows_sat[n] = saturated_since_tick
-                rows_kp[n] = float(np.mean(ref.k_p))
+                if ref is not mean_ref:
+                    mean_ref, k_p_mean = ref, float(np.mean(ref.k_p))
+                rows_kp[n] = k_p_mean
                 n += 1
                 if recorder is not None:
                     recorder.on_tick(
