@@ -248,3 +248,31 @@ def test_random_states_keep_gains_in_band_positive_definite_and_eq10_true():
             assert injected <= dt * v @ (damp * v) * (1 + 1e-9) + 1e-15  # eq. 10 over dt
             if not may_rise:
                 assert np.all(step.k_p <= k_now)
+
+
+def test_the_unchecked_saturation_bound_and_rate_limit_equal_the_checked_functions():
+    """The scheme's tick calls the arithmetic without the checks on a finite state: the
+    same numbers, to the last bit."""
+    from optobal.balance.impedance import k_p_max_from_norms, rate_limited_stiffness_unchecked
+
+    rng = np.random.default_rng(7)
+    for _ in range(50):
+        q_e, dth = rng.normal(0, 0.05, 6), rng.normal(0, 0.5, 6)
+        u_gc, tau = rng.normal(0, 20, 6), np.full(6, rng.uniform(30, 80))
+        xi, floor = rng.uniform(0.5, 1.5), rng.uniform(0, 100)
+        checked = k_p_max_from_saturation(q_e, dth, u_gc, tau, ROTOR, xi, floor, floor + 2000)
+        norms = [float(np.linalg.norm(x)) for x in (q_e, dth, u_gc, tau)]
+        fast = k_p_max_from_norms(*norms, float(ROTOR.max()), xi, floor, floor + 2000)
+        assert (fast.k_p_max, fast.discriminant, fast.status) == (
+            checked.k_p_max, checked.discriminant, checked.status)
+        assert fast.sqrt_k_p_max == checked.sqrt_k_p_max or (
+            math.isnan(fast.sqrt_k_p_max) and math.isnan(checked.sqrt_k_p_max))
+        now, target = rng.uniform(50, 500, 6), rng.uniform(50, 900, 6)
+        damp = rng.uniform(1, 30, 6)
+        allowed = bool(rng.integers(2))
+        a = rate_limited_stiffness(now, target, q_e, dth, damp, 5e-3, rise_allowed=allowed,
+                                   allowance_j=0.01)
+        b = rate_limited_stiffness_unchecked(now, target, q_e, dth, damp, 5e-3, allowed, 1.0,
+                                             0.01)
+        np.testing.assert_array_equal(a.k_p, b.k_p)
+        assert (a.injected_j, a.budget_j, a.scale) == (b.injected_j, b.budget_j, b.scale)

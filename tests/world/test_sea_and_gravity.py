@@ -116,3 +116,46 @@ def test_contact_consistent_gravity_balances_the_robot_on_both_soles(pin_model):
     np.testing.assert_allclose(jc.T @ lam, g - s_t_tau, atol=1e-9)
     total_fz = lam[2] + lam[8]
     assert total_fz == pytest.approx(pin_model.total_mass * 9.81, rel=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("k_p", np.full(11, 100.0), r"JointReference.k_p has shape \(11,\): expected \(12,\)"),
+        ("tau_hold", np.zeros((12, 1)), r"JointReference.tau_hold has shape"),
+        ("k_d", np.r_[np.full(11, 5.0), -1.0], "k_p and k_d must be >= 0"),
+        ("k_p", np.r_[-1.0, np.full(11, 100.0)], "k_p and k_d must be >= 0"),
+    ],
+)
+def test_a_joint_reference_with_a_bad_shape_or_negative_gain_is_refused(field, value, message):
+    from optobal.errors import ConfigError
+
+    good = dict(q_d=np.zeros(12), k_p=np.full(12, 100.0), k_d=np.full(12, 5.0),
+                tau_hold=np.zeros(12))
+    with pytest.raises(ConfigError, match=message):
+        JointReference(**{**good, field: value})
+
+
+def test_the_sea_law_is_eq5_clipped_to_the_torque_limit_and_counts_saturated_steps():
+    from optobal.control.sea import SEAController
+
+    rng = np.random.default_rng(4)
+    k = np.full(12, 395.0)
+    limit = np.full(12, 40.0)
+    sea = SEAController(k, limit)
+    q_d = rng.uniform(-0.3, 0.3, 12)
+    ref = JointReference(q_d=q_d, k_p=rng.uniform(50, 500, 12), k_d=rng.uniform(1, 10, 12),
+                         tau_hold=rng.uniform(-10, 10, 12))
+    saturated = 0
+    for _ in range(50):
+        theta, dtheta = q_d + rng.normal(0, 0.03, 12), rng.normal(0, 0.5, 12)
+        raw = sea_motor_torque(ref, theta, dtheta, k)
+        tau = sea.command(ref, theta, dtheta)
+        np.testing.assert_array_equal(tau, np.clip(raw, -limit, limit))
+        saturated += bool(np.any(np.abs(raw) > limit))
+        assert sea.saturated_steps == saturated
+    assert 0 < saturated < 50  # both branches were exercised
+    first = sea.command(ref, theta, dtheta)
+    first_copy = first.copy()
+    sea.command(ref, -theta, -dtheta)  # a later command must not overwrite a returned array
+    np.testing.assert_array_equal(first, first_copy)

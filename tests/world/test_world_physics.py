@@ -92,3 +92,30 @@ def test_oblique_and_lateral_pendulums_hit_the_robot_from_their_azimuth(azimuth)
     rel = ball.position[:2] - com[:2]
     angle = math.degrees(math.atan2(rel[1], rel[0]))
     assert angle == pytest.approx(azimuth, abs=3.0)
+
+
+def test_a_state_is_a_read_only_snapshot_that_later_steps_do_not_change():
+    world, controller, sea = standing_world()
+    world.release_ball()
+    for _ in range(20):
+        control_step(world, controller, sea)
+    state = world.state()
+    arrays = {
+        name: getattr(state, name)
+        for name in ("q", "dq", "theta", "dtheta", "spring_torque", "base_position",
+                     "base_quat_wxyz", "base_linear_velocity", "base_angular_velocity", "qpos",
+                     "com", "com_velocity", "cop", "support_polygon")
+    }
+    for side, fw in state.feet.items():
+        for name in ("force", "moment_about_ankle", "ankle", "cop"):
+            arrays[f"{side}.{name}"] = getattr(fw, name)
+    before = {name: a.copy() for name, a in arrays.items()}
+    for _ in range(50):  # the robot and the ball move on
+        control_step(world, controller, sea)
+    later = world.state()
+    assert not np.array_equal(later.dq, state.dq)
+    for name, a in arrays.items():
+        np.testing.assert_array_equal(a, before[name], err_msg=name)
+        assert not a.flags.writeable, name
+        with pytest.raises(ValueError):
+            a[...] = 0.0
