@@ -132,7 +132,6 @@ def k_p_max_from_saturation(
         k_p_floor: lower clamp >= 0 [N m/rad] (e.g. k_P,min).
         k_p_ceiling: upper clamp >= floor [N m/rad].
     """
-    _check_k_p_clamps(xi_d, k_p_floor, k_p_ceiling)
     e = _vector_norm("position_error", position_error)
     w = _vector_norm("motor_velocity", motor_velocity)
     u = _vector_norm("gravity_compensation", gravity_compensation)

@@ -655,13 +655,13 @@ class OpticalImpedanceController(BalanceController):
             c = self.config
             idx = DRIVE_INDEX
             theta_d, theta, dtheta = self._theta_d[idx], state.theta[idx], state.dtheta[idx]
-            e = theta - theta_d
-            q_e = theta_d - theta
+            e = theta - theta_d  # -q_E: the same norm
             # the norms of eq. 20-22 as np.linalg.norm computes them (sqrt of the dot)
-            e_sq, w_sq = float(q_e.dot(q_e)), float(dtheta.dot(dtheta))
+            e_sq, w_sq = float(e.dot(e)), float(dtheta.dot(dtheta))
             u = self._hold_drive()[1]
             gains = self._gain_terms()
             k_now, drive_damping = gains.drive_k_p, gains.drive_damping
+            allowed = stiffness_may_rise(self._last_e_sgn, e, c.rise_tolerance_rad)
             if math.isfinite(e_sq) and math.isfinite(w_sq) and math.isfinite(u):
                 # A finite state (and the scheme's own gains, >= 0) passes every check of
                 # the impedance functions: their arithmetic without the checks (half the
@@ -676,7 +676,6 @@ class OpticalImpedanceController(BalanceController):
                     self.k_scalar_min,
                     self.k_scalar_ceiling,
                 ).k_p_max
-                allowed = stiffness_may_rise(self._last_e_sgn, e, c.rise_tolerance_rad)
                 step = rate_limited_stiffness_unchecked(
                     k_now,
                     target * self.w_k,
@@ -690,7 +689,6 @@ class OpticalImpedanceController(BalanceController):
                 )
             else:  # checked: a non-finite state raises there as it always did
                 target = self._k_rise_target(state)
-                allowed = stiffness_may_rise(self._last_e_sgn, e, c.rise_tolerance_rad)
                 step = rate_limited_stiffness(
                     k_now,
                     target * self.w_k,
