@@ -13,7 +13,13 @@ ROBOT_DIR = SCENES_DIR / "coman"
 ROBOT_XML = ROBOT_DIR / "robot.xml"
 SCENE_PENDULUM_XML = ROBOT_DIR / "scene_pendulum.xml"
 
-HOME_KEY = "home"
+#: Standing postures, each a keyframe of robot.xml (docs/balance.md "Stances"): `zero`,
+#: every joint 0 (paper 003 sec. V-A, the fixed-gain runs); `centred`, knees bent with the
+#: CoM over the middle of the soles (sec. III-B, the blind strategy).
+STANCE_KEYS = {"zero": "zero", "centred": "centred"}
+#: The stance of the robot alone (worlds without a scenario: tests, recordings, calibration
+#: default): centred, the posture with the most margin to both polygon edges.
+DEFAULT_STANCE = "centred"
 BASE_BODY = "pelvis"
 TORSO_BODY = "torso"
 CAMERA = "head_rgbd"

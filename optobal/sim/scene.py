@@ -2,7 +2,7 @@
 
 The scene file holds the defaults; ball mass and radius, rod length and approach
 azimuth are written into the spec here, and the pivot is placed so that the ball at
-the bottom of its swing has its centre at the robot's CoM height (home pose) and just
+the bottom of its swing has its centre at the robot's CoM height (in its stance) and just
 touches the robot (found by a ray cast along the approach direction against the
 robot's collision geoms). The drop height is realised by state initialisation: the
 pendulum starts at angle phi_0 = acos(1 - dh / L) away from the robot.
@@ -131,11 +131,21 @@ def compile_spec(spec: mujoco.MjSpec, path: Path) -> mujoco.MjModel:
         raise SceneError(f"scene file {path} does not compile: {err}") from err
 
 
-def _robot_surface_distance(model: mujoco.MjModel, origin: NDArray, direction: NDArray) -> float:
-    """Distance from `origin` (outside the robot) along -direction to the robot's surface."""
+def stance_data(model: mujoco.MjModel, stance: str) -> mujoco.MjData:
+    """MjData at the stance's keyframe (`coman.STANCE_KEYS`), forward kinematics done."""
+    if stance not in coman.STANCE_KEYS:
+        raise ConfigError(f"stance={stance!r}: allowed values are {', '.join(coman.STANCE_KEYS)}")
     data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.HOME_KEY).id)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.STANCE_KEYS[stance]).id)
     mujoco.mj_forward(model, data)
+    return data
+
+
+def _robot_surface_distance(
+    model: mujoco.MjModel, origin: NDArray, direction: NDArray, stance: str
+) -> float:
+    """Distance from `origin` (outside the robot) along -direction to the robot's surface."""
+    data = stance_data(model, stance)
     groups = np.zeros(6, dtype=np.uint8)
     groups[COLLISION_GROUP] = 1
     geomid = np.array([-1], dtype=np.int32)
@@ -145,27 +155,28 @@ def _robot_surface_distance(model: mujoco.MjModel, origin: NDArray, direction: N
     return float(dist)
 
 
-def home_com(model: mujoco.MjModel) -> NDArray[np.float64]:
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.HOME_KEY).id)
-    mujoco.mj_forward(model, data)
-    return data.subtree_com[model.body(coman.BASE_BODY).id].copy()
+def stance_com(model: mujoco.MjModel, stance: str) -> NDArray[np.float64]:
+    """The robot's CoM [m] standing in `stance`."""
+    return stance_data(model, stance).subtree_com[model.body(coman.BASE_BODY).id].copy()
 
 
 def build_pendulum_model(
-    config: PendulumConfig, scene_xml: Path = coman.SCENE_PENDULUM_XML
+    config: PendulumConfig,
+    scene_xml: Path = coman.SCENE_PENDULUM_XML,
+    stance: str = coman.DEFAULT_STANCE,
 ) -> tuple[mujoco.MjModel, PendulumGeometry]:
-    """Compile the pendulum scene for `config`; returns the model and its geometry."""
+    """Compile the pendulum scene for `config` with the robot in `stance`; returns the model
+    and its geometry (the ball at rest touches the robot at its CoM height in that stance)."""
     spec = load_spec(scene_xml)
     for kind, name in (("body", PIVOT_BODY), ("joint", PENDULUM_HINGE), ("geom", BALL_GEOM)):
         if getattr(spec, kind)(name) is None:
             raise SceneError(f"scene file {scene_xml} has no {kind} named {name!r}")
     base = compile_spec(spec, scene_xml)
-    com = home_com(base)
+    com = stance_com(base, stance)
     d = config.approach_direction
     far = 3.0  # start the ray well outside the robot [m]
     origin = com + far * d
-    surface = origin - _robot_surface_distance(base, origin, d) * d
+    surface = origin - _robot_surface_distance(base, origin, d, stance) * d
     rest = surface + (config.ball_radius_m + CONTACT_GAP_M) * d
     rest[2] = com[2]
     length = config.rod_length_m

@@ -168,7 +168,13 @@ class World:
         self,
         model: mujoco.MjModel,
         pendulum: pendulum_scene.PendulumGeometry | None = None,
+        stance: str = coman.DEFAULT_STANCE,
     ) -> None:
+        if stance not in coman.STANCE_KEYS:
+            raise ConfigError(
+                f"stance={stance!r}: allowed values are {', '.join(coman.STANCE_KEYS)}"
+            )
+        self.stance = stance
         self.model = model
         self.data = mujoco.MjData(model)
         self.pendulum = pendulum
@@ -245,10 +251,14 @@ class World:
 
     @classmethod
     def pendulum_impact(
-        cls, config: pendulum_scene.PendulumConfig, scene_xml=coman.SCENE_PENDULUM_XML
+        cls,
+        config: pendulum_scene.PendulumConfig,
+        scene_xml=coman.SCENE_PENDULUM_XML,
+        stance: str = coman.DEFAULT_STANCE,
     ) -> World:
-        model, geometry = pendulum_scene.build_pendulum_model(config, scene_xml)
-        return cls(model, geometry)
+        """The pendulum scene of `config` with the robot standing in `stance`."""
+        model, geometry = pendulum_scene.build_pendulum_model(config, scene_xml, stance)
+        return cls(model, geometry, stance)
 
     def _is_robot_body(self, body: int) -> bool:
         while body > 0:
@@ -259,12 +269,12 @@ class World:
 
     # --- lifecycle -------------------------------------------------------------------
     def reset(self, spring_preload: NDArray[np.float64] | None = None) -> None:
-        """Reset to the `home` keyframe; the ball held at its release angle.
+        """Reset to the stance's keyframe; the ball held at its release angle.
 
         spring_preload: (12,) link torques [N m] the SEA springs should carry at rest;
         rotors start at theta = q + tau / K so the robot does not sag at t = 0.
         """
-        key = self.model.key(coman.HOME_KEY).id
+        key = self.model.key(coman.STANCE_KEYS[self.stance]).id
         mujoco.mj_resetDataKeyframe(self.model, self.data, key)
         q = self.data.qpos[self._ix.link_qpos[: len(coman.SEA_JOINTS)]]
         theta = q.copy()

@@ -290,10 +290,15 @@
     <framequat name="imu_quat" objtype="site" objname="imu"/>
   </sensor>
 
-  <!-- home: double support, knees bent 0.3 rad, torso upright, CoM above the centre of the
-       support polygon (3 cm in front of the ankles), ankles at x = 0, soles on z = 0.
-       Rotors equal to their links (springs unloaded); World.reset preloads them. -->
+  <!-- Stances (optobal.robots.coman.STANCE_KEYS; docs/balance.md "Stances"). Rotors equal
+       their links (springs unloaded); World.reset preloads them. Ankles at x = 0, soles on z = 0.
+       centred: double support, knees bent 0.3 rad, torso upright, CoM above the centre of
+       the support polygon (3 cm in front of the ankles): the blind strategy of paper 003
+       sec. III-B (CoP equidistant from the polygon's edges).
+       zero: every joint 0 (paper 003 sec. V-A, "a fixed pose about the zero position"):
+       legs straight, CoM 1.4 mm ahead of the ankle axis, 0.07 m ahead of the heel. -->
   <keyframe>
-    <key name="home" qpos="0.026955 0 0.51136 1 0 0 0  -0.077267 -0.077267 0 0 0 0 0.3 0.3 -0.222733 -0.222733 0 0  -0.077267 -0.077267 0 0 0 0 0.3 0.3 -0.222733 -0.222733 0 0  0 0 0  0 0 0 -0.3 0  0 0 0 -0.3 0"/>
+    <key name="centred" qpos="0.026955 0 0.51136 1 0 0 0  -0.077267 -0.077267 0 0 0 0 0.3 0.3 -0.222733 -0.222733 0 0  -0.077267 -0.077267 0 0 0 0 0.3 0.3 -0.222733 -0.222733 0 0  0 0 0  0 0 0 -0.3 0  0 0 0 -0.3 0"/>
+    <key name="zero" qpos="0 0 0.517 1 0 0 0  0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0"/>
   </keyframe>
 </mujoco>

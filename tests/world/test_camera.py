@@ -100,7 +100,7 @@ def test_depth_noise_follows_the_sensor_model_and_is_seeded():
 def test_the_head_camera_sees_the_held_ball():
     model, geometry = build_pendulum_model(PendulumConfig(0.13))
     data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("centred").id)
     data.qpos[model.joint("pendulum_hinge").qposadr[0]] = geometry.release_angle_rad
     mujoco.mj_forward(model, data)
     cam = RGBDCamera(model, "head_rgbd")

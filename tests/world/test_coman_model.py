@@ -93,12 +93,29 @@ def test_head_camera_is_640x480_with_58_by_45_degree_field_of_view(model):
     assert fovy == pytest.approx(45.0) and fovx == pytest.approx(58.0, abs=0.5)
 
 
-def test_home_keyframe_stands_in_double_support_with_the_com_over_the_polygon_centre(model):
+def test_centred_stance_stands_in_double_support_with_the_com_over_the_polygon_centre(model):
     data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.HOME_KEY).id)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.STANCE_KEYS["centred"]).id)
     mujoco.mj_forward(model, data)
     soles = [data.site(coman.SOLE_SITE[s]).xpos for s in coman.SIDES]
     assert all(abs(p[2]) < 1e-4 for p in soles)
     centre = np.mean(soles, axis=0)
     com = data.subtree_com[model.body(coman.BASE_BODY).id]
     assert np.linalg.norm(com[:2] - centre[:2]) < 1e-3
+
+
+
+def test_zero_stance_has_every_joint_at_zero_and_the_com_over_the_ankle_line(model):
+    # paper 003 sec. V-A: the fixed-gain robots stand "in a fixed pose about the zero position"
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.STANCE_KEYS["zero"]).id)
+    mujoco.mj_forward(model, data)
+    for name in coman.LINK_JOINTS:
+        assert data.qpos[model.joint(name).qposadr[0]] == 0.0, name
+    soles = [data.site(coman.SOLE_SITE[s]).xpos for s in coman.SIDES]
+    assert all(abs(p[2]) < 1e-4 for p in soles)
+    ankles = [data.site(coman.ANKLE_FT_SITE[s]).xpos for s in coman.SIDES]
+    com = data.subtree_com[model.body(coman.BASE_BODY).id]
+    assert abs(com[0] - np.mean(ankles, axis=0)[0]) < 0.005  # within 5 mm of the ankle line
+    heel = np.mean(ankles, axis=0)[0] - coman.HEEL_FROM_ANKLE
+    assert com[0] - heel == pytest.approx(0.071, abs=0.002)  # the backward margin

@@ -17,7 +17,7 @@ COMAN_SCENES = sorted((SCENES_DIR / "coman").glob("*.xml"))
 def test_coman_scene_compiles_and_steps_with_bounded_control_without_warnings(path: Path):
     model = mujoco.MjModel.from_xml_path(str(path))
     data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("centred").id)
     rng = np.random.default_rng(0)
     lo, hi = model.actuator_ctrlrange[:, 0], model.actuator_ctrlrange[:, 1]
     home_ctrl = np.clip(data.qpos[model.actuator_trnid[:, 0]] * 0, lo, hi)

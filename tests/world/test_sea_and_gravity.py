@@ -55,7 +55,7 @@ def test_eq5_holds_q_d_in_equilibrium_with_motor_side_gravity_compensation():
 
 
 def _random_configuration(model, data, rng):
-    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.HOME_KEY).id)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.STANCE_KEYS["centred"]).id)
     data.qpos[:3] += rng.uniform(-0.2, 0.2, 3)
     quat = rng.normal(size=4)
     data.qpos[3:7] = quat / np.linalg.norm(quat)
@@ -103,7 +103,7 @@ def test_gravity_derivative_matches_finite_differences(pin_model):
 def test_contact_consistent_gravity_balances_the_robot_on_both_soles(pin_model):
     model = mujoco.MjModel.from_xml_path(str(coman.ROBOT_XML))
     data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.HOME_KEY).id)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(coman.STANCE_KEYS["centred"]).id)
     q_links = np.array([data.qpos[model.joint(n).qposadr[0]] for n in coman.LINK_JOINTS])
     q = pin_model.configuration(data.qpos[:3], data.qpos[3:7], q_links)
     tau = pin_model.contact_consistent_gravity(q)
