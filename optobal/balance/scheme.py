@@ -389,6 +389,8 @@ class OpticalImpedanceController(BalanceController):
         self._tau_max_norm = float(np.linalg.norm(self._tau_max_drive))  # ||tau_m||
         self._rotor_inertia_norm = float(self._rotor_inertia_drive.max())  # ||J||, diagonal
         self._v_prev: float | None = None
+        #: when the stiffness first dropped to k_P,min (eq. 24-25) [s]; NaN: never
+        self.k_min_reached_s = math.nan
         self._set_reference(self.ds.home, state)
         self._next_tick = -math.inf
         self._next_energy = -math.inf
@@ -448,6 +450,10 @@ class OpticalImpedanceController(BalanceController):
             return
         if estimate is None:
             self.supervisor.on_threat(time_s, None)
+            return
+        if not self.supervisor.predicts:  # after the impact: no prediction needed
+            self.telemetry_now.t_b_s = math.inf
+            self.supervisor.on_threat(time_s, Threat(math.inf, math.inf, False))
             return
         g = self.geometry
         reaches = path_threat(
@@ -645,6 +651,8 @@ class OpticalImpedanceController(BalanceController):
         sup = self.supervisor
         if sup.stiffness is Stiffness.LOW:
             self.k_scalar = self.k_scalar_min  # lowering never injects energy (eq. 10)
+            if math.isnan(self.k_min_reached_s):
+                self.k_min_reached_s = state.time_s
         elif sup.stiffness is Stiffness.NOMINAL:
             self.k_scalar = (
                 self.k_scalar_nominal

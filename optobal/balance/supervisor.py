@@ -124,6 +124,12 @@ class Supervisor:
         self.transitions.append(Transition(time_s, self.mode, target, cause))
         self.mode = target
 
+    @property
+    def predicts(self) -> bool:
+        """Whether a threat's time to impact can still matter: before the impact (IDLE
+        to BRACED). From ABSORBING on, `on_threat` only notes that an estimate came."""
+        return self.mode in (Mode.IDLE, Mode.TRACKING, Mode.LEANING, Mode.BRACED)
+
     def on_threat(self, time_s: float, threat: Threat | None) -> None:
         """One ball estimate (vision or oracle) was delivered at `time_s`; None = no ball."""
         if not self.vision or self.blind_fallback:

@@ -1,7 +1,9 @@
 """The perception front end of a run: camera frames -> (delayed) ball estimates.
 
 Vision renders the head camera and runs `perception.PerceptionPipeline`; the oracle
-delivers the true ball state at the same frame times. Either way an estimate made from
+delivers the true ball state at the same frame times, as a pendulum estimate with the true
+pivot (so the scheme predicts its impact along the true swing, as vision's pendulum filter
+does along the estimated one). Either way an estimate made from
 the frame captured at t reaches the controller at t + latency (`Scenario.latency_s`).
 
 Rendering on a second thread
@@ -34,6 +36,7 @@ import numpy as np
 
 from optobal.robots import coman
 from optobal.sim.world import World
+from perception.pendulum import PendulumBallEstimate, pendulum_acceleration
 
 #: Slack when comparing a delivery time with the tick's time [s] (float sums of 1 ms).
 _TIME_EPS_S = 1e-9
@@ -82,7 +85,7 @@ class PerceptionFrontEnd:
         self.render_s = 0.0
         self.wait_s = 0.0  # main-thread time spent waiting for the worker
         self.estimates: list[tuple[float, object]] = []  # (stamp, estimate) for scoring
-        self._prev_truth: tuple[float, np.ndarray] | None = None
+        self._gravity = float(-world.model.opt.gravity[2])
         self.camera = None
         self.overlap = bool(overlap and camera)
         self._executor: ThreadPoolExecutor | None = None
@@ -134,18 +137,21 @@ class PerceptionFrontEnd:
             self._finish()
 
     def _oracle(self, t: float, released: bool) -> None:
-        """The true state, acceleration by differences of the true velocity."""
+        """The true state: position, velocity, the pivot, and the swing's acceleration."""
         ball = self.world.ball()
-        acc = np.zeros(3)
-        if self._prev_truth is not None and t > self._prev_truth[0]:
-            acc = (ball.velocity - self._prev_truth[1]) / (t - self._prev_truth[0])
-        self._prev_truth = (t, ball.velocity.copy())
         estimate = None
         if released:
-            from perception.tracker import BallEstimate
-
-            estimate = BallEstimate(
-                ball.position.copy(), ball.velocity.copy(), acc, np.eye(9) * 1e-8, t, self.frames
+            x = np.concatenate([ball.position, ball.velocity, self.world.pendulum.pivot_world])
+            estimate = PendulumBallEstimate(
+                x[:3].copy(),
+                x[3:6].copy(),
+                pendulum_acceleration(x[None], self._gravity)[0],
+                np.eye(9) * 1e-8,
+                t,
+                self.frames,
+                pivot=x[6:].copy(),
+                state_covariance=np.eye(9) * 1e-8,
+                gravity_mps2=self._gravity,
             )
             if self.recorder is not None:
                 self.recorder.on_estimate(t, estimate)
