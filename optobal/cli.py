@@ -10,7 +10,16 @@ from pathlib import Path
 from optobal.errors import OptobalError
 from optobal.experiments.controllers import CONTROLLERS
 from optobal.experiments.recording import add_cli_commands as add_recording_commands
-from optobal.experiments.scenario import ESTIMATORS, LEVELS, Scenario, level_drop_height
+from optobal.experiments.scenario import (
+    DEFAULT_PRESET,
+    ESTIMATORS,
+    LEVELS,
+    PENDULUM_PRESETS,
+    READINGS,
+    STANCES,
+    Scenario,
+)
+from optobal.robots import coman
 
 DEFAULT_LEVEL = "moderate"
 
@@ -38,14 +47,35 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
         help="release height of the ball above its lowest point [m]",
     )
     p.add_argument(
-        "--ball-mass",
-        type=_positive("--ball-mass"),
-        default=6.0,
-        metavar="KG",
-        help="ball mass [kg] (default 6; the Dysturbance impactor is 3.5)",
+        "--reading",
+        choices=list(READINGS),
+        default=Scenario.reading,
+        help="which reading of paper 003's heights --level means: A, 68 cm is the impact "
+        "height (drops 0.05-0.21 m, default); B, the heights are above the floor and the "
+        "impact is at the model's CoM (drops 0.19-0.35 m)",
     )
-    p.add_argument("--ball-radius", type=_positive("--ball-radius"), default=0.1, metavar="M")
-    p.add_argument("--rod-length", type=_positive("--rod-length"), default=1.0, metavar="M")
+    p.add_argument(
+        "--preset",
+        choices=list(PENDULUM_PRESETS),
+        default=DEFAULT_PRESET,
+        help="the pendulum (rod, ball): "
+        + "; ".join(f"{k}: {v.about}" for k, v in PENDULUM_PRESETS.items())
+        + f" (default {DEFAULT_PRESET}); --ball-mass, --ball-radius, --rod-length override it",
+    )
+    p.add_argument("--ball-mass", type=_positive("--ball-mass"), metavar="KG",
+                   help="ball mass [kg] (default: the preset's)")
+    p.add_argument("--ball-radius", type=_positive("--ball-radius"), metavar="M",
+                   help="ball radius [m] (default: the preset's)")
+    p.add_argument("--rod-length", type=_positive("--rod-length"), metavar="M",
+                   help="rod length, pivot to ball centre [m] (default: the preset's)")
+    p.add_argument(
+        "--stance",
+        choices=list(STANCES),
+        default=Scenario.stance,
+        help="where the robot stands: paper (default; fixed gains and the scheme at zero, "
+        "blind centred, as in paper 003), zero (every joint 0) or centred (CoM over the "
+        "middle of the soles) for every controller",
+    )
     p.add_argument(
         "--azimuth",
         type=float,
@@ -71,10 +101,14 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
 
 
 def scenario_from_args(args: argparse.Namespace) -> Scenario:
+    preset = PENDULUM_PRESETS[args.preset].fields()
+    given = dict(
+        ball_mass_kg=args.ball_mass, ball_radius_m=args.ball_radius, rod_length_m=args.rod_length
+    )
     common = dict(
-        ball_mass_kg=args.ball_mass,
-        ball_radius_m=args.ball_radius,
-        rod_length_m=args.rod_length,
+        **{k: preset[k] if v is None else v for k, v in given.items()},
+        stance=args.stance,
+        reading=args.reading,
         azimuth_deg=args.azimuth,
         seed=args.seed,
         duration_s=args.duration,
@@ -87,10 +121,7 @@ def scenario_from_args(args: argparse.Namespace) -> Scenario:
     )
     if args.drop_height is not None:
         return Scenario(controller=args.controller, drop_height_m=args.drop_height, **common)
-    level = args.level or DEFAULT_LEVEL
-    return Scenario(
-        controller=args.controller, drop_height_m=level_drop_height(level), level=level, **common
-    )
+    return Scenario.at_level(args.controller, args.level or DEFAULT_LEVEL, **common)
 
 
 def cmd_impact(args: argparse.Namespace) -> int:
@@ -109,15 +140,17 @@ def cmd_impact(args: argparse.Namespace) -> int:
 def cmd_calibrate(args: argparse.Namespace) -> int:
     from optobal.experiments.calibration import TresTable
 
-    table = TresTable(Path(args.scene)) if args.scene else TresTable()
-    for azimuth in args.azimuth:
-        entry = table.calibrate(azimuth)
-        pairs = ", ".join(
-            f"{d * 100:.0f} cm: {'unreachable' if t is None else f'{t:.3f} s'}"
-            for d, t in zip(entry["distances_m"], entry["t_res_s"], strict=True)
-        )
-        print(f"t_res toward {azimuth:g} deg: {pairs}")
-    print(f"cache: {table.path}")
+    scene = Path(args.scene) if args.scene else coman.SCENE_PENDULUM_XML
+    for stance in args.stance:
+        table = TresTable(scene, stance=stance)
+        for azimuth in args.azimuth:
+            entry = table.calibrate(azimuth)
+            pairs = ", ".join(
+                f"{d * 100:.0f} cm: {'unreachable' if t is None else f'{t:.3f} s'}"
+                for d, t in zip(entry["distances_m"], entry["t_res_s"], strict=True)
+            )
+            print(f"t_res standing {stance}, toward {azimuth:g} deg: {pairs}")
+        print(f"cache: {table.path}")
     return 0
 
 
@@ -151,6 +184,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--azimuth", type=float, nargs="+", default=[0.0], metavar="DEG",
                    help="lean directions to calibrate (default 0 = toward a frontal ball)")
     p.add_argument("--scene", type=str, default=None, metavar="XML")
+    p.add_argument("--stance", choices=list(coman.STANCE_KEYS), nargs="+",
+                   default=list(coman.STANCE_KEYS),
+                   help="stances to calibrate (default all: the scheme leans from each)")
     p.set_defaults(func=cmd_calibrate)
     add_recording_commands(sub)  # record, replay
     from optobal.experiments import compare, report, sweep

@@ -6,7 +6,8 @@ CoM (distances along a direction) the scheme's controller, standing at rest with
 nominal gains, is switched to the lean posture and the time until its CoM and its capture
 point are within the supervisor's `lean_reached_m` of the target (`lean_error`) is
 measured. Results are cached as JSON keyed
-by a hash of the robot file, the scene file and the gains, one entry per direction, in
+by a hash of the robot file, the scene file, the stance and the gains, one entry per
+direction, in
 ``$OPTOBAL_CACHE_DIR`` (default ``~/.cache/optobal``). A missing entry is calibrated on
 demand when allowed (it takes a few seconds per direction), otherwise a clear error says
 how to make it; a cache written for another robot file, scene or gains is reported stale.
@@ -36,10 +37,12 @@ from optobal.sim.world import World
 
 log = logging.getLogger(__name__)
 
-CALIBRATION_VERSION = 3  # 2: reached = CoM and capture point within the tolerance; 3: 1-5 cm
-#: Lean distances calibrated per direction [m]: up to the largest lean the scheme asks for
-#: standing centred (toe 0.10 m ahead of the CoM less the 0.02 m lean margin = 0.08 m).
-DISTANCES_M = (0.01, 0.02, 0.03, 0.05, 0.08)
+#: 2: reached = CoM and capture point within the tolerance; 3: 1-8 cm; 4: per stance, 1-11 cm
+CALIBRATION_VERSION = 4
+#: Lean distances calibrated per direction [m]: up to the largest lean the scheme asks for,
+#: the toe less the 0.02 m lean margin: 0.08 m standing centred (toe 0.10 m ahead of the
+#: CoM), 0.11 m at the zero stance (toe 0.13 m ahead).
+DISTANCES_M = (0.01, 0.02, 0.03, 0.05, 0.08, 0.11)
 SETTLE_S = 0.2  # at rest before the lean starts [s]
 TIMEOUT_S = 2.0  # a lean not reached by then counts as unreachable (inf) [s]
 
@@ -52,13 +55,17 @@ def cache_dir() -> Path:
     return Path(os.environ.get("OPTOBAL_CACHE_DIR", Path.home() / ".cache" / "optobal"))
 
 
-def calibration_key(scene_xml: Path, config: SchemeConfig, supervisor: SupervisorConfig) -> str:
+def calibration_key(
+    scene_xml: Path, config: SchemeConfig, supervisor: SupervisorConfig, stance: str
+) -> str:
     h = hashlib.sha256()
     for path in (coman.ROBOT_XML, Path(scene_xml)):
         h.update(Path(path).read_bytes())
     h.update(
         json.dumps(
-            [asdict(config), asdict(supervisor), CALIBRATION_VERSION], sort_keys=True, default=str
+            [asdict(config), asdict(supervisor), stance, CALIBRATION_VERSION],
+            sort_keys=True,
+            default=str,
         ).encode()
     )
     return h.hexdigest()[:16]
@@ -69,12 +76,13 @@ def measure_t_res(
     scene_xml: Path,
     config: SchemeConfig,
     supervisor: SupervisorConfig,
+    stance: str = coman.DEFAULT_STANCE,
 ) -> float:
     """Seconds from the reference switch until the CoM is within `lean_reached_m` of home +
-    displacement (inf when not within TIMEOUT_S)."""
+    displacement (inf when not within TIMEOUT_S), standing in `stance`."""
     from optobal.experiments.runner import robot_model
 
-    world = World.pendulum_impact(PendulumConfig(0.05), scene_xml)
+    world = World.pendulum_impact(PendulumConfig(0.05), scene_xml, stance)
     controller = OpticalImpedanceController(
         "calibration", vision=False, config=config, supervisor_config=supervisor
     )
@@ -107,12 +115,14 @@ class TresTable:
         config: SchemeConfig | None = None,
         supervisor: SupervisorConfig | None = None,
         auto: bool = True,
+        stance: str = coman.DEFAULT_STANCE,
     ) -> None:
         self.scene_xml = Path(scene_xml)
         self.config = config or SchemeConfig()
         self.supervisor = supervisor or SupervisorConfig()
         self.auto = auto
-        self.key = calibration_key(self.scene_xml, self.config, self.supervisor)
+        self.stance = stance
+        self.key = calibration_key(self.scene_xml, self.config, self.supervisor, stance)
         self.path = cache_dir() / f"tres-coman-{self.key}.json"
         self.entries: dict[str, dict] = {}
         if self.path.is_file():
@@ -129,7 +139,7 @@ class TresTable:
         a = math.radians(float(key))
         unit = np.array([math.cos(a), math.sin(a)])
         t = [
-            measure_t_res(dist * unit, self.scene_xml, self.config, self.supervisor)
+            measure_t_res(dist * unit, self.scene_xml, self.config, self.supervisor, self.stance)
             for dist in DISTANCES_M
         ]
         self.entries[key] = {
@@ -144,6 +154,7 @@ class TresTable:
                 "version": CALIBRATION_VERSION,
                 "robot": str(coman.ROBOT_XML),
                 "scene": str(self.scene_xml),
+                "stance": self.stance,
                 "directions": self.entries,
             },
         )

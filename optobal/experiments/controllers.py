@@ -5,6 +5,7 @@ from __future__ import annotations
 from optobal.balance.fixed_gain import fixed_high, fixed_low
 from optobal.control.base import BalanceController
 from optobal.errors import ConfigError
+from optobal.robots import coman
 
 #: name -> what it is (paper 003 section V and DESIGN.md "The balance scheme")
 CONTROLLERS: dict[str, str] = {
@@ -19,7 +20,11 @@ NEEDS_CAMERA = ("vision",)
 NEEDS_ESTIMATES = ("vision", "oracle")
 
 
-def make_controller(name: str, scene_xml=None, auto_calibrate: bool = True) -> BalanceController:
+def make_controller(
+    name: str, scene_xml=None, auto_calibrate: bool = True, stance: str = coman.DEFAULT_STANCE
+) -> BalanceController:
+    """The controller `name`; the scheme's t_res table is the one of `scene_xml` and `stance`
+    (the robot's stance decides how long a lean takes)."""
     if name not in CONTROLLERS:
         raise ConfigError(f"controller={name!r}: allowed values are {', '.join(CONTROLLERS)}")
     if name == "fixed-high":
@@ -32,7 +37,5 @@ def make_controller(name: str, scene_xml=None, auto_calibrate: bool = True) -> B
         return OpticalImpedanceController("blind", vision=False)
     from optobal.experiments.calibration import TresTable
 
-    table = (
-        TresTable(scene_xml, auto=auto_calibrate) if scene_xml else TresTable(auto=auto_calibrate)
-    )
+    table = TresTable(scene_xml or coman.SCENE_PENDULUM_XML, auto=auto_calibrate, stance=stance)
     return OpticalImpedanceController(name, vision=True, t_res=table)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from optobal.balance.supervisor import Mode
 from optobal.errors import ConfigError
 from optobal.experiments.output import prepare_out_dir, write_json_atomic
 from optobal.experiments.runner import RunResult, run_impact
@@ -29,9 +30,15 @@ def scheme_summary(result: RunResult) -> dict | None:
         i = min(i, len(result.trace.time_s) - 1)
         lean_error = float(np.linalg.norm(result.trace.com[i, :2] - ctl.lean_target_xy))
     home = ctl.ds.home.com[:2]
+    braced = [t.time_s for t in sup.transitions if t.target is Mode.BRACED]
     return {
         "trigger_time_s": sup.trigger_time_s,
         "lead_before_impact_s": impact - sup.trigger_time_s,
+        # the lean reached (LEANING -> BRACED, within lean_reached_m) before the contact
+        "lean_reached_before_impact": bool(braced and braced[0] < impact),
+        # k_P,min (eq. 24-25) first reached, and how long before the impact (< 0: after)
+        "k_p_min_time_s": ctl.k_min_reached_s,
+        "k_p_min_before_impact_s": impact - ctl.k_min_reached_s,
         "lean_target_offset_m": (
             float(np.linalg.norm(ctl.lean_target_xy - home))
             if ctl.lean_target_xy is not None
@@ -71,7 +78,9 @@ def summary_line(result: RunResult) -> str:
         extra += f" | K_P (N m/rad): {modes}"
     return (
         f"{s.controller} {name} (drop {s.drop_height_m:.3f} m, ball {s.ball_mass_kg:g} kg, "
-        f"azimuth {s.azimuth_deg:g} deg, seed {s.seed}): {result.verdict.outcome.value} "
+        f"rod {s.rod_length_m:g} m from {result.pivot_height_m:.2f} m, stance "
+        f"{s.robot_stance}, azimuth {s.azimuth_deg:g} deg, seed {s.seed}): "
+        f"{result.verdict.outcome.value} "
         f"[{result.verdict.reason}] | impact speed {m.impact_speed_mps:.2f} m/s, "
         f"peak CoP excursion {m.peak_cop_excursion:.2f} of the polygon half-length, "
         f"peak CoM displacement {m.peak_com_displacement_m:.3f} m | "

@@ -305,7 +305,7 @@ def coman_scenario(partial: dict) -> dict:
     d = dict(partial)
     d.setdefault("robot", "coman")
     if d.get("drop_height_m") is None and d.get("level") is not None:
-        d["drop_height_m"] = level_drop_height(str(d["level"]))
+        d["drop_height_m"] = level_drop_height(str(d["level"]), str(d.get("reading", "A")))
     for name in ("controller", "drop_height_m"):
         if d.get(name) is None:
             raise ConfigError(f"{name}: required for robot 'coman' (give a level or a drop height)")
@@ -329,6 +329,8 @@ def coman_prepare(scenarios: Sequence[dict]) -> None:
     No GL context is created here: each worker creates its own. Calibrates t_res for the
     lean directions the vision/oracle runs need (no GL: calibration is blind)."""
     from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
+    from optobal.experiments.scenario import Scenario
+    from optobal.robots import coman
 
     if any(s.get("controller") in NEEDS_CAMERA for s in scenarios):
         from optobal.sim.gl import select_backend
@@ -336,16 +338,15 @@ def coman_prepare(scenarios: Sequence[dict]) -> None:
         select_backend()
     # t_res calibration once here, not concurrently in every worker (each direction once)
     wanted = {
-        (s.get("scene"), float(s.get("azimuth_deg", 0.0)))
+        (s.get("scene"), Scenario.from_dict(s).robot_stance, float(s.get("azimuth_deg", 0.0)))
         for s in scenarios
         if s.get("controller") in NEEDS_ESTIMATES
     }
     if wanted:
         from optobal.experiments.calibration import TresTable
 
-        for scene, azimuth in sorted(wanted, key=str):
-            table = TresTable(scene) if scene else TresTable()
-            table.entry(azimuth)
+        for scene, stance, azimuth in sorted(wanted, key=str):
+            TresTable(scene or coman.SCENE_PENDULUM_XML, stance=stance).entry(azimuth)
 
 
 def coman_run(scenario: dict) -> dict:

@@ -21,6 +21,7 @@ class Trace:
     motor_torque: NDArray[np.float64]  # (T, 12) [N m]
     saturated: NDArray[np.bool_]  # (T,) any motor at its limit
     k_p_mean: NDArray[np.float64]  # (T,) mean motor stiffness [N m/rad]
+    sole_tilt: NDArray[np.float64]  # (T,) the larger of the two soles' tilts [rad]
 
 
 @dataclass(frozen=True)
@@ -32,6 +33,7 @@ class Metrics:
     settling_time_s: float  # after impact, until the CoM speed stays below 2 cm/s (NaN: never)
     peak_motor_torque_nm: float
     saturation_time_s: float  # time with at least one motor saturated
+    peak_sole_tilt_rad: float  # max sole tilt from horizontal after release [rad]
 
     def to_dict(self) -> dict[str, float]:
         return {k: float(v) for k, v in asdict(self).items()}
@@ -84,4 +86,5 @@ def compute_metrics(
         settling_time_s=settling,
         peak_motor_torque_nm=float(np.max(np.abs(trace.motor_torque))) if len(t) else 0.0,
         saturation_time_s=float(np.count_nonzero(trace.saturated) * dt),
+        peak_sole_tilt_rad=float(np.max(trace.sole_tilt[after])) if after.any() else 0.0,
     )

@@ -48,6 +48,7 @@ class RunResult:
     polygon_center: NDArray[np.float64]  # (2,)
     polygon_half_length_m: float
     approach_direction: NDArray[np.float64]  # (3,)
+    pivot_height_m: float  # the pendulum's pivot above the floor (its ceiling) [m]
     wall_time_s: float
     controller: object = None  # the BalanceController after the run (logs, telemetry)
     perception: object = None  # the perception front end (vision/oracle), else None
@@ -61,6 +62,8 @@ class RunResult:
             "outcome_time_s": self.verdict.time_s,
             "release_time_s": self.release_time_s,
             "release_drop_height_m": self.release_drop_height_m,
+            "stance": self.scenario.robot_stance,
+            "pivot_height_m": self.pivot_height_m,
             "metrics": self.metrics.to_dict(),
             "wall_time_s": self.wall_time_s,
             "sim_time_s": float(self.trace.time_s[-1]) if len(self.trace.time_s) else 0.0,
@@ -106,9 +109,11 @@ def run_impact(
     drop = min(max(drop, 1e-3), scenario.rod_length_m)
     release_time = scenario.hold_s + float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
     pendulum = dataclasses.replace(scenario.pendulum, drop_height_m=drop)
-    world = World.pendulum_impact(pendulum, scenario.scene_path)
+    world = World.pendulum_impact(pendulum, scenario.scene_path, scenario.robot_stance)
     model = robot_model(scenario.robot)
-    controller = make_controller(scenario.controller, scenario.scene_path, auto_calibrate)
+    controller = make_controller(
+        scenario.controller, scenario.scene_path, auto_calibrate, scenario.robot_stance
+    )
     if isinstance(controller, OpticalImpedanceController):
         g = world.pendulum
         controller.configure(
@@ -145,6 +150,7 @@ def run_impact(
     rows_tau = np.zeros((n_rows, 12))
     rows_sat = np.zeros(n_rows, dtype=bool)
     rows_kp = np.zeros(n_rows)
+    rows_tilt = np.zeros(n_rows)
 
     detector: OutcomeDetector | None = None
     polygon = np.zeros((0, 2))
@@ -181,6 +187,7 @@ def run_impact(
                 if ref is not mean_ref:
                     mean_ref, k_p_mean = ref, float(np.mean(ref.k_p))
                 rows_kp[n] = k_p_mean
+                rows_tilt[n] = max(state.foot_tilt_rad.values())
                 n += 1
                 if recorder is not None:
                     recorder.on_tick(
@@ -223,6 +230,7 @@ def run_impact(
         motor_torque=rows_tau[:n],
         saturated=rows_sat[:n],
         k_p_mean=rows_kp[:n],
+        sole_tilt=rows_tilt[:n],
     )
     if polygon.size == 0:
         polygon = np.array(world.state().support_polygon)
@@ -240,6 +248,7 @@ def run_impact(
         polygon_center=center,
         polygon_half_length_m=half,
         approach_direction=direction,
+        pivot_height_m=float(world.pendulum.pivot_world[2]),
         wall_time_s=time.perf_counter() - wall0,
         controller=controller,
         perception=perception,

@@ -7,23 +7,101 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from optobal.errors import ConfigError
+from optobal.experiments.controllers import CONTROLLERS
 from optobal.experiments.identity import ScenarioIdentity
 from optobal.robots import coman
 from optobal.sim.scene import PendulumConfig
 
-#: Paper 003 section V: releases at 73, 77, 81, 85, 89 cm for an impact at ~68 cm,
-#: i.e. drop heights of 5 to 21 cm in 4 cm steps (impact speeds 0.99 to 2.03 m/s).
-LEVELS: dict[str, float] = {
-    "low": 0.05,
-    "low-moderate": 0.09,
-    "moderate": 0.13,
-    "high-moderate": 0.17,
-    "high": 0.21,
+#: Paper 003 sec. V-A: "ball heights of 73, 77, 81, 85, 89 cm" for an impact "at the robot's
+#: CoM (at approximately 68 cm)". Two readings (docs/balance.md, "The two readings of sec. V-A"):
+#: A: 68 cm is the impact height, the drops are 5 to 21 cm (impact speeds 0.99-2.03 m/s);
+#: B: the heights are the ball's above the floor and the impact is at our model's CoM,
+#: ~0.54 m (0.538 centred, 0.543 at zero), so the drops are 19 to 35 cm (1.93-2.62 m/s).
+LEVEL_NAMES = ("low", "low-moderate", "moderate", "high-moderate", "high")
+PAPER_RELEASE_HEIGHTS_M = (0.73, 0.77, 0.81, 0.85, 0.89)
+PAPER_IMPACT_HEIGHT_M = 0.68
+MODEL_IMPACT_HEIGHT_M = 0.54
+READINGS: dict[str, float] = {"A": PAPER_IMPACT_HEIGHT_M, "B": MODEL_IMPACT_HEIGHT_M}
+LEVELS_BY_READING: dict[str, dict[str, float]] = {
+    reading: {
+        name: round(h - impact, 3)
+        for name, h in zip(LEVEL_NAMES, PAPER_RELEASE_HEIGHTS_M, strict=True)
+    }
+    for reading, impact in READINGS.items()
 }
+#: Reading A's drop heights by level: the default (0.05, 0.09, 0.13, 0.17, 0.21 m).
+LEVELS: dict[str, float] = LEVELS_BY_READING["A"]
 ROBOTS = ("coman",)
-#: Ball variants: the default 6 kg (DESIGN.md: the five levels straddle the limit of a robot
-#: standing centred) and the 3.5 kg impactor of the Eurobench "Dysturbance" testbed.
-BALL_MASSES_KG = {"default": 6.0, "dysturbance": 3.5}
+
+#: Where each controller stands with `stance="paper"` (docs/balance.md, "Stances", quotes
+#: the lines): the fixed-gain robots "in a fixed pose about the zero position" (sec. V-A,
+#: Fig. 6-7); the scheme from the same pose, leaning when triggered (sec. V-A, Fig. 8);
+#: blind balancing with its CoP "equidistant from both of the support polygon's edges"
+#: (sec. III-B).
+PAPER_STANCE: dict[str, str] = {
+    "vision": "zero",
+    "oracle": "zero",
+    "blind": "centred",
+    "fixed-high": "zero",
+    "fixed-low": "zero",
+}
+#: `stance` values: "paper" (per controller, above) or one of the robot's stances for all.
+STANCES = ("paper", *coman.STANCE_KEYS)
+
+
+@dataclass(frozen=True)
+class PendulumPreset:
+    """A named pendulum: rod, ball, and why (`PENDULUM_PRESETS`)."""
+
+    rod_length_m: float
+    ball_mass_kg: float
+    ball_radius_m: float
+    about: str
+
+    def fields(self) -> dict[str, float]:
+        """The Scenario fields this preset sets."""
+        return {
+            "rod_length_m": self.rod_length_m,
+            "ball_mass_kg": self.ball_mass_kg,
+            "ball_radius_m": self.ball_radius_m,
+        }
+
+
+#: Ceiling height of the paper's lab [m]: "a ball pendulum attached to the lab's ceiling"
+#: (sec. V-A) gives no height; 2.5 m is the usual minimum clear height of a laboratory or
+#: work room (the issue's 2.5-2.6 m), and with the ball at the robot's CoM (~0.54 m) the rod
+#: is 2.0 m: the pivot is reported with every run (2.54 m).
+PAPER_CEILING_HEIGHT_M = 2.54
+PAPER_ROD_LENGTH_M = 2.0
+#: The paper preset's ball [kg]: the smallest mass on a 0.5 kg grid at which fixed-high,
+#: standing at `zero`, falls at the low level in the majority of 5 seeds (the paper's own
+#: constraint: fixed gains fall "even at low magnitude impacts"), with the 2.0 m rod and
+#: reading A. Chosen by `scripts/reproduce_paper003.py`'s map (docs/results_paper003.md
+#: shows the map and checks this value against it); never by the scheme's success.
+PAPER_BALL_MASS_KG = 10.0
+PENDULUM_PRESETS: dict[str, PendulumPreset] = {
+    "paper": PendulumPreset(
+        PAPER_ROD_LENGTH_M,
+        PAPER_BALL_MASS_KG,
+        0.1,
+        "paper 003 sec. V-A: a ceiling pivot (2.54 m), rod 2.0 m, the smallest ball that "
+        "fells fixed-high at the low level",
+    ),
+    "dysturbance": PendulumPreset(
+        1.0, 3.5, 0.1, "the Eurobench Dysturbance pendulum impactor: rod 1.0 m, 3.5 kg"
+    ),
+    "rod1m-6kg": PendulumPreset(
+        1.0, 6.0, 0.1, "optobal's first default: rod 1.0 m, 6 kg (docs/results_paper003.md)"
+    ),
+}
+DEFAULT_PRESET = "paper"
+#: optobal's first default scenario (before the paper preset): rod 1 m, 6 kg, every
+#: controller centred. Kept for comparison (docs/results_paper003.md's last section).
+PREVIOUS_DEFAULT: dict[str, float | str] = {
+    **PENDULUM_PRESETS["rod1m-6kg"].fields(),
+    "stance": "centred",
+}
+
 #: Seeded release variability: a hand-released pendulum repeats its height to a few mm
 #: (sigma 2 mm) and the release falls anywhere in a camera frame period (40 ms).
 RELEASE_HEIGHT_SIGMA_M = 0.002
@@ -34,11 +112,22 @@ RELEASE_PHASE_MAX_S = 0.040
 ESTIMATORS = ("kf", "finite-diff", "pendulum")
 
 
-def level_drop_height(level: str) -> float:
+def level_drop_height(level: str, reading: str = "A") -> float:
+    """The drop height [m] of a paper level under a reading of sec. V-A."""
+    if reading not in LEVELS_BY_READING:
+        raise ConfigError(f"reading={reading!r}: allowed values are {', '.join(READINGS)}")
     try:
-        return LEVELS[level]
+        return LEVELS_BY_READING[reading][level]
     except KeyError:
         raise ConfigError(f"level={level!r}: allowed values are {', '.join(LEVELS)}") from None
+
+
+def preset_of(scenario: Scenario) -> str | None:
+    """The name of the pendulum preset `scenario`'s rod and ball match, if any."""
+    for name, preset in PENDULUM_PRESETS.items():
+        if all(getattr(scenario, k) == v for k, v in preset.fields().items()):
+            return name
+    return None
 
 
 @dataclass(frozen=True)
@@ -53,9 +142,9 @@ class Scenario(ScenarioIdentity):
     controller: str
     drop_height_m: float
     robot: str = "coman"
-    ball_mass_kg: float = BALL_MASSES_KG["default"]
-    ball_radius_m: float = 0.1
-    rod_length_m: float = 1.0
+    ball_mass_kg: float = PENDULUM_PRESETS[DEFAULT_PRESET].ball_mass_kg
+    ball_radius_m: float = PENDULUM_PRESETS[DEFAULT_PRESET].ball_radius_m
+    rod_length_m: float = PENDULUM_PRESETS[DEFAULT_PRESET].rod_length_m
     azimuth_deg: float = 0.0
     seed: int = 0
     hold_s: float = 0.5
@@ -72,20 +161,38 @@ class Scenario(ScenarioIdentity):
     #: the controller knows its mass, and it predicts t_B within ~3 ms at 0.3 s to go
     #: where constant acceleration errs by 30-47 ms (docs/perception.md).
     estimator: str = "pendulum"
+    #: Where the robot stands: "paper" (each controller where paper 003 puts it,
+    #: `PAPER_STANCE`), or "zero" / "centred" for every controller (`coman.STANCE_KEYS`).
+    stance: str = "paper"
+    #: Which reading of sec. V-A's heights `level` refers to (`LEVELS_BY_READING`).
+    reading: str = "A"
 
     def __post_init__(self) -> None:
         if self.robot not in ROBOTS:
             raise ConfigError(f"robot={self.robot!r}: allowed values are {', '.join(ROBOTS)}")
-        if not isinstance(self.seed, int) or self.seed < 0:
+        if self.controller not in CONTROLLERS:
+            raise ConfigError(
+                f"controller={self.controller!r}: allowed values are {', '.join(CONTROLLERS)}"
+            )
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ConfigError(f"seed={self.seed!r}: must be an integer >= 0")
+        if self.stance not in STANCES:
+            raise ConfigError(f"stance={self.stance!r}: allowed values are {', '.join(STANCES)}")
+        if self.reading not in READINGS:
+            raise ConfigError(f"reading={self.reading!r}: allowed values are {', '.join(READINGS)}")
         if not (math.isfinite(self.hold_s) and 0.0 <= self.hold_s <= 10.0):
             raise ConfigError(f"hold_s={self.hold_s!r}: allowed range [0, 10] s")
         if not (math.isfinite(self.duration_s) and self.hold_s < self.duration_s <= 120.0):
             raise ConfigError(
                 f"duration_s={self.duration_s!r}: allowed range (hold_s={self.hold_s}, 120] s"
             )
-        if self.level is not None and self.level not in LEVELS:
-            raise ConfigError(f"level={self.level!r}: allowed values are {', '.join(LEVELS)}")
+        if self.level is not None:
+            expected = level_drop_height(self.level, self.reading)
+            if not math.isclose(self.drop_height_m, expected, abs_tol=1e-9):
+                raise ConfigError(
+                    f"level={self.level!r}: its drop height under reading {self.reading} is "
+                    f"{expected:g} m, not drop_height_m={self.drop_height_m!r}"
+                )
         if not (math.isfinite(self.latency_s) and 0.0 <= self.latency_s <= 0.5):
             raise ConfigError(f"latency_s={self.latency_s!r}: allowed range [0, 0.5] s")
         if not (math.isfinite(self.frame_drop) and 0.0 <= self.frame_drop < 1.0):
@@ -98,9 +205,14 @@ class Scenario(ScenarioIdentity):
 
     @classmethod
     def at_level(cls, controller: str, level: str, **kwargs) -> Scenario:
-        return cls(
-            controller=controller, drop_height_m=level_drop_height(level), level=level, **kwargs
-        )
+        """The scenario of a paper level (under ``reading``, default A)."""
+        drop = level_drop_height(level, kwargs.get("reading", "A"))
+        return cls(controller=controller, drop_height_m=drop, level=level, **kwargs)
+
+    @property
+    def robot_stance(self) -> str:
+        """The stance the robot stands in for this run (`coman.STANCE_KEYS`)."""
+        return PAPER_STANCE[self.controller] if self.stance == "paper" else self.stance
 
     @property
     def scene_path(self) -> Path:

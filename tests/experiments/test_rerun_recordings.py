@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from optobal.cli import main
 from optobal.experiments.runner import run_impact
-from optobal.experiments.scenario import Scenario
+from optobal.experiments.scenario import PREVIOUS_DEFAULT, Scenario
 from optobal.viz.rerun_run import RunRecorder
 
 RRD_MAGIC = b"RRF2"
@@ -13,7 +13,8 @@ RRD_MAGIC = b"RRF2"
 def test_a_run_with_a_recorder_writes_a_rerun_file_with_the_supervisor_log(tmp_path):
     path = tmp_path / "run.rrd"
     result = run_impact(
-        Scenario.at_level("blind", "moderate", duration_s=1.2), recorder=RunRecorder(path)
+        Scenario.at_level("blind", "moderate", duration_s=1.2, **PREVIOUS_DEFAULT),
+        recorder=RunRecorder(path),
     )
     data = path.read_bytes()
     assert data[:4] == RRD_MAGIC and len(data) > 10_000

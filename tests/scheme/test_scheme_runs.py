@@ -14,16 +14,17 @@ from optobal.balance.supervisor import Stiffness
 from optobal.experiments.calibration import CalibrationError, TresTable, cache_dir
 from optobal.experiments.outcome import Outcome
 from optobal.experiments.runner import robot_model, run_impact
-from optobal.experiments.scenario import Scenario
+from optobal.experiments.scenario import PREVIOUS_DEFAULT, Scenario
 from optobal.model.reduction import DRIVE_INDEX
 from optobal.robots import coman
 from optobal.sim.scene import PendulumConfig
 from optobal.sim.world import World
 
 
-def test_oracle_survives_a_9_kg_high_impact_that_fells_blind_and_fixed_high():
+def test_oracle_survives_a_9_kg_high_impact_that_fells_blind_and_fixed_high_all_centred():
+    nine_kg = {**PREVIOUS_DEFAULT, "ball_mass_kg": 9.0}  # rod 1 m, every controller centred
     outcomes = {
-        c: run_impact(Scenario.at_level(c, "high", ball_mass_kg=9.0)).verdict.outcome
+        c: run_impact(Scenario.at_level(c, "high", **nine_kg)).verdict.outcome
         for c in ("fixed-high", "blind", "oracle")
     }
     assert outcomes == {
@@ -111,7 +112,8 @@ def test_oracle_with_100_ms_latency_and_dropped_frames_still_triggers_in_time():
 
 
 def test_blind_lowers_its_stiffness_at_the_impact_and_restores_it_afterwards():
-    result = run_impact(Scenario.at_level("blind", "moderate", duration_s=3.5))
+    # the first default (rod 1 m, 6 kg, centred): blind survives it and settles
+    result = run_impact(Scenario.at_level("blind", "moderate", duration_s=3.5, **PREVIOUS_DEFAULT))
     log = result.controller.gain_log
     modes = [m for _, m, _ in log]
     assert modes[0] == "idle" and "absorbing" in modes and "settled" in modes

@@ -10,26 +10,32 @@ import pytest
 from optobal.cli import main
 from optobal.experiments.outcome import Outcome
 from optobal.experiments.runner import run_impact
-from optobal.experiments.scenario import Scenario
+from optobal.experiments.scenario import PENDULUM_PRESETS, PREVIOUS_DEFAULT, Scenario
+
+# The first three pin optobal's first default scenario (rod 1 m, 6 kg, standing centred);
+# the paper preset's pattern is tested in tests/experiments/test_paper003_scenario.py.
 
 
-def test_fixed_low_falls_under_the_high_impact_at_the_default_ball():
-    result = run_impact(Scenario.at_level("fixed-low", "high"))
+def test_fixed_low_falls_under_the_high_impact_of_the_6_kg_ball_standing_centred():
+    result = run_impact(Scenario.at_level("fixed-low", "high", **PREVIOUS_DEFAULT))
     assert result.verdict.outcome is Outcome.FELL
     assert result.metrics.impact_speed_mps == pytest.approx(2.03, abs=0.03)
 
 
-def test_fixed_high_falls_under_the_high_impact_with_a_9_kg_ball():
+def test_fixed_high_standing_centred_falls_under_the_high_impact_with_a_9_kg_ball():
     # With the default 6 kg ball fixed-high survives the high level by a hair: the impulse
     # (~13.2 N s) equals what a rigid robot standing centred can absorb (M omega d =
     # 31.2 * 4.26 * 0.10 = 13.3 N s, heel 0.10 m behind the CoM). See README.
-    result = run_impact(Scenario.at_level("fixed-high", "high", ball_mass_kg=9.0))
+    result = run_impact(
+        Scenario.at_level("fixed-high", "high", **{**PREVIOUS_DEFAULT, "ball_mass_kg": 9.0})
+    )
     assert result.verdict.outcome is Outcome.FELL
 
 
-def test_both_fixed_gain_controllers_survive_the_low_impact_of_the_dysturbance_ball():
+def test_both_fixed_gain_controllers_standing_centred_survive_the_dysturbance_ball_at_low():
+    dysturbance = {**PENDULUM_PRESETS["dysturbance"].fields(), "stance": "centred"}
     for controller in ("fixed-high", "fixed-low"):
-        result = run_impact(Scenario.at_level(controller, "low", ball_mass_kg=3.5))
+        result = run_impact(Scenario.at_level(controller, "low", **dysturbance))
         assert result.verdict.outcome is Outcome.SURVIVED, controller
         assert 0.0 < result.metrics.peak_cop_excursion < 1.0
 
@@ -79,9 +85,13 @@ def test_impact_cli_prints_one_line_and_writes_json_and_png(tmp_path, capsys):
         (["--ball-radius", "0"], "--ball-radius must be > 0"),
         (["--rod-length", "-1"], "--rod-length must be > 0"),
         (["--drop-height", "0"], "--drop-height must be > 0"),
-        (["--drop-height", "1.5"], "drop_height_m=1.5"),
+        (["--drop-height", "2.5"], "drop_height_m=2.5"),
+        (["--rod-length", "1", "--drop-height", "1.5"], "drop_height_m=1.5"),
         (["--level", "low", "--drop-height", "0.1"], "not allowed with argument"),
-        (["--ball-radius", "1.2"], "ball_radius_m=1.2"),
+        (["--ball-radius", "2.2"], "ball_radius_m=2.2"),
+        (["--stance", "tiptoe"], "invalid choice"),
+        (["--preset", "nope"], "invalid choice"),
+        (["--reading", "C"], "invalid choice"),
     ],
 )
 def test_bad_impact_input_exits_nonzero_names_the_parameter_and_writes_nothing(
