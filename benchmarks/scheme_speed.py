@@ -20,7 +20,7 @@ import numpy as np
 from optobal.balance.scheme import OpticalImpedanceController
 from optobal.control.sea import SEAController
 from optobal.experiments.runner import TICK_STEPS, robot_model, run_impact
-from optobal.experiments.scenario import Scenario
+from optobal.experiments.scenario import PREVIOUS_DEFAULT, Scenario
 from optobal.robots import coman
 from optobal.sim.scene import PendulumConfig
 from optobal.sim.world import World
@@ -71,12 +71,15 @@ def main() -> None:
         "vision (render thread)": ("vision", True),
         "vision (render inline)": ("vision", False),
     }
-    run_impact(Scenario.at_level("blind", args.level, duration_s=3.0))  # warm: cache, model
+    # optobal's first default scenario (rod 1 m, 6 kg, centred): every controller survives
+    # the moderate level there, so each run simulates the whole 3 s (a fall ends a run early)
+    scenario = dict(duration_s=3.0, **PREVIOUS_DEFAULT)
+    run_impact(Scenario.at_level("blind", args.level, **scenario))  # warm: cache, model
     samples: dict[str, list] = {name: [] for name in variants}
     for _ in range(args.repeats):
         for name, (controller, overlap) in variants.items():
             r = run_impact(
-                Scenario.at_level(controller, args.level, duration_s=3.0), overlap_render=overlap
+                Scenario.at_level(controller, args.level, **scenario), overlap_render=overlap
             )
             samples[name].append((r.wall_time_s / float(r.trace.time_s[-1]), r))
 

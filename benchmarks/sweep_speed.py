@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 
 from optobal.experiments import jobs
+from optobal.experiments.scenario import PREVIOUS_DEFAULT
 from optobal.experiments.store import ResultStore
 from optobal.experiments.sweep import expand_grid, run_local, run_ray
 
@@ -79,6 +80,9 @@ def main() -> None:
         "controller": args.controllers.split(","),
         "level": ["low", "low-moderate", "moderate", "high-moderate", "high"],
         "duration_s": [args.duration],
+        # the scenario the tables were measured on: optobal's first default (rod 1 m, 6 kg,
+        # centred), where the fixed-gain runs mostly last their whole duration
+        **{name: [value] for name, value in PREVIOUS_DEFAULT.items()},
     }
     scenarios = expand_grid("coman", axes, repeats=args.repeats)
     print(

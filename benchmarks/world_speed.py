@@ -17,7 +17,7 @@ import numpy as np
 from optobal.balance.fixed_gain import fixed_high
 from optobal.control.sea import SEAController
 from optobal.experiments.runner import robot_model, run_impact
-from optobal.experiments.scenario import Scenario
+from optobal.experiments.scenario import PREVIOUS_DEFAULT, Scenario
 from optobal.robots import coman
 from optobal.sim.camera import RGBDCamera
 from optobal.sim.scene import PendulumConfig
@@ -72,7 +72,9 @@ def main() -> None:
         two.append(t2 - t1)
     cam.close()
 
-    run = run_impact(Scenario.at_level("fixed-high", "moderate", duration_s=3.0))
+    # the first default (rod 1 m, 6 kg, centred): fixed-high survives it, the run lasts 3 s
+    scenario = Scenario.at_level("fixed-high", "moderate", duration_s=3.0, **PREVIOUS_DEFAULT)
+    run = run_impact(scenario)
     sim_s = float(run.trace.time_s[-1])
 
     print(f"machine: {platform.processor() or platform.machine()}, {platform.python_version()}")
