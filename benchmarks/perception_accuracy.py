@@ -81,7 +81,7 @@ def score_run(samples, plane, release_time_s: float, kinds=ESTIMATORS_SIM,
 
     samples: the ``SimulatedFrame``s of ``pendulum_source(...).samples()`` (or dicts with
     the same keys: frame, held, centre, ts, tp); plane: (point, normal) of the impact."""
-    from optobal.experiments.recording import NEAR_RANGE_M
+    from optobal.experiments.replay_report import NEAR_RANGE_M
     from perception.evaluation import true_crossing_time
     from perception.prediction import time_to_plane_model, time_to_plane_pendulum
 

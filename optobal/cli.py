@@ -10,6 +10,7 @@ from pathlib import Path
 from optobal.errors import OptobalError
 from optobal.experiments.controllers import CONTROLLERS
 from optobal.experiments.recording import add_cli_commands as add_recording_commands
+from optobal.experiments.replay_cli import add_cli_commands as add_replay_commands
 from optobal.experiments.scenario import ESTIMATORS, LEVELS, Scenario, level_drop_height
 
 DEFAULT_LEVEL = "moderate"
@@ -152,7 +153,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="lean directions to calibrate (default 0 = toward a frontal ball)")
     p.add_argument("--scene", type=str, default=None, metavar="XML")
     p.set_defaults(func=cmd_calibrate)
-    add_recording_commands(sub)  # record, replay
+    add_recording_commands(sub)  # record
+    add_replay_commands(sub)  # replay, replay-template
     from optobal.experiments import compare, report, sweep
 
     for module in (sweep, report, compare):  # sweep, report, compare

@@ -9,6 +9,10 @@ class ConfigError(OptobalError, ValueError):
     """A parameter is out of its allowed range; the message names it and the range."""
 
 
+class RecordingFailed(OptobalError):
+    """A recording cannot be written or read; the message names the file (and line)."""
+
+
 class SceneError(OptobalError):
     """A scene or robot file is missing, unreadable or does not compile."""
 

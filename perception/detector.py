@@ -57,7 +57,8 @@ def rgb_to_hsv_cv(rgb: tuple[int, int, int]) -> tuple[int, int, int]:
 class DetectorConfig:
     """Detector tuning. Defaults match paper 003 (3 mixtures, shadows) and the orange ball.
 
-    hsv_lower / hsv_upper: OpenCV HSV bounds of the ball colour (H in [0, 180)).
+    hsv_lower / hsv_upper: OpenCV HSV bounds of the ball colour (H in [0, 180)); a lower
+    hue above the upper one is a band that wraps through red (H >= lower or H <= upper).
     history, var_threshold, nmixtures, detect_shadows: MOG2 parameters; keep_shadow_pixels:
     pass MOG2's shadow-labelled pixels on to the colour filter (which removes shadows)
     instead of dropping them. learning_rate: MOG2 learning rate while detecting (small and
@@ -120,8 +121,9 @@ class DetectorConfig:
             ):
                 raise ValueError(f"{name}={value}: allowed range is H in [0, 180], S, V in "
                                  "[0, 255]")
-        if any(lo > hi for lo, hi in zip(self.hsv_lower, self.hsv_upper, strict=True)):
-            raise ValueError(f"hsv_lower={self.hsv_lower}: must be <= hsv_upper={self.hsv_upper}")
+        if any(lo > hi for lo, hi in zip(self.hsv_lower[1:], self.hsv_upper[1:], strict=True)):
+            raise ValueError(f"hsv_lower={self.hsv_lower}: S and V must be <= hsv_upper="
+                             f"{self.hsv_upper}'s")
         checks: list[tuple[str, bool, str]] = [
             ("history", self.history >= 1, ">= 1"),
             ("var_threshold", self.var_threshold > 0.0, "> 0"),
@@ -195,6 +197,10 @@ class BallDetector:
             config.erode_iterations + config.dilate_iterations) + config.blur_ksize_px // 2
         self._lower = np.array(config.hsv_lower, dtype=np.uint8)
         self._upper = np.array(config.hsv_upper, dtype=np.uint8)
+        self._wraps = config.hsv_lower[0] > config.hsv_upper[0]
+        # a wrapping hue band: [lower, 180] and [0, upper] (the same S and V bounds)
+        self._lower_from_0 = np.array((0, *config.hsv_lower[1:]), dtype=np.uint8)
+        self._upper_to_180 = np.array((180, *config.hsv_upper[1:]), dtype=np.uint8)
         self._buffers: dict[str, NDArray[np.uint8]] = {}
         self._moved_cache: dict[bytes, bool] = {}
         self.reset()
@@ -370,11 +376,19 @@ class BallDetector:
         return fg
 
     def _colour(self, rgb: NDArray[np.uint8], reuse: bool = False) -> NDArray[np.uint8]:
+        if self._wraps:
+            return self._colour_wrapped(rgb)
         if not reuse:
             return cv2.inRange(cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV), self._lower, self._upper)
         h, w = rgb.shape[:2]
         hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV, dst=self._buf("hsv", (h, w, 3)))
         return cv2.inRange(hsv, self._lower, self._upper, dst=self._buf("colour", (h, w)))
+
+    def _colour_wrapped(self, rgb: NDArray[np.uint8]) -> NDArray[np.uint8]:
+        """The colour mask of a hue band through red: [lower, 180] OR [0, upper]."""
+        hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
+        high = cv2.inRange(hsv, self._lower, self._upper_to_180)
+        return cv2.bitwise_or(high, cv2.inRange(hsv, self._lower_from_0, self._upper))
 
     def detect(
         self,

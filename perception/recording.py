@@ -20,6 +20,8 @@ from __future__ import annotations
 import bisect
 import json
 import math
+import os
+import tempfile
 import warnings
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -37,7 +39,9 @@ __all__ = [
     "RecordingSource",
     "RecordingWarning",
     "RecordingWriter",
+    "check_recording_dir",
     "first_image_size",
+    "read_image",
     "read_groundtruth",
 ]
 
@@ -48,7 +52,7 @@ FORMAT = "optobal-tum-rgbd/1"
 #: camera.json entries the reader interprets; RecordingWriter(metadata=) may not set them.
 RESERVED_KEYS = frozenset({
     "format", "depth_scale", "camera_frame", "intrinsics", "camera_to_world",
-    "camera_to_world_per_frame", "ball_radius_m", "ball_rgb",
+    "camera_to_world_per_frame", "ball_radius_m", "ball_rgb", "ball_colour",
 })
 
 
@@ -69,13 +73,16 @@ class RecordingWriter:
 
     Refuses a non-empty existing folder unless force=True (then files are overwritten).
     metadata: further JSON-safe entries for camera.json (e.g. the impact plane, the
-    scene); keys the reader interprets (``RESERVED_KEYS``) are refused.
+    scene); keys the reader interprets (``RESERVED_KEYS``) are refused. ball_colour: the
+    colour as ``replay --ball-colour`` takes it (a name, R,G,B, #RRGGBB, an HSV range);
+    it takes precedence over ball_rgb when replayed.
     """
 
     def __init__(
         self, path: str | Path, ball_radius_m: float | None = None,
         ball_rgb: tuple[int, int, int] | None = None, force: bool = False,
         depth_scale: float = DEPTH_SCALE, metadata: dict[str, object] | None = None,
+        ball_colour: str | None = None,
     ) -> None:
         clash = sorted(set(metadata or {}) & RESERVED_KEYS)
         if clash:
@@ -94,6 +101,7 @@ class RecordingWriter:
         (self.path / "depth").mkdir(parents=True, exist_ok=True)
         self.ball_radius_m = ball_radius_m
         self.ball_rgb = ball_rgb
+        self.ball_colour = ball_colour
         self.depth_scale = depth_scale
         self._rgb_lines: list[str] = []
         self._depth_lines: list[str] = []
@@ -179,6 +187,8 @@ class RecordingWriter:
             meta["ball_radius_m"] = self.ball_radius_m
         if self.ball_rgb is not None:
             meta["ball_rgb"] = list(self.ball_rgb)
+        if self.ball_colour is not None:
+            meta["ball_colour"] = self.ball_colour
         meta.update(self.metadata)
         (self.path / CAMERA_JSON).write_text(json.dumps(meta, indent=1))
 
@@ -195,6 +205,39 @@ class _Entry:
     stamp: float
     file: str
     line: int
+
+
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def check_recording_dir(path: str | Path) -> Path:
+    """path, when it is a folder holding rgb.txt and depth.txt; RecordingError otherwise."""
+    path = Path(path)
+    if not path.is_dir():
+        raise RecordingError(f"{path}: recording directory not found")
+    if not ((path / "rgb.txt").is_file() and (path / "depth.txt").is_file()):
+        raise RecordingError(f"no recording in {path}: expected rgb.txt and depth.txt")
+    return path
+
+
+def read_image(path: Path, flags: int) -> tuple[NDArray | None, str]:
+    """cv2.imdecode of the file, with what OpenCV and libpng print on stderr (file
+    descriptor 2) captured instead of printed: (image or None, their text, stripped). A
+    PNG name whose bytes do not start with the PNG signature is not decoded."""
+    data = path.read_bytes()
+    if path.suffix.lower() == ".png" and not data.startswith(PNG_SIGNATURE):
+        return None, "not a PNG file (no PNG signature)"
+    with tempfile.TemporaryFile() as captured:
+        saved = os.dup(2)
+        try:
+            os.dup2(captured.fileno(), 2)
+            image = cv2.imdecode(np.frombuffer(data, dtype=np.uint8), flags)
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+        captured.seek(0)
+        text = captured.read().decode(errors="replace").strip()
+    return image, " ".join(text.split())
 
 
 def _read_list(path: Path) -> list[_Entry]:
@@ -287,9 +330,7 @@ class RecordingSource(FrameSource):
         camera_to_world: NDArray[np.float64] | None = None, skip_bad_frames: bool = False,
         max_association_dt_s: float = 0.02, depth_scale: float | None = None,
     ) -> None:
-        self.path = Path(path)
-        if not self.path.is_dir():
-            raise RecordingError(f"{self.path}: recording directory not found")
+        self.path = check_recording_dir(path)
         self.skip_bad_frames = skip_bad_frames
         meta: dict = {}
         meta_path = self.path / CAMERA_JSON
@@ -340,6 +381,13 @@ class RecordingSource(FrameSource):
     def __len__(self) -> int:
         return len(self._pairs)
 
+    def first_pose(self) -> NDArray[np.float64]:
+        """camera_to_world (4, 4) of the first frame (the fixed pose without frames)."""
+        if not self._pairs:
+            return self._fixed_pose.copy()
+        return self._pose_by_stamp.get(_fmt_stamp(self._pairs[0][0].stamp),
+                                       self._fixed_pose).copy()
+
     def _bad(self, message: str) -> None:
         if not self.skip_bad_frames:
             raise RecordingError(message)
@@ -352,10 +400,10 @@ class RecordingSource(FrameSource):
         if not rgb_file.is_file():
             self._bad(f"{rgb_list}:{r.line}: image {rgb_file} not found")
             return None
-        bgr = cv2.imread(str(rgb_file), cv2.IMREAD_COLOR)
+        bgr, said = read_image(rgb_file, cv2.IMREAD_COLOR)
         if bgr is None:
             self._bad(f"{rgb_list}:{r.line}: cannot read image {rgb_file} (corrupt or not an "
-                      "image)")
+                      f"image{': ' + said if said else ''})")
             return None
         if bgr.shape[:2] != (intr.height, intr.width):
             self._bad(f"{rgb_list}:{r.line}: image {rgb_file} is {bgr.shape[1]}x{bgr.shape[0]}, "
@@ -364,10 +412,10 @@ class RecordingSource(FrameSource):
         if not depth_file.is_file():
             self._bad(f"{depth_list}:{d.line}: depth image {depth_file} not found")
             return None
-        raw = cv2.imread(str(depth_file), cv2.IMREAD_UNCHANGED)
+        raw, said = read_image(depth_file, cv2.IMREAD_UNCHANGED)
         if raw is None:
             self._bad(f"{depth_list}:{d.line}: cannot read depth image {depth_file} (corrupt "
-                      "or not an image)")
+                      f"or not an image{': ' + said if said else ''})")
             return None
         if raw.dtype != np.uint16 or raw.ndim != 2:
             self._bad(f"{depth_list}:{d.line}: depth image {depth_file} is {raw.dtype} with "
@@ -394,12 +442,13 @@ class RecordingSource(FrameSource):
 def first_image_size(path: str | Path) -> tuple[int, int]:
     """(width, height) of the first RGB image listed in a recording's rgb.txt, to complete
     intrinsics given as fx, fy, cx, cy for a recording without camera.json."""
-    path = Path(path)
+    path = check_recording_dir(path)
     entries = _read_list(path / "rgb.txt")
     if not entries:
         raise RecordingError(f"{path / 'rgb.txt'}: lists no images")
     first = entries[0]
-    image = cv2.imread(str(path / first.file), cv2.IMREAD_UNCHANGED)
+    file = path / first.file
+    image = read_image(file, cv2.IMREAD_UNCHANGED)[0] if file.is_file() else None
     if image is None:
         raise RecordingError(f"{path / 'rgb.txt'}:{first.line}: cannot read image "
                              f"{path / first.file} (missing, corrupt or not an image)")

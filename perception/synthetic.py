@@ -71,7 +71,10 @@ class SceneConfig:
 
     wall_x_m: a textured wall at x = wall_x_m facing the camera [m]; floor_z_m: floor
     height [m]; depth_noise: apply sigma_z(z) of the Nguyen model; rgb_noise_sigma: RGB
-    noise per channel [levels]; seed: numpy Generator seed.
+    noise per channel [levels]; seed: numpy Generator seed. depth_holes: pixel rectangles
+    (x0, y0, x1, y1) where the depth reads 0 (a real sensor's holes: shiny or dark
+    surfaces, the projector's shadow); depth_dropout: fraction of further pixels, drawn
+    anew each frame, whose depth reads 0.
     """
 
     intrinsics: Intrinsics = field(default_factory=lambda: Intrinsics.from_fov(640, 480, 45.0))
@@ -80,8 +83,15 @@ class SceneConfig:
     depth_noise: bool = True
     rgb_noise_sigma: float = 2.0
     seed: int = 0
+    depth_holes: tuple[tuple[int, int, int, int], ...] = ()
+    depth_dropout: float = 0.0
 
     def __post_init__(self) -> None:
+        if not (0.0 <= self.depth_dropout < 1.0):
+            raise ValueError(f"depth_dropout={self.depth_dropout}: allowed range is [0, 1)")
+        for hole in self.depth_holes:
+            if len(hole) != 4 or hole[0] >= hole[2] or hole[1] >= hole[3]:
+                raise ValueError(f"depth_holes: {hole} is not (x0, y0, x1, y1), x0 < x1, y0 < y1")
         if not (0.0 <= self.rgb_noise_sigma <= 50.0):
             raise ValueError(f"rgb_noise_sigma={self.rgb_noise_sigma}: allowed range is [0, 50]")
         if not math.isfinite(self.wall_x_m):
@@ -228,6 +238,10 @@ class SyntheticFrameSource(FrameSource):
                     z.shape), z
             )
         valid = np.isfinite(z) & (z >= DEPTH_MIN_M) & (z <= DEPTH_MAX_M)
+        for x0, y0, x1, y1 in cfg.depth_holes:
+            valid[y0:y1, x0:x1] = False
+        if cfg.depth_dropout > 0.0:
+            valid &= self._rng.random(z.shape) >= cfg.depth_dropout
         depth = np.where(valid, z, 0.0).astype(np.float32)
         if self._illumination is not None:
             rgb *= float(self._illumination(t))

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from optobal.cli import main
-from optobal.experiments.recording import record, replay
+from optobal.experiments.recording import record
+from optobal.experiments.replay import replay
 from optobal.experiments.standing import StandingRobot
 from optobal.sim.camera import RGBDCamera
 from optobal.sim.frame_source import SimulatedFrameSource
