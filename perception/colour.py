@@ -136,7 +136,8 @@ class LearnedColour:
         return (f"ball colour learned from the blob at ({u:.0f}, {v:.0f}) px, {self.area_px} "
                 f"px, {self.range_m:.2f} m, t = {self.stamp_s:.3f} s (frame "
                 f"{self.frames_examined} after the background): {self.band.describe()}; "
-                f"{100 * self.background_fraction:.2f} % of the background in the band")
+                f"{100 * self.background_fraction:.2f} % of the background image (a held "
+                "ball included) in the band")
 
 
 @dataclass(frozen=True)

@@ -112,10 +112,12 @@ def _fit_pose(path: Path, intr: Intrinsics | None, n_bg: int, skip: bool, notes:
     first = RecordingSource(path, intrinsics=intr, camera_to_world=np.eye(4),
                             skip_bad_frames=skip)
     frames: list[Frame] = []
-    for frame in first.frames():
-        frames.append(frame)
-        if len(frames) >= min(n_bg, FLOOR_FIT_FRAMES):
-            break
+    with warnings.catch_warnings():  # bad frames are reported once, by the replay itself
+        warnings.simplefilter("ignore", RecordingWarning)
+        for frame in first.frames():
+            frames.append(frame)
+            if len(frames) >= min(n_bg, FLOOR_FIT_FRAMES):
+                break
     t0 = time.perf_counter()
     try:
         fit = fit_floor(frames)
@@ -129,12 +131,14 @@ def _fit_pose(path: Path, intr: Intrinsics | None, n_bg: int, skip: bool, notes:
 def _learn_colour(source: RecordingSource, n_bg: int, radius_m: float, notes: list[str],
                   setup_s: dict[str, float]) -> ColourBand:
     frames = iter(source.frames())
-    background = [f for _, f in zip(range(n_bg), frames, strict=False)]
     t0 = time.perf_counter()
-    try:
-        learned = learn_ball_colour(background, frames, radius_m)
-    except ColourLearningError as err:
-        raise RecordingFailed(f"{source.path}: {err}") from None
+    with warnings.catch_warnings():  # bad frames are reported once, by the replay itself
+        warnings.simplefilter("ignore", RecordingWarning)
+        background = [f for _, f in zip(range(n_bg), frames, strict=False)]
+        try:
+            learned = learn_ball_colour(background, frames, radius_m)
+        except ColourLearningError as err:
+            raise RecordingFailed(f"{source.path}: {err}") from None
     setup_s["colour learning"] = time.perf_counter() - t0
     notes.append(learned.describe())
     return learned.band

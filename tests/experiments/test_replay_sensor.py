@@ -184,3 +184,48 @@ def test_camera_json_fields_are_honoured_and_flags_override_them(kinect, kinect_
     # a flag wins over camera.json: a radius of 0.3 m finds no ball of that size
     wrong = replay(rec, request=ReplayRequest(ball_radius=0.3))
     assert wrong.measured < report.measured
+
+
+def _request(**kw) -> ReplayRequest:
+    return ReplayRequest(fx=KINECT.fx, fy=KINECT.fy, cx=KINECT.cx, cy=KINECT.cy,
+                         ball_radius=0.09, ball_colour="blue", camera_height=1.2,
+                         camera_pitch=15.0, **kw)
+
+
+def test_an_impact_plane_in_the_camera_frame_is_the_same_plane_in_the_world(
+    kinect, kinect_scene
+):
+    pose = kinect_scene.pose  # world = camera pose * camera
+    point = pose[:3, :3].T @ (np.array([1.6, 0.0, 1.0]) - pose[:3, 3])
+    normal = pose[:3, :3].T @ np.array([1.0, 0.0, 0.0])
+    camera_plane = ",".join(f"{v:.9f}" for v in (*point, *normal))
+    world = replay(kinect, request=_request(impact_plane=PLANE))
+    camera = replay(kinect, request=_request(impact_plane=camera_plane,
+                                             impact_plane_frame="camera"))
+    a = [r.time_to_impact_s for r in world.records]
+    b = [r.time_to_impact_s for r in camera.records]
+    assert np.sum(np.isfinite(a)) >= 5
+    assert np.allclose(a, b, atol=1e-6, equal_nan=True)
+
+
+def test_without_ground_truth_the_checkable_figures_are_printed_and_the_csv_written(
+    kinect, kinect_scene, tmp_path, capsys
+):
+    bare = tmp_path / "nogt"
+    shutil.copytree(kinect, bare)
+    (bare / "groundtruth.txt").unlink()
+    table = tmp_path / "nogt.csv"
+    args = ["replay", str(bare), *intrinsics_flags(KINECT), "--ball-colour", "blue",
+            "--ball-radius", "0.09", "--camera-height", "1.2", "--camera-pitch", "15",
+            "--csv", str(table), "--print-frames"]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "accuracy: n/a (no groundtruth.txt)" in out
+    assert "detections per second" in out and "residual" in out and "latency" in out
+    assert "measured-depth" in out and "predicted" in out  # per-frame lines
+    rows = list(csv.DictReader(table.open()))
+    assert len(rows) == len(kinect_scene.source().stamps_s) - HOLD_FRAMES
+    for r in rows:  # the written trajectory is the ball's (checked against the truth)
+        if r["status"] in MEASURED:
+            p = np.array([float(r[k]) for k in ("x_m", "y_m", "z_m")])
+            assert np.linalg.norm(p - kinect_scene.trajectory(float(r["stamp_s"]))) < 0.02
