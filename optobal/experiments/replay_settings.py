@@ -263,8 +263,7 @@ def write_template(path: Path, force: bool = False) -> Path:
         "camera_pose": AUTO,
         "camera_height_m": None,
         "camera_pitch_deg": None,
-        "impact_plane": {"point": [0.0, 0.0, 1.0], "normal": [0.0, 0.0, -1.0],
-                         "frame": "camera"},
+        "impact_plane": None,
         "pendulum": {"rod_length_m": None},
         "notes": {
             "intrinsics": "pixels; the values are a Kinect v1's: replace with your sensor's",
@@ -273,7 +272,9 @@ def write_template(path: Path, force: bool = False) -> Path:
             "ball_colour": "auto (learned), a name, R,G,B, #RRGGBB or hsv:H,S,V-H,S,V",
             "camera_pose": "auto (floor fit), or [tx, ty, tz, qx, qy, qz, qw]; or null and "
                            "camera_height_m (+ camera_pitch_deg, down) for a tripod",
-            "impact_plane": "point [m] and normal toward the ball; frame world or camera",
+            "impact_plane": "point [m] and normal toward the incoming ball, e.g. {\"point\": "
+                            "[0, 0, 1], \"normal\": [0, 0, 1], \"frame\": \"camera\"} for a "
+                            "plane 1 m before the camera and a ball coming toward it",
             "pendulum": "rod_length_m: pivot to ball centre [m], for --estimator pendulum",
         },
     }

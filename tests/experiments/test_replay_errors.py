@@ -122,3 +122,13 @@ def test_a_truncated_png_is_our_one_line_without_libpngs_own(rec, tmp_path, capf
     assert len(err.strip().splitlines()) == 1
     assert victim.name in err and err.count("libpng") <= 1  # folded into our line only
     assert err.startswith("run_experiment replay: error:")
+
+
+def test_camera_pose_auto_without_a_floor_in_view_stops_and_asks_for_the_pose(tmp_path, capsys):
+    scene = SensorScene(intrinsics=HALF_KINECT, duration_s=0.3, pitch_deg=-20.0)  # looks up
+    rec = write_recording(tmp_path / "nofloor", scene)
+    rrd = tmp_path / "x.rrd"
+    assert main(["replay", str(rec), *K, "--camera-pose", "auto", "--rerun", str(rrd)]) == 2
+    err = capsys.readouterr().err
+    assert "no floor" in err and "--camera-height" in err and len(err.strip().splitlines()) == 1
+    assert not rrd.exists()
