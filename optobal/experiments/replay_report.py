@@ -98,7 +98,9 @@ class ReplayReport:
     impact_plane: bool
 
     def tti_lines(self) -> list[str]:
-        with_tti = [r for r in self.records if math.isfinite(r.time_to_impact_s)]
+        # (a prediction of 0 s is a ball already at or past the plane)
+        with_tti = [r for r in self.records
+                    if math.isfinite(r.time_to_impact_s) and r.time_to_impact_s > 0.0]
         if not self.impact_plane:
             return ["time to impact: n/a (no impact plane: pass --impact-plane or set "
                     "camera.json impact_plane)"]

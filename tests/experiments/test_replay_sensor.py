@@ -76,7 +76,7 @@ def test_a_kinect_recording_of_a_blue_ball_without_camera_json_is_tracked_within
     assert len(measured) >= 8 and _rms(measured) <= 0.01
     assert len(far) >= len(measured) and _rms(far) <= 0.02
     # the last prediction before the impact lands within 30 ms of the true bottom
-    last = [r for r in report.records if math.isfinite(r.time_to_impact_s)][-1]
+    last = [r for r in report.records if r.time_to_impact_s > 0.0][-1]  # NaN: False
     assert last.stamp_s + last.time_to_impact_s == pytest.approx(
         kinect_scene.pendulum.bottom_time_s, abs=0.03)
     # the report's own split agrees with the truth (groundtruth.txt is the same truth)
