@@ -45,6 +45,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from optobal.errors import OptobalError
+from optobal.experiments.output import file_mode
 
 log = logging.getLogger(__name__)
 
@@ -388,6 +389,7 @@ def _replace_atomically(path: Path, write: Callable[[BinaryIO], object]) -> None
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
+            os.fchmod(fh.fileno(), file_mode())
             write(fh)
             fh.flush()
             os.fsync(fh.fileno())
