@@ -9,6 +9,7 @@ from pathlib import Path
 
 from optobal.errors import OptobalError
 from optobal.experiments.controllers import CONTROLLERS
+from optobal.experiments.output import json_text
 from optobal.experiments.recording import add_cli_commands as add_recording_commands
 from optobal.experiments.scenario import ESTIMATORS, LEVELS, Scenario, level_drop_height
 
@@ -94,15 +95,15 @@ def scenario_from_args(args: argparse.Namespace) -> Scenario:
 
 
 def cmd_impact(args: argparse.Namespace) -> int:
-    from optobal.experiments.impact import run_and_write
+    from optobal.experiments.impact import format_summary, run_and_write
 
     scenario = scenario_from_args(args)
     out = args.out or Path("runs") / (
         f"impact-{scenario.controller}-{scenario.level or f'{scenario.drop_height_m:g}m'}"
         f"-seed{scenario.seed}"
     )
-    line = run_and_write(scenario, Path(out), force=args.force, rerun=args.rerun)
-    print(line)
+    summary = run_and_write(scenario, Path(out), force=args.force, rerun=args.rerun)
+    print(json_text(summary) if args.json else format_summary(summary))
     return 0
 
 
@@ -143,7 +144,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="ball state estimator: the pendulum-constrained filter (default), the "
                         "constant-acceleration Kalman filter or the paper's 5-frame differences")
     p.add_argument("--rerun", type=Path, metavar="FILE.rrd",
-                   help="also write a Rerun recording of the run")
+                   help="also write a Rerun recording of the run (its folder is created "
+                        "if missing; an existing file needs --force)")
+    p.add_argument("--json", action="store_true",
+                   help="print the summary (result.json's content) as JSON instead of the block")
     p.add_argument("--out", type=Path, help="output folder (default runs/impact-...)")
     p.add_argument("--force", action="store_true", help="overwrite results already in --out")
     p.set_defaults(func=cmd_impact)

@@ -124,8 +124,17 @@ class TresTable:
     def _stale_files(self) -> list[Path]:
         return [p for p in cache_dir().glob("tres-coman-*.json") if p != self.path]
 
+    @staticmethod
+    def direction_key(direction_deg: float) -> str:
+        """Cache key of a lean direction: whole degrees in [0, 360)."""
+        return f"{round(direction_deg) % 360:d}"
+
+    def has(self, direction_deg: float) -> bool:
+        """Whether the cache already holds t_res toward `direction_deg`."""
+        return self.direction_key(direction_deg) in self.entries
+
     def calibrate(self, direction_deg: float) -> dict:
-        key = f"{round(direction_deg) % 360:d}"
+        key = self.direction_key(direction_deg)
         a = math.radians(float(key))
         unit = np.array([math.cos(a), math.sin(a)])
         t = [
@@ -151,7 +160,7 @@ class TresTable:
         return self.entries[key]
 
     def entry(self, direction_deg: float) -> dict:
-        key = f"{round(direction_deg) % 360:d}"
+        key = self.direction_key(direction_deg)
         if key in self.entries:
             return self.entries[key]
         if not self.auto:

@@ -1,17 +1,35 @@
-"""The `impact` job: run one scenario, write result.json and cop.png, return a summary line."""
+"""The `impact` job: run one scenario, write result.json and cop.png, return the summary.
+
+`run_and_write` checks every output path before any work, announces a t_res calibration
+when one is needed, draws a progress line on a terminal (`run_progress`), and returns the
+summary dict that it also writes to result.json. `summary_rows` turns that dict into the
+rows of the block printed for a reader (`format_summary`); a new row is one more entry.
+"""
 
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from optobal.errors import ConfigError
-from optobal.experiments.output import prepare_out_dir, write_json_atomic
+from optobal.experiments.calibration import TresTable
+from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
+from optobal.experiments.output import (
+    check_out_dir,
+    check_output_file,
+    created_folders,
+    write_json_atomic,
+)
+from optobal.experiments.run_progress import RunProgress
 from optobal.experiments.runner import RunResult, run_impact
 from optobal.experiments.scenario import Scenario
 from optobal.sim.scene import build_pendulum_model
+
+#: What the CoP reaching the polygon's edge means, by side (frontal or rear approach).
+EDGE_WORDS = {"away": "the heel", "toward": "the toes"}
 
 
 def scheme_summary(result: RunResult) -> dict | None:
@@ -49,65 +67,153 @@ def scheme_summary(result: RunResult) -> dict | None:
     }
 
 
-def summary_line(result: RunResult) -> str:
-    s = result.scenario
-    m = result.metrics
-    name = s.level or "custom"
-    scheme = scheme_summary(result)
-    extra = ""
+def cop_edge_side(result: RunResult) -> str:
+    """Which side of the support polygon the peak CoP excursion was on, relative to the
+    ball: "away" (pushed back: the heel for a frontal ball) or "toward"."""
+    tr = result.trace
+    d = result.approach_direction[:2] / np.linalg.norm(result.approach_direction[:2])
+    along = (tr.cop[:, :2] - result.polygon_center[:2]) @ d
+    valid = (tr.time_s >= result.release_time_s) & np.isfinite(along)
+    if not valid.any():
+        return "away"
+    peak = along[valid][np.argmax(np.abs(along[valid]))]
+    return "toward" if peak > 0 else "away"
+
+
+def _cop_reading(summary: dict[str, Any]) -> str:
+    peak = summary["metrics"]["peak_cop_excursion"]
+    text = f"{peak:.2f} of the support polygon's half-length"
+    if not peak >= 1.0:
+        return text
+    azimuth = abs((summary["scenario"]["azimuth_deg"] + 180.0) % 360.0 - 180.0)
+    side = summary.get("peak_cop_side", "away")
+    where = EDGE_WORDS[side] if azimuth <= 45.0 else "the edge of the feet"
+    return f"reached {where} (feet rotated): {text}"
+
+
+def _scheme_rows(scheme: dict[str, Any], vision: bool) -> list[tuple[str, str]]:
+    rows = []
+    if np.isfinite(scheme["trigger_time_s"]):
+        rows.append(("trigger lead", f"{scheme['lead_before_impact_s']:.2f} s before impact"))
+        lean = f"{scheme['lean_target_offset_m'] * 100:.1f} cm toward the ball"
+        if scheme["lean_error_at_impact_m"] is not None:
+            lean += f" (CoM {scheme['lean_error_at_impact_m'] * 100:.1f} cm from it at impact)"
+        rows.append(("lean", lean))
+    elif vision:
+        rows.append(("trigger lead", "no trigger (the ball was not seen coming)"))
+    modes = " > ".join(f"{g['mode']} {g['k_p_sagittal_mean']:.0f}" for g in scheme["gain_schedule"])
+    rows.append(("gains K_P", f"{modes} N m/rad"))
+    return rows
+
+
+def summary_title(summary: dict[str, Any]) -> str:
+    s = summary["scenario"]
+    return f"{s['controller']} {s['level'] or 'custom'}: {summary['outcome']} ({summary['reason']})"
+
+
+def summary_rows(summary: dict[str, Any]) -> list[tuple[str, str]]:
+    """(label, text) rows of the block printed after a run, from the summary dict of
+    `run_and_write` (result.json's content)."""
+    s, m = summary["scenario"], summary["metrics"]
+    rows = [
+        (
+            "scenario",
+            f"drop {s['drop_height_m']:.3f} m, ball {s['ball_mass_kg']:g} kg, "
+            f"azimuth {s['azimuth_deg']:g} deg, seed {s['seed']}",
+        ),
+        (
+            "impact speed",
+            f"{speed:.2f} m/s" if np.isfinite(speed := m["impact_speed_mps"]) else "no impact",
+        ),
+    ]
+    scheme = summary.get("scheme")
     if scheme is not None:
-        if np.isfinite(scheme["trigger_time_s"]):
-            extra += (
-                f" | trigger {scheme['lead_before_impact_s']:.2f} s before impact, lean "
-                f"{scheme['lean_target_offset_m'] * 100:.1f} cm"
-            )
-            if scheme["lean_error_at_impact_m"] is not None:
-                extra += f" (CoM {scheme['lean_error_at_impact_m'] * 100:.1f} cm from it at impact)"
-        elif result.controller.vision:
-            extra += " | no trigger"
-        modes = " > ".join(
-            f"{g['mode']} {g['k_p_sagittal_mean']:.0f}" for g in scheme["gain_schedule"]
-        )
-        extra += f" | K_P (N m/rad): {modes}"
-    return (
-        f"{s.controller} {name} (drop {s.drop_height_m:.3f} m, ball {s.ball_mass_kg:g} kg, "
-        f"azimuth {s.azimuth_deg:g} deg, seed {s.seed}): {result.verdict.outcome.value} "
-        f"[{result.verdict.reason}] | impact speed {m.impact_speed_mps:.2f} m/s, "
-        f"peak CoP excursion {m.peak_cop_excursion:.2f} of the polygon half-length, "
-        f"peak CoM displacement {m.peak_com_displacement_m:.3f} m | "
-        f"wall {result.wall_time_s:.1f} s for {result.trace.time_s[-1]:.1f} s simulated" + extra
+        rows += _scheme_rows(scheme, s["controller"] in NEEDS_ESTIMATES)
+    rows += [
+        ("peak CoP", _cop_reading(summary)),
+        ("peak CoM shift", f"{m['peak_com_displacement_m'] * 100:.1f} cm"),
+        (
+            "wall time",
+            f"{summary['wall_time_s']:.1f} s for {summary['sim_time_s']:.1f} s simulated",
+        ),
+    ]
+    files = summary["files"]
+    folder = Path(files["folder"])
+    written = [str(folder / files["result"]), str(folder / files["figure"])]
+    if "rerun" in files:
+        written.append(files["rerun"])
+    rows.append(("files", ", ".join(written)))
+    return rows
+
+
+def format_summary(summary: dict[str, Any]) -> str:
+    """The title line (the outcome at once), then the rows aligned on their labels."""
+    rows = summary_rows(summary)
+    width = max(len(label) for label, _ in rows)
+    return "\n".join([summary_title(summary)] + [f"  {k:<{width}}  {v}" for k, v in rows])
+
+
+def calibrate_if_needed(scenario: Scenario, say: Callable[[str], None]) -> None:
+    """Measure t_res before the run when the cache lacks it, saying so first (the
+    runner would otherwise calibrate silently in the middle of the run)."""
+    if scenario.controller not in NEEDS_ESTIMATES:
+        return
+    table = TresTable(scenario.scene_path)
+    if table.has(scenario.azimuth_deg):
+        return
+    say(
+        "calibrating t_res for this robot and scene, once: a few seconds "
+        f"(cached in {table.path})"
     )
+    table.entry(scenario.azimuth_deg)
 
 
-def _progress(fraction: float) -> None:
-    if sys.stderr.isatty():
-        print(f"\r  simulating {100 * fraction:5.1f} %", end="", file=sys.stderr, flush=True)
+def _say(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
 
 
 def run_and_write(
-    scenario: Scenario, out: Path, force: bool = False, rerun: Path | None = None
-) -> str:
+    scenario: Scenario,
+    out: Path,
+    force: bool = False,
+    rerun: Path | None = None,
+    say: Callable[[str], None] = _say,
+    progress: bool | None = None,
+) -> dict[str, Any]:
+    """Run `scenario`, write result.json and cop.png into `out` (and `rerun`), return
+    the summary written to result.json. Every path is checked before any work; a run
+    that fails leaves no empty folder behind. progress: draw the progress line
+    (default: when stderr is a terminal)."""
     from optobal.viz.figures import plot_cop
 
     build_pendulum_model(scenario.pendulum, scenario.scene_path)  # a bad scene fails here
-    if rerun is not None and Path(rerun).exists() and not force:
-        raise ConfigError(f"--rerun {rerun}: exists; pass --force to overwrite it")
-    out = prepare_out_dir(out, force)
-    recorder = None
+    out = check_out_dir(Path(out), force)
+    folders = [out]
     if rerun is not None:
-        from optobal.viz.rerun_run import RunRecorder
+        rerun = check_output_file("--rerun", Path(rerun), force)
+        folders.append(rerun.parent)
+    with created_folders(*folders):
+        calibrate_if_needed(scenario, say)
+        recorder = None
+        if rerun is not None:
+            from optobal.viz.rerun_run import RunRecorder
 
-        recorder = RunRecorder(Path(rerun))
-    result = run_impact(scenario, progress=_progress, recorder=recorder)
-    if sys.stderr.isatty():
-        print("\r" + " " * 30 + "\r", end="", file=sys.stderr)
-    plot_cop(result, out / "cop.png")
-    summary = result.summary()
-    summary["files"] = {"figure": "cop.png"}
-    scheme = scheme_summary(result)
-    if scheme is not None:
-        summary["scheme"] = scheme
-    if rerun is not None:
-        summary["files"]["rerun"] = str(rerun)
-    write_json_atomic(out / "result.json", summary)
-    return summary_line(result) + f" -> {out}"
+            recorder = RunRecorder(rerun)
+        watcher = RunProgress(
+            scenario.duration_s,
+            inner=recorder,
+            enabled=progress,
+            frames=scenario.controller in NEEDS_CAMERA,
+        )
+        result = run_impact(scenario, recorder=watcher)
+        plot_cop(result, out / "cop.png")
+        summary = result.summary()
+        summary["peak_cop_side"] = cop_edge_side(result)
+        summary["files"] = {"folder": str(out), "result": "result.json", "figure": "cop.png"}
+        scheme = scheme_summary(result)
+        if scheme is not None:
+            summary["scheme"] = scheme
+        if rerun is not None:
+            summary["files"]["rerun"] = str(rerun)
+        write_json_atomic(out / "result.json", summary)
+    return summary

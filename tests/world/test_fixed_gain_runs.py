@@ -44,7 +44,7 @@ def test_same_scenario_and_seed_give_the_identical_run_and_another_seed_differs(
     assert a.release_time_s != c.release_time_s
 
 
-def test_impact_cli_prints_one_line_and_writes_json_and_png(tmp_path, capsys):
+def test_impact_cli_prints_the_summary_block_and_writes_json_and_png(tmp_path, capsys):
     out = tmp_path / "run"
     code = main(
         [
@@ -60,8 +60,9 @@ def test_impact_cli_prints_one_line_and_writes_json_and_png(tmp_path, capsys):
         ]
     )
     assert code == 0
-    line = capsys.readouterr().out.strip()
-    assert len(line.splitlines()) == 1 and "peak CoP excursion" in line and "impact speed" in line
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0].startswith("fixed-high low: ")
+    assert any("peak CoP" in x for x in lines) and any("impact speed" in x for x in lines)
     data = json.loads((out / "result.json").read_text())
     assert data["outcome"] in ("survived", "fell")
     assert data["scenario"]["controller"] == "fixed-high"
