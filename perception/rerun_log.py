@@ -6,7 +6,7 @@ Entity tree (docs/perception.md)::
     world/camera                   Transform3D camera_to_world (optical frame -> world)
     world/camera/image             Pinhole (K, resolution, camera_xyz = RDF)
     world/camera/image/rgb         Image
-    world/camera/image/depth       DepthImage (meter = 1, metres)
+    world/camera/image/depth       EncodedDepthImage (16-bit PNG, millimetres)
     world/camera/image/mask        SegmentationImage (1 = detected ball blob)
     world/camera/image/centroid    Points2D (eq. 11 centroid, pixel centres at +0.5)
     world/camera/image/roi         Boxes2D (searched region)
@@ -23,6 +23,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import cv2
 import numpy as np
 from numpy.typing import NDArray
 
@@ -76,6 +77,25 @@ def _quat_xyzw(rot: NDArray[np.float64]) -> list[float]:
     return [float(x), float(y), float(z), float(w)]
 
 
+#: JPEG quality of the logged colour frames (~40 kB instead of 0.9 MB per 640x480 frame).
+JPEG_QUALITY = 85
+#: Depth is logged as a lossless 16-bit PNG of whole millimetres (the Rerun viewer's
+#: default unit for integer depth): 0 = invalid, as the sensor reports it.
+DEPTH_UNITS_PER_M = 1000.0
+
+
+def depth_png(depth_m: NDArray[np.floating]) -> bytes:
+    """16-bit PNG of a depth image in metres, rounded to millimetres (0 = invalid:
+    non-finite, non-positive or beyond 65.535 m)."""
+    depth = np.asarray(depth_m, dtype=np.float64)
+    valid = np.isfinite(depth) & (depth > 0.0) & (depth * DEPTH_UNITS_PER_M <= 65535.0)
+    units = np.where(valid, np.rint(depth * DEPTH_UNITS_PER_M), 0.0).astype(np.uint16)
+    ok, png = cv2.imencode(".png", units)
+    if not ok:  # pragma: no cover - OpenCV encodes any uint16 single-channel image
+        raise ValueError("depth image: OpenCV could not encode it as PNG")
+    return png.tobytes()
+
+
 def set_time(stamp_s: float, recording: Any = None) -> None:
     """Set the simulation-time timeline for the following logs."""
     _rr().set_time(TIMELINE, duration=stamp_s, recording=recording)
@@ -86,8 +106,11 @@ def log_world_axes(recording: Any = None) -> None:
     rr.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True, recording=recording)
 
 
-def log_frame(frame: Frame, images: bool = True, recording: Any = None) -> None:
-    """Camera pose, pinhole and (when images) the RGB and depth images of one frame."""
+def log_frame(
+    frame: Frame, images: bool = True, depth: bool | None = None, recording: Any = None
+) -> None:
+    """Camera pose, pinhole and (when `images`) the RGB image of one frame, JPEG
+    compressed; the depth image (PNG) when `depth` (default: with the RGB image)."""
     rr = _rr()
     pose = frame.camera_to_world
     rr.log(CAMERA, rr.Transform3D(translation=pose[:3, 3], mat3x3=pose[:3, :3]),
@@ -97,9 +120,12 @@ def log_frame(frame: Frame, images: bool = True, recording: Any = None) -> None:
                              camera_xyz=rr.ViewCoordinates.RDF), recording=recording)
     if images:
         # JPEG: ~40 kB instead of 0.9 MB per 640x480 frame (the ~1 MB-per-image trap)
-        rr.log(f"{IMAGE}/rgb", rr.Image(frame.rgb).compress(jpeg_quality=85), recording=recording)
-        depth = np.where(np.isfinite(frame.depth), frame.depth, 0.0).astype(np.float32)
-        rr.log(f"{IMAGE}/depth", rr.DepthImage(depth, meter=1.0), recording=recording)
+        rr.log(f"{IMAGE}/rgb", rr.Image(frame.rgb).compress(jpeg_quality=JPEG_QUALITY),
+               recording=recording)
+    if images if depth is None else depth:
+        rr.log(f"{IMAGE}/depth", rr.EncodedDepthImage(depth_png(frame.depth),
+                                                      media_type=rr.components.MediaType.PNG),
+               recording=recording)
 
 
 def log_detection(detection: Detection | None, mask: bool = True, recording: Any = None) -> None:
@@ -128,7 +154,9 @@ def log_estimate(estimate: BallEstimate | None, recording: Any = None) -> None:
     """Estimated centre, velocity arrow and 1-sigma position ellipsoid."""
     rr = _rr()
     if estimate is None:
-        rr.log(f"{BALL}/estimate", rr.Clear(recursive=True), recording=recording)
+        for path in (f"{BALL}/estimate", f"{BALL}/estimate/velocity",
+                     f"{BALL}/estimate/covariance"):  # flat clears: recursive is deprecated
+            rr.log(path, rr.Clear(recursive=False), recording=recording)
         return
     rr.log(f"{BALL}/estimate", rr.Points3D([estimate.position], radii=0.015,
                                            colors=[[255, 120, 0]]), recording=recording)

@@ -3,8 +3,9 @@
 Entity tree (docs/rerun.md):
 
     world                               ViewCoordinates RIGHT_HAND_Z_UP (static)
-    world/camera/...                    camera pose, Pinhole, rgb, depth, mask, centroid, roi
-                                        (perception.rerun_log, images every Nth frame)
+    world/camera/...                    camera pose, Pinhole, rgb (JPEG), depth (PNG), mask,
+                                        centroid, roi (perception.rerun_log; images every
+                                        Nth frame, depth every `depth_every`th)
     world/ball/truth                    Points3D: simulator ground truth
     world/ball/estimate[/velocity|/covariance]   perception's estimate (vision, oracle)
     world/ball/truth_path               LineStrips3D: the true path so far
@@ -29,19 +30,32 @@ import numpy as np
 
 from perception import rerun_log
 
+#: Depth images go into a recording every Nth camera frame (5 fps at 25 fps): a noisy
+#: 16-bit depth PNG is ~260 kB, 20x the JPEG colour frame (docs/rerun.md, measured).
+DEPTH_EVERY = 5
+
 
 class RunRecorder:
-    """Logs a run while it happens; `images_every` decimates camera images (sweeps)."""
+    """Logs a run while it happens; `images_every` decimates the camera images (sweeps),
+    `depth_every` the depth images."""
 
-    def __init__(self, path: Path, images_every: int = 1, application_id: str = "optobal") -> None:
+    def __init__(
+        self,
+        path: Path,
+        images_every: int = 1,
+        application_id: str = "optobal",
+        depth_every: int = DEPTH_EVERY,
+    ) -> None:
         import rerun as rr
         import rerun.blueprint as rrb
 
-        if images_every < 1:
-            raise ValueError(f"images_every={images_every}: must be >= 1")
+        for name, value in (("images_every", images_every), ("depth_every", depth_every)):
+            if not isinstance(value, int) or value < 1:
+                raise ValueError(f"{name}={value!r}: must be an integer >= 1")
         self.rr = rr
         self.path = Path(path)
         self.images_every = images_every
+        self.depth_every = depth_every
         self.rec = rr.RecordingStream(application_id)
         self.rec.save(str(self.path))
         blueprint = rrb.Blueprint(
@@ -64,8 +78,9 @@ class RunRecorder:
         """A rendered frame and its perception result (PerceptionResult or None)."""
         rerun_log.set_time(frame.stamp_s, recording=self.rec)
         images = self._frames % self.images_every == 0
+        depth = self._frames % self.depth_every == 0
         self._frames += 1
-        rerun_log.log_frame(frame, images=images, recording=self.rec)
+        rerun_log.log_frame(frame, images=images, depth=depth, recording=self.rec)
         if result is not None:
             rerun_log.log_detection(result.detection, mask=images, recording=self.rec)
             rerun_log.log_measurement(result.measurement, recording=self.rec)
