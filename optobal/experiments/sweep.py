@@ -8,13 +8,10 @@ each row to the store the moment it arrives; rerunning the same sweep resumes it
 Backends (one task per run, never per frame; rows come back to this process, which is
 the only writer of the store):
 
-- ``local``: a `ProcessPoolExecutor` with the *spawn* start method (no GL or OpenCV
-  state is inherited; each worker creates its own GL context when a run renders),
-  `jobs.THREAD_ENV` in the workers' environment and `jobs.init_worker` as initializer,
-  so OpenCV and BLAS use one thread per worker. A worker that dies (a crash inside a
-  native library) breaks the pool: the pool is restarted, the runs that were in flight
-  go again one at a time, and the one that kills its worker alone is recorded as
-  ``error``.
+- ``local``: a spawn process pool (`optobal.experiments.local_pool`): one thread per
+  worker, workers that die with the sweep; a worker that dies is named in the summary
+  line, the runs it may have held are retried once, alone, and one that kills its worker
+  again is recorded as ``error`` with the cause.
 - ``ray``: the same on Ray: a local Ray with ``num_cpus = workers`` bound to
   127.0.0.1 (dashboard included), or the cluster at ``ray_address``; every node needs
   the same optobal installed.
@@ -26,15 +23,11 @@ import argparse
 import contextlib
 import itertools
 import math
-import multiprocessing
 import os
-import signal
 import sys
 import time
 from collections import Counter
-from collections.abc import Callable, Generator, Iterable, Iterator, Mapping, Sequence
-from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
-from concurrent.futures.process import BrokenProcessPool
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
@@ -42,23 +35,22 @@ from typing import Any, TextIO
 from optobal.errors import ConfigError, OptobalError
 from optobal.experiments import jobs
 from optobal.experiments.jobs import Row, error_row, execute, get_job, scenario_hash
+from optobal.experiments.local_pool import (
+    QUEUE_PER_WORKER,
+    RunFn,
+    SweepError,
+    WorkerDeath,
+    run_local,
+)
 from optobal.experiments.store import ResultStore
 
+__all__ = ["SweepError", "WorkerDeath", "expand_grid", "run_local", "run_ray", "run_sweep"]
+
 BACKENDS = ("local", "ray")
-#: Runs queued per worker beyond the one it is running (keeps Ctrl-C quick).
-QUEUE_PER_WORKER = 1
-#: Pool restarts after worker deaths before the sweep gives up.
-MAX_POOL_RESTARTS = 5
 RAY_INSTALL_HINT = (
     "--backend ray: Ray is not installed. Install the optional extra with "
     "pip install 'optobal[ray]' (or pip install 'ray[default]>=2.9'), or use --backend local"
 )
-
-RunFn = Callable[[dict], dict]
-
-
-class SweepError(OptobalError):
-    """The sweep cannot go on (e.g. workers keep dying); the store keeps its rows."""
 
 
 # ---------------------------------------------------------------- the product
@@ -187,7 +179,9 @@ class Progress:
             f" | {_clock(elapsed)} elapsed, ETA {_clock(eta)}"
         )
 
-    def close(self, store: Path, status: str = "done") -> str:
+    def close(
+        self, store: Path, status: str = "done", deaths: Sequence[WorkerDeath] = ()
+    ) -> str:
         elapsed = time.perf_counter() - self.t0
         rate = self.done / elapsed * 60 if elapsed > 0 else 0.0
         counts = ", ".join(f"{k} {v}" for k, v in sorted(self.counts.items())) or "none"
@@ -196,6 +190,12 @@ class Progress:
             f"({counts}), {self.skipped} already in the store; {_clock(elapsed)} wall, "
             f"{rate:.1f} runs/min -> {store}"
         )
+        if deaths:
+            text += (
+                f"; {len(deaths)} worker process{'es' if len(deaths) > 1 else ''} died ("
+                + "; ".join(d.describe() for d in deaths)
+                + "): the runs in flight were retried once, alone"
+            )
         if status != "done":
             text += " (rerun the same command to resume)"
         if self.enabled:
@@ -205,128 +205,6 @@ class Progress:
 
 
 # ---------------------------------------------------------------- backends
-
-
-@contextlib.contextmanager
-def _thread_env() -> Iterator[None]:
-    """`jobs.THREAD_ENV` in this process's environment while workers are spawned (they
-    inherit it before loading any library), restored afterwards."""
-    saved = {k: os.environ.get(k) for k in jobs.THREAD_ENV}
-    os.environ.update(jobs.THREAD_ENV)
-    try:
-        yield
-    finally:
-        for key, value in saved.items():
-            if value is None:
-                os.environ.pop(key, None)
-            else:
-                os.environ[key] = value
-
-
-def _pool_worker_init() -> None:
-    """Initializer of local pool workers: one thread each; Ctrl-C goes to the parent,
-    which stops the workers itself (no traceback per worker)."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    jobs.init_worker()
-
-
-def _crash_row(scenario: dict, message: str) -> Row:
-    row = error_row(scenario, SweepError(message), math.nan)
-    return jobs._stamp(row)
-
-
-def _kill_pool(pool: ProcessPoolExecutor) -> None:
-    # Stop running workers now: their rows would be thrown away anyway.
-    processes = getattr(pool, "_processes", None) or {}
-    for process in list(processes.values()):
-        with contextlib.suppress(Exception):
-            process.terminate()
-    pool.shutdown(wait=True, cancel_futures=True)
-
-
-def run_local(run: RunFn, scenarios: Iterable[dict], workers: int) -> Iterator[tuple[dict, Row]]:
-    """Run `scenarios` on a spawn process pool of `workers`; yields (scenario, row) as
-    runs finish (completion order).
-
-    A worker that dies breaks the pool; the runs then in flight are suspects and run
-    again one at a time in a pool of one, where a death names its run for certain: that
-    run is recorded as ``error`` and the others go on."""
-    todo = list(scenarios)
-    todo.reverse()  # pop() from the end keeps the given order
-    context = multiprocessing.get_context("spawn")
-    fruitless = 0  # consecutive pool deaths without a single finished run
-    with _thread_env():
-        while todo:
-            lost: list[dict] = []
-            finished = yield from _pool_round(run, todo, workers, context, lost)
-            suspects = lost[::-1]
-            while suspects:
-                alone: list[dict] = []
-                finished += yield from _pool_round(run, suspects, 1, context, alone)
-                for scenario in alone:
-                    yield (
-                        scenario,
-                        _crash_row(
-                            scenario,
-                            "the worker process died while running this scenario alone "
-                            "(a crash in native code, or out of memory)",
-                        ),
-                    )
-            fruitless = fruitless + 1 if lost and not finished else 0
-            if fruitless > MAX_POOL_RESTARTS:
-                raise SweepError(
-                    f"worker processes died {fruitless} times in a row without finishing "
-                    f"a run; stopping the sweep ({len(todo)} runs not run). The store "
-                    "keeps every finished row."
-                )
-
-
-def _pool_round(
-    run: RunFn,
-    todo: list[dict],
-    workers: int,
-    context: multiprocessing.context.BaseContext,
-    lost: list[dict],
-) -> Generator[tuple[dict, Row], None, int]:
-    """One pool's life: runs taken from the end of `todo` until it is empty or the pool
-    breaks; the runs a broken pool lost are appended to `lost`. Returns the number of
-    runs finished."""
-    pool = ProcessPoolExecutor(
-        max_workers=workers, mp_context=context, initializer=_pool_worker_init
-    )
-    depth = workers * (1 + QUEUE_PER_WORKER) if workers > 1 else 1
-    inflight: dict[Future, dict] = {}
-    broken = False
-    finished = 0
-    try:
-        while (todo and not broken) or inflight:
-            while todo and not broken and len(inflight) < depth:
-                scenario = todo.pop()
-                try:
-                    inflight[pool.submit(execute, run, scenario)] = scenario
-                except BrokenProcessPool:  # broke since the last wait: not this run's fault
-                    todo.append(scenario)
-                    broken = True
-            if not inflight:
-                break
-            done, _ = wait(inflight, return_when=FIRST_COMPLETED)
-            for future in done:
-                scenario = inflight.pop(future)
-                try:
-                    row = future.result()
-                except BrokenProcessPool:
-                    broken = True
-                    lost.append(scenario)
-                    continue
-                except Exception as err:  # noqa: BLE001 - e.g. a row that cannot be pickled
-                    row = jobs._stamp(error_row(scenario, err, math.nan))
-                finished += 1
-                yield scenario, row
-    except BaseException:
-        _kill_pool(pool)
-        raise
-    pool.shutdown(wait=True, cancel_futures=True)
-    return finished
 
 
 #: Ray >= 2.x resolves 127.0.0.1 as the node address to the machine's reachable IP and
@@ -440,10 +318,16 @@ class SweepResult:
     wall_time_s: float = 0.0
     status: str = "done"
     summary_line: str = ""
+    worker_deaths: list[WorkerDeath] = field(default_factory=list)
 
     @property
     def finished(self) -> int:
         return sum(self.counts.values())
+
+    @property
+    def ok(self) -> bool:
+        """Done, and no new run ended as an ``error``."""
+        return self.status == "done" and not self.counts.get("error")
 
 
 def run_sweep(
@@ -498,7 +382,7 @@ def run_sweep(
                 rows = (
                     run_ray(run, todo, workers, ray_address)
                     if backend == "ray"
-                    else run_local(run, todo, workers)
+                    else run_local(run, todo, workers, deaths=result.worker_deaths)
                 )
                 for _, row in rows:
                     store.append(row)
@@ -513,7 +397,7 @@ def run_sweep(
             result.counts = dict(bar.counts)
             result.wall_time_s = time.perf_counter() - bar.t0
             result.status = status
-            result.summary_line = bar.close(store.root, status)
+            result.summary_line = bar.close(store.root, status, result.worker_deaths)
             with contextlib.suppress(OptobalError, OSError):
                 store.compact()
     return result
@@ -620,7 +504,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             os.environ.pop(RERUN_DIR_ENV, None)
         else:
             os.environ[RERUN_DIR_ENV] = previous
-    return 0 if result.status == "done" else 1
+    return 0 if result.ok else 1
 
 
 def _workers(text: str) -> int:

@@ -6,13 +6,17 @@ Module-level functions so that spawned workers import them by name."""
 from __future__ import annotations
 
 import os
+import signal
 import time
 
 from optobal.errors import ConfigError
 from optobal.experiments.jobs import Job
 
-FIELDS = ("robot", "controller", "x", "seed", "fail", "crash", "sleep_s")
-DEFAULTS = {"robot": "fake", "x": 0.0, "seed": 0, "fail": False, "crash": False, "sleep_s": 0.0}
+FIELDS = ("robot", "controller", "x", "seed", "fail", "crash", "sleep_s", "kill")
+DEFAULTS = {
+    "robot": "fake", "x": 0.0, "seed": 0, "fail": False, "crash": False, "sleep_s": 0.0,
+    "kill": False,
+}
 CONTROLLERS = ("a", "b")
 
 
@@ -26,7 +30,7 @@ def fake_scenario(partial: dict) -> dict:
     d["x"] = float(d["x"])
     d["seed"] = int(d["seed"])
     d["sleep_s"] = float(d["sleep_s"])
-    for flag in ("fail", "crash"):
+    for flag in ("fail", "crash", "kill"):
         d[flag] = d[flag] in (True, "true", "True", "1", 1)
     return {k: d[k] for k in FIELDS}
 
@@ -36,6 +40,8 @@ def fake_run(d: dict) -> dict:
         raise RuntimeError(f"boom at x={d['x']}")
     if d["crash"]:
         os._exit(3)  # the worker process dies, as in a crash in native code
+    if d["kill"]:
+        os.kill(os.getpid(), signal.SIGKILL)  # as the OOM killer or a user would
     if d["sleep_s"]:
         time.sleep(d["sleep_s"])
     score = d["x"] * 2 + d["seed"] + (0.5 if d["controller"] == "b" else 0.0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import io
 import math
 import os
@@ -119,12 +120,96 @@ def test_a_run_that_kills_its_worker_is_found_alone_recorded_and_the_rest_finish
     rows = ResultStore(out).rows()
     assert len(rows) == 5
     dead = [r for r in rows if r["scenario.crash"]]
-    assert (
-        dead[0]["outcome"] == "error"
-        and "died while running this scenario alone" in (dead[0]["reason"])
-    )
+    assert dead[0]["outcome"] == "error"
+    assert "died (pid " in dead[0]["reason"] and "exit code 3) while running this scenario alone"
     assert sorted(r["outcome"] for r in rows if not r["scenario.crash"]) == ["survived"] * 4
     assert result.counts["error"] == 1
+    # named in the summary line: once in the pool of two, once more when retried alone
+    assert [d.exitcode for d in result.worker_deaths] == [3, 3]
+    assert "2 worker processes died (pid " in result.summary_line
+    assert "exit code 3" in result.summary_line and "retried once" in result.summary_line
+    assert not result.ok
+
+
+def test_a_worker_killed_with_sigkill_is_named_its_run_retried_once_then_an_error(
+    fake_job, tmp_path
+):
+    out = tmp_path / "store"
+    good = expand_grid("fake", {"controller": ["a"], "x": [0, 0.5, 1]})
+    kill = expand_grid("fake", {"controller": ["b"], "x": [0], "kill": [True]})
+    stream = io.StringIO()
+    result = run_sweep(good + kill, out, workers=1, progress=False, stream=stream)
+    rows = {r["scenario.kill"]: r for r in ResultStore(out).rows()}
+    assert rows[True]["outcome"] == "error" and "killed by SIGKILL" in rows[True]["reason"]
+    assert result.counts == {"survived": 3, "error": 1}
+    assert [d.describe().split(", ")[1] for d in result.worker_deaths] == ["killed by SIGKILL"] * 2
+    assert "killed by SIGKILL" in stream.getvalue()  # the printed summary line names it
+
+
+def test_a_sweep_with_an_error_row_exits_nonzero(fake_job, tmp_path, capsys):
+    base = ["sweep", "--robot", "fake", "--workers", "1", "--out", str(tmp_path / "s")]
+    assert main([*base, "--controllers", "a", "--param", "x=0,1"]) == 0
+    assert main([*base, "--controllers", "a", "--param", "x=2", "--param", "fail=true"]) == 1
+
+
+def _children(pid: int) -> list[int]:
+    """Every live descendant of `pid` (zombies count as dead), from /proc."""
+    parents: dict[int, int] = {}
+    for stat_path in Path("/proc").glob("[0-9]*/stat"):
+        with contextlib.suppress(OSError):
+            fields = stat_path.read_text().rsplit(")", 1)[1].split()
+            if fields[0] != "Z":
+                parents[int(stat_path.parent.name)] = int(fields[1])
+    found, frontier = [], [pid]
+    while frontier:
+        parent = frontier.pop()
+        kids = [p for p, pp in parents.items() if pp == parent]
+        found += kids
+        frontier += kids
+    return found
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_the_workers_die_when_the_sweep_is_killed_with_sigkill(fake_job, tmp_path):
+    out = tmp_path / "store"
+    script = textwrap.dedent(
+        f"""
+        import sys
+        sys.path[:0] = [{str(HERE)!r}, {str(ROOT)!r}]
+        from experiments_fake_jobs import FAKE_JOB
+        from optobal.experiments import jobs, sweep
+        jobs.register_job(FAKE_JOB)
+        if __name__ == "__main__":
+            s = sweep.expand_grid("fake", {{"controller": ["a"], "x": list(range(200)),
+                                             "sleep_s": [0.2]}})
+            sweep.run_sweep(s, {str(out)!r}, workers=2, progress=False)
+        """
+    )
+    path = tmp_path / "orphans.py"
+    path.write_text(script)
+    proc = subprocess.Popen([sys.executable, str(path)], start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and len(list((out / "rows").glob("*.parquet"))) < 2:
+            time.sleep(0.05)
+        children = _children(proc.pid)
+        assert len(children) >= 2, "the pool's workers did not start"
+        proc.send_signal(signal.SIGKILL)  # the parent alone, not its process group
+        proc.wait()
+        time.sleep(2.0)
+        alive = [pid for pid in children if _alive(pid)]
+        assert not alive, f"processes left alive 2 s after the sweep was killed: {alive}"
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
 
 
 def test_workers_run_with_one_opencv_and_one_blas_thread(fake_job, tmp_path):
