@@ -23,10 +23,10 @@ from optobal.experiments.output import (
     created_folders,
     write_json_atomic,
 )
+from optobal.experiments.preflight import check_scenario_scene
 from optobal.experiments.run_progress import RunProgress
 from optobal.experiments.runner import RunResult, run_impact
 from optobal.experiments.scenario import Scenario
-from optobal.sim.scene import build_pendulum_model
 
 #: What the CoP reaching the polygon's edge means, by side (frontal or rear approach).
 EDGE_WORDS = {"away": "the heel", "toward": "the toes"}
@@ -83,6 +83,8 @@ def cop_edge_side(result: RunResult) -> str:
 def _cop_reading(summary: dict[str, Any]) -> str:
     peak = summary["metrics"]["peak_cop_excursion"]
     text = f"{peak:.2f} of the support polygon's half-length"
+    if not np.isfinite(summary["metrics"]["impact_speed_mps"]):
+        return f"{text} (no impact)"
     if not peak >= 1.0:
         return text
     azimuth = abs((summary["scenario"]["azimuth_deg"] + 180.0) % 360.0 - 180.0)
@@ -186,7 +188,7 @@ def run_and_write(
     (default: when stderr is a terminal)."""
     from optobal.viz.figures import plot_cop
 
-    build_pendulum_model(scenario.pendulum, scenario.scene_path)  # a bad scene fails here
+    check_scenario_scene(scenario)  # a bad scene (NaN, too large a time step) fails here
     out = check_out_dir(Path(out), force)
     folders = [out]
     if rerun is not None:

@@ -325,11 +325,15 @@ def coman_scenario(partial: dict) -> dict:
 
 def coman_prepare(scenarios: Sequence[dict]) -> None:
     """Choose the headless GL backend once (probed in subprocesses, exported in
-    ``MUJOCO_GL`` for the workers) when a run renders; fails before any run if none works.
+    ``MUJOCO_GL`` for the workers) when a run renders; fails before any run if none works,
+    or if a scene holds a non-finite value or too large a time step (`preflight`).
     No GL context is created here: each worker creates its own. Calibrates t_res for the
     lean directions the vision/oracle runs need (no GL: calibration is blind)."""
     from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
+    from optobal.experiments.preflight import check_scenes  # mujoco: not in every worker
+    from optobal.experiments.scenario import Scenario
 
+    check_scenes([Scenario(**s) for s in scenarios])  # NaN in a scene, too large a step
     if any(s.get("controller") in NEEDS_CAMERA for s in scenarios):
         from optobal.sim.gl import select_backend
 
