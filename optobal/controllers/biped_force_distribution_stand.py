@@ -56,6 +56,7 @@ from optobal.sim.scene import (
     DEFAULT_ROD_LENGTH_M,
     ball_mass_scaled_to,
 )
+from optobal.viz.style import legend_outside, multi_panel_size, plt, save
 
 from . import biped_force_distribution as bfd
 
@@ -583,7 +584,7 @@ def scenario_from_dict(partial: dict[str, Any]) -> dict[str, Any]:
 # --------------------------------------------------------------------------------------
 # Figures (matplotlib, PNG) in the layout of paper 004 Fig. 5-7
 
-FIGURE_DPI = 60  # small PNGs: the reproduction doc commits them
+FIGURE_PALETTE = 64  # colours kept in the PNG: a quarter of the size, same look
 FIGURE_EVERY = 10  # plot every 10th sample (10 ms): the figures stay small
 
 
@@ -591,15 +592,11 @@ def plot_stand(result: StandResult, path: Path, title: str | None = None) -> Pat
     """Four panels: CoM error (Fig. 5a), body-angle error (Fig. 5b), ZMP and CoM in the
     sagittal (Fig. 6a, 7) and the lateral plane (Fig. 6b), with the support domain and the
     paper's +-0.03 m / +-0.04 rad bounds dashed; the disturbance's onset marked."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     tr = {k: v[::FIGURE_EVERY] for k, v in result.trace.items()}
     t = tr["time_s"]
     cfg = result.config
-    fig, axes = plt.subplots(2, 2, figsize=(8.0, 4.6), sharex=True)
+    fig, axes = plt.subplots(2, 2, figsize=multi_panel_size(12.0, 5.6), sharex=True,
+                             layout="constrained")
     fig.suptitle(title or _label(cfg) + f": {result.outcome}", fontsize=9)
     (a, b), (c, d) = axes
     for k, name in enumerate("xyz"):
@@ -611,7 +608,7 @@ def plot_stand(result: StandResult, path: Path, title: str | None = None) -> Pat
     for ax, bound in ((a, PAPER_COM_BOUND_M), (b, PAPER_ANGLE_BOUND_RAD)):
         for sign in (-1, 1):
             ax.axhline(sign * bound, color="0.5", ls="--", lw=0.5)
-        ax.legend(fontsize=6, loc="upper right", ncol=3)
+        legend_outside(ax)
     dom = result.support_domain_m
     for ax, k, plane in ((c, 0, "sagittal"), (d, 1, "lateral")):
         ax.plot(t, tr["zmp_measured_m"][:, k], lw=0.6, label="ZMP (F/T sensors)")
@@ -621,22 +618,13 @@ def plot_stand(result: StandResult, path: Path, title: str | None = None) -> Pat
             ax.axhline(edge, color="k", lw=0.6)
         ax.set_ylabel(f"{plane} [m]", fontsize=7)
         ax.set_xlabel("t [s]", fontsize=7)
-        ax.legend(fontsize=6, loc="upper right")
+        legend_outside(ax)
     for ax in axes.flat:
         if cfg.disturbance != "none":
             ax.axvline(cfg.disturbance_time_s, color="r", lw=0.5)
         ax.tick_params(labelsize=7)
         ax.grid(True, lw=0.3)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=FIGURE_DPI)
-    plt.close(fig)
-    from PIL import Image  # matplotlib's own dependency
-
-    with Image.open(path) as img:  # 64-colour palette: a quarter of the size, same look
-        small = img.convert("RGB").convert("P", palette=Image.Palette.ADAPTIVE, colors=64)
-    small.save(path, optimize=True)
-    return path
+    return save(fig, Path(path), palette=FIGURE_PALETTE)
 
 
 def _label(config: StandConfig) -> str:

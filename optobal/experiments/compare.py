@@ -39,6 +39,7 @@ from optobal.experiments.report import (
     scenario_of,
 )
 from optobal.experiments.store import StoreError
+from optobal.viz.style import metric_label, multi_panel_size, plt, save
 
 Row = dict[str, Any]
 DEFAULT_METRIC = "peak_cop_excursion"
@@ -158,15 +159,13 @@ def per_impact_rows(cmp: Comparison) -> list[list[Any]]:
 
 
 def plot_comparison(cmp: Comparison, metric: str, path: Path) -> Path:
-    """Paired scatter of `metric` (B vs A, diagonal = equal) and wins/ties/losses."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.4))
+    """Paired scatter of `metric` (B vs A, diagonal = equal) and wins/ties/losses per
+    impact level; legends below the panels, outside the data."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=multi_panel_size(12.0, 5.6),
+                                   layout="constrained")
     key = f"metric.{metric}"
     colours = {1: "tab:green", 0: "tab:gray", -1: "tab:red"}
+    markers = {1: "^", 0: "o", -1: "v"}
     names = {
         1: f"{cmp.a} survived, {cmp.b} not",
         0: "same outcome",
@@ -182,16 +181,17 @@ def plot_comparison(cmp: Comparison, metric: str, path: Path) -> Path:
         ]
         if pts:
             xs, ys = zip(*pts, strict=True)
-            ax1.scatter(xs, ys, s=18, color=colours[w], alpha=0.8, label=names[w])
+            ax1.scatter(xs, ys, s=22, color=colours[w], marker=markers[w], alpha=0.8,
+                        label=names[w])
     lim = [v for ra, rb in cmp.pairs for v in (ra.get(key), rb.get(key))]
     lim = [v for v in lim if isinstance(v, int | float) and math.isfinite(v)]
     if lim:
         lo, hi = min(lim), max(lim)
         ax1.plot([lo, hi], [lo, hi], color="k", lw=1, ls="--", label="equal")
-    ax1.set_xlabel(f"{metric}: {cmp.a}")
-    ax1.set_ylabel(f"{metric}: {cmp.b}")
+    ax1.set_xlabel(f"{cmp.a}: {metric_label(metric)}", fontsize=8)
+    ax1.set_ylabel(f"{cmp.b}: {metric_label(metric)}", fontsize=8)
     ax1.grid(alpha=0.3)
-    ax1.legend(fontsize=8)
+    ax1.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     ax1.set_title(f"{len(cmp.pairs)} paired runs")
     impacts = per_impact_rows(cmp)
     x = np.arange(len(impacts))
@@ -205,17 +205,15 @@ def plot_comparison(cmp: Comparison, metric: str, path: Path) -> Path:
         strict=True,
     ):
         ax2.bar(x + offset, [row[col] for row in impacts], width=0.25, color=colour, label=label)
-    ax2.set_xticks(x, [row[0] for row in impacts], fontsize=8)
-    ax2.set_ylabel("pairs")
-    ax2.legend(fontsize=8)
+    ax2.set_xticks(x, [row[0] for row in impacts], fontsize=8, rotation=25, ha="right")
+    ax2.set_xlabel("impact")
+    ax2.set_ylabel("pairs [count]")
+    ax2.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.4), ncol=3)
     ax2.grid(alpha=0.3, axis="y")
     ax2.set_title(
         f"wins {cmp.wins}, ties {cmp.ties}, losses {cmp.losses}; sign test p = {cmp.p_value:.3g}"
     )
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, path)
 
 
 def write_comparison(

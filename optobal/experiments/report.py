@@ -8,9 +8,10 @@
   by the majority-of-5 rule: a height is survived when at least 3 of its first 5 valid
   runs (lowest seeds, ``error`` rows left out) survived; the maximum survivable height
   is the highest tested height with it and every lower tested height survived;
-- figures: survival fraction vs impact energy (ball mass x g x drop height) per
-  controller with 95 % Wilson intervals, CoP-excursion box plots per level and
-  controller, and the maximum survivable drop heights.
+- figures (`optobal.viz.report_plots`): survival fraction vs impact energy (ball mass x
+  g x drop height) per controller with 95 % Wilson intervals, the peak CoP excursion per
+  level and controller (boxes from 5 runs, points below), and the maximum survivable
+  drop heights (lower bounds drawn as bounds).
 
 Reading the store never changes it; everything here is a pure function of its rows.
 """
@@ -32,6 +33,14 @@ import numpy as np
 
 from optobal.errors import ConfigError
 from optobal.experiments.store import SCHEMA_VERSION, ResultStore, StoreError
+from optobal.viz.report_plots import (
+    SURVIVAL_CAPTION,
+    DropHeightBar,
+    SurvivalPoint,
+    plot_metric,
+    plot_survival,
+)
+from optobal.viz.report_plots import plot_drop_heights as draw_drop_heights
 
 G_MPS2 = 9.81
 #: Majority-of-5 rule for a survived drop height (paper 003 repeats each level 5 times).
@@ -273,17 +282,9 @@ def drop_height_table(results: Sequence[DropHeightResult], varied: Sequence[str]
 # ---------------------------------------------------------------- figures
 
 
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def plot_survival_vs_energy(rows: Sequence[Row], path: Path, title: str) -> Path | None:
-    """Survival fraction vs impact energy m g dh [J] per controller (Wilson 95 %)."""
+def survival_points(rows: Sequence[Row]) -> dict[str, list[SurvivalPoint]]:
+    """Per controller: survival at each impact energy m g dh [J] with its Wilson 95 %
+    interval (``error`` rows left out)."""
     points: dict[str, dict[float, list[bool]]] = defaultdict(lambda: defaultdict(list))
     for r in rows:
         m, dh = r.get("scenario.ball_mass_kg"), r.get("scenario.drop_height_m")
@@ -293,91 +294,53 @@ def plot_survival_vs_energy(rows: Sequence[Row], path: Path, title: str) -> Path
             continue
         energy = round(float(m) * G_MPS2 * float(dh), 6)
         points[r["controller"]][energy].append(r["outcome"] == "survived")
-    if not points:
-        return None
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    for c, by_e in sorted(points.items()):
-        es = sorted(by_e)
-        frac = [np.mean(by_e[e]) for e in es]
-        lo, hi = zip(*(wilson_interval(sum(by_e[e]), len(by_e[e])) for e in es), strict=True)
-        err = [np.array(frac) - np.array(lo), np.array(hi) - np.array(frac)]
-        ax.errorbar(es, frac, yerr=err, marker="o", capsize=3, label=c)
-    ax.set_xlabel("impact energy m g dh [J]")
-    ax.set_ylabel("survival fraction")
-    ax.set_ylim(-0.05, 1.05)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return {
+        c: [
+            SurvivalPoint(e, sum(v), len(v), *wilson_interval(sum(v), len(v)))
+            for e, v in sorted(by_e.items())
+        ]
+        for c, by_e in points.items()
+    }
+
+
+def plot_survival_vs_energy(rows: Sequence[Row], path: Path, title: str) -> Path | None:
+    """Survival fraction vs impact energy m g dh [J] per controller (Wilson 95 %)."""
+    return plot_survival(survival_points(rows), path, title)
 
 
 def plot_metric_boxes(rows: Sequence[Row], metric: str, path: Path, title: str) -> Path | None:
-    """Box plots of `metric` per impact level, one box per controller."""
+    """`metric` per impact level, one box (or, below 5 runs, points) per controller."""
     key = f"metric.{metric}"
     valid = [r for r in rows if r["outcome"] != "error"]
     impacts = sorted({impact_of(r) for r in valid})
-    controllers = sorted({r["controller"] for r in valid})
-    if not impacts or not any(finite([r.get(key)]).size for r in valid):
-        return None
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(max(6.4, 1.4 * len(impacts) * max(1, len(controllers))), 4.2))
-    width = 0.8 / max(1, len(controllers))
-    cmap = plt.get_cmap("tab10")
-    for j, c in enumerate(controllers):
-        data, pos = [], []
-        for i, imp in enumerate(impacts):
-            values = finite(
+    groups = {
+        c: {
+            imp.label: finite(
                 r.get(key) for r in valid if r["controller"] == c and impact_of(r) == imp
             )
-            if values.size:
-                data.append(values)
-                pos.append(i + (j - (len(controllers) - 1) / 2) * width)
-        if data:
-            box = ax.boxplot(data, positions=pos, widths=width * 0.9, patch_artist=True)
-            for patch in box["boxes"]:
-                patch.set_facecolor(cmap(j % 10))
-                patch.set_alpha(0.6)
-            ax.plot([], [], color=cmap(j % 10), lw=6, alpha=0.6, label=c)
-    ax.set_xticks(range(len(impacts)), [i.label for i in impacts], fontsize=8)
-    if metric == "peak_cop_excursion":
-        ax.axhline(1.0, color="k", ls="--", lw=1, label="polygon edge")
-    ax.set_ylabel(metric)
-    ax.grid(alpha=0.3, axis="y")
-    ax.legend(fontsize=8)
-    ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+            for imp in impacts
+        }
+        for c in sorted({r["controller"] for r in valid})
+    }
+    return plot_metric(groups, [imp.label for imp in impacts], metric, path, title)
+
+
+def _drop_height_bar(res: DropHeightResult) -> DropHeightBar:
+    verdicts = [v for _, v in res.verdicts]
+    undecided = next((v for v in verdicts if v != "survived"), "n<")
+    lowest = res.verdicts[0] if res.verdicts else None
+    return DropHeightBar(
+        label=res.controller
+        + ("\n" + ", ".join(f"{v}" for v in res.condition) if res.condition else ""),
+        height_m=res.max_survivable_m,
+        lower_bound=res.max_survivable_m is not None and undecided.startswith("n<"),
+        lowest_tested_m=lowest[0] if lowest is not None and lowest[1] == "fell" else None,
+    )
 
 
 def plot_drop_heights(results: Sequence[DropHeightResult], path: Path, title: str) -> Path | None:
-    """Bars: maximum survivable drop height per controller and condition."""
-    if not results:
-        return None
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(max(5.0, 0.9 * len(results) + 2), 3.8))
-    labels = [
-        res.controller + ("\n" + ", ".join(f"{v}" for v in res.condition) if res.condition else "")
-        for res in results
-    ]
-    heights = [res.max_survivable_m or 0.0 for res in results]
-    ax.bar(range(len(results)), heights, color="tab:blue", alpha=0.7)
-    for i, res in enumerate(results):
-        if res.max_survivable_m is None:
-            ax.text(i, 0.002, "none", ha="center", va="bottom", fontsize=8)
-    ax.set_xticks(range(len(results)), labels, fontsize=8)
-    ax.set_ylabel("max survivable drop height [m]")
-    ax.grid(alpha=0.3, axis="y")
-    ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    """Maximum survivable drop height per controller and condition (lower bounds marked)."""
+    return draw_drop_heights([_drop_height_bar(res) for res in results], path, title)
 
 
 # ---------------------------------------------------------------- the report
@@ -412,7 +375,7 @@ def robot_section(rows: Sequence[Row], robot: str, out: Path) -> list[str]:
             plot_survival_vs_energy(
                 rows, out / f"{stem}-survival-vs-energy.png", f"{robot}: survival vs impact energy"
             ),
-            "survival vs impact energy",
+            "survival vs impact energy. " + SURVIVAL_CAPTION,
         ),
         (
             plot_metric_boxes(
@@ -433,10 +396,13 @@ def robot_section(rows: Sequence[Row], robot: str, out: Path) -> list[str]:
         ),
     ]
     for path, caption in figures:
+        name = caption.split(".")[0]
         if path is None:
-            lines.append(f"- {caption}: no data for this figure")
+            lines.append(f"- {name}: no data for this figure")
         else:
-            lines.append(f"![{caption}]({path.name})")
+            lines.append(f"![{name}]({path.name})")
+            if caption != name:
+                lines += ["", f"*{caption}*"]
         lines.append("")
     errors = [r for r in rows if r["outcome"] == "error"]
     if errors:

@@ -4,11 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from optobal.viz.style import multi_panel_size, plt, save
 
 
 def plot_cop(result, path: Path, title: str | None = None) -> Path:
@@ -21,7 +19,8 @@ def plot_cop(result, path: Path, title: str | None = None) -> Path:
     along = rel @ d
     across = rel @ perp
     poly_rel = result.polygon - result.polygon_center
-    fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=multi_panel_size(10.0, 5.5), sharex=True,
+                             layout="constrained")
     for ax, series, proj, label in (
         (axes[0], along, d, "CoP along the approach [m]\n(+ toward the ball)"),
         (axes[1], across, perp, "CoP across [m]"),
@@ -40,7 +39,8 @@ def plot_cop(result, path: Path, title: str | None = None) -> Path:
             ax.axvline(result.verdict.time_s, color="tab:orange", lw=1, label="fall detected")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize=8, ncol=3)
+    # one legend for both panels, right of them: never over the data or the polygon edges
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize=8)
     axes[1].set_xlabel("time [s]")
     s = result.scenario
     axes[0].set_title(
@@ -48,8 +48,4 @@ def plot_cop(result, path: Path, title: str | None = None) -> Path:
         or f"{s.controller}, drop {s.drop_height_m:.2f} m, ball {s.ball_mass_kg:g} kg, "
         f"azimuth {s.azimuth_deg:g} deg: {result.verdict.outcome.value}"
     )
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, Path(path))

@@ -6,19 +6,17 @@ from pathlib import Path
 
 import numpy as np
 
+from optobal.viz.style import multi_panel_size, plt, save
+
 from .trot import TrotResult, steady_window
 
-DPI = 60  # small PNGs: the reproduction doc commits them
 EVERY = 5  # plot every 5th control period (5 ms): the figures stay small
+PALETTE = 64  # colours kept in the PNG: a quarter of the size, same look
 
 
 def _axes(rows: int, cols: int, title: str):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(rows, cols, figsize=(4.0 * cols, 1.7 * rows), sharex=True)
+    fig, axes = plt.subplots(rows, cols, figsize=multi_panel_size(4.0 * cols, 1.7 * rows),
+                             sharex=True)
     fig.suptitle(title, fontsize=9)
     return plt, fig, np.atleast_2d(axes)
 
@@ -32,15 +30,7 @@ def _finish(plt, fig, axes, result: TrotResult, path: Path) -> Path:
     for ax in axes[-1]:
         ax.set_xlabel("t [s]", fontsize=7)
     fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    from PIL import Image  # matplotlib's own dependency
-
-    with Image.open(path) as img:  # 64-colour palette: a quarter of the size, same look
-        small = img.convert("RGB").convert("P", palette=Image.Palette.ADAPTIVE, colors=64)
-    small.save(path, optimize=True)
-    return path
+    return save(fig, Path(path), palette=PALETTE)
 
 
 def plot_states(result: TrotResult, path: Path) -> Path:

@@ -10,7 +10,12 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+import numpy as np
+
+from optobal.viz.style import legend_outside, multi_panel_size, plt, save
+
 from .experiment import CONTROLLERS, REDUCTIONS, ROBOT, TERRAIN_NAMES, TrotConfig, TrotResult
+from .moments import multibody_moments, point_mass_moments
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -65,28 +70,18 @@ def cmd_trot(args: argparse.Namespace) -> int:
 
 def plot_run(result: TrotResult, path: Path) -> None:
     """Base x-z path with the terrain, and the planned multibody M13 / M24 (Fig. 12)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    from .moments import multibody_moments, point_mass_moments
-
     run, plan = result.run, result.plan
-    fig, ax = plt.subplots(3, 1, figsize=(7, 7), dpi=80)
+    fig, ax = plt.subplots(3, 1, figsize=multi_panel_size(9.0, 7.5), layout="constrained")
     xs = np.linspace(run.base_pos_m[:, 0].min() - 0.5, run.base_pos_m[:, 0].max() + 0.5, 400)
     ax[0].plot(xs, plan.terrain.height(xs, np.zeros_like(xs)), "k-", label="terrain")
     ax[0].plot(run.planned_base_pos_m[:, 0], run.planned_base_pos_m[:, 2], "b--", label="planned")
     ax[0].plot(run.base_pos_m[:, 0], run.base_pos_m[:, 2], "r-", label="simulated")
-    ax[0].set(xlabel="x [m]", ylabel="z [m]", title=result.outcome)
-    ax[0].legend(fontsize=7)
+    ax[0].set(xlabel="x [m]", ylabel="base height z [m]", title=result.outcome)
+    legend_outside(ax[0])
     mb, pm = multibody_moments(plan), point_mass_moments(plan)
     for a, key in ((ax[1], "m13_nm"), (ax[2], "m24_nm")):
         a.plot(mb.t_s, getattr(mb, key), label="multibody (planned)")
         a.plot(pm.t_s, getattr(pm, key), label="point mass")
-        a.set(xlabel="t [s]", ylabel=key.replace("_nm", " [N m]").upper())
-        a.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+        a.set(xlabel="t [s]", ylabel=key.replace("_nm", "").upper() + " tumbling moment [N m]")
+        legend_outside(a)
+    save(fig, path)
