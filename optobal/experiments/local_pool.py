@@ -8,7 +8,9 @@ use one thread per worker.
 - **Workers die with the sweep.** Each worker asks Linux to send it SIGKILL when its
   parent dies (``prctl(PR_SET_PDEATHSIG)``), or, elsewhere, watches the parent's pid
   from a thread; a parent killed with SIGKILL leaves no orphaned worker (and the
-  resource tracker, whose pipe then closes, exits too).
+  resource tracker, whose pipe then closes, exits too). Linux sends the signal when the
+  parent *thread* that started the worker ends: the pool is started and shut down by
+  the thread that runs the sweep, so this is the same.
 - **A worker that dies** (a crash inside a native library, the OOM killer, a kill)
   breaks the pool: it is named (pid, signal or exit code) in `deaths`, the pool is
   restarted, the runs that were in flight go again one at a time (each is retried

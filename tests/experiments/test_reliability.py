@@ -26,6 +26,13 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 
 
+@pytest.fixture(autouse=True)
+def _mujoco_log_in_tmp(tmp_path, monkeypatch):
+    """MuJoCo writes its warnings (a NaN in the XML) to MUJOCO_LOG.TXT in the working
+    folder: keep it out of the checkout."""
+    monkeypatch.chdir(tmp_path)
+
+
 def _scene_copy(tmp_path: Path, old: str, new: str) -> Path:
     """The humanoid's scene folder copied, with `old` replaced by `new` in the scene."""
     folder = tmp_path / "coman"
