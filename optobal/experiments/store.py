@@ -247,6 +247,22 @@ class ResultStore:
         _fsync_dir(self.root / ROWS_DIR)
         return table.num_rows
 
+    def discard_if_empty(self) -> bool:
+        """Remove the store folder when it holds no row and no file but its own (a
+        sweep refused before its first run); returns whether it did. Never called
+        while the lock is held."""
+        own = {MANIFEST, LOCK_FILE, ROWS_DIR, SEGMENTS_DIR}
+        if any(entry.name not in own for entry in self.root.iterdir()):
+            return False
+        if any(any((self.root / sub).iterdir()) for sub in (ROWS_DIR, SEGMENTS_DIR)):
+            return False
+        for sub in (ROWS_DIR, SEGMENTS_DIR):
+            (self.root / sub).rmdir()
+        for name in (MANIFEST, LOCK_FILE):
+            (self.root / name).unlink(missing_ok=True)
+        self.root.rmdir()
+        return True
+
     # ------------------------------------------------------------ reading
 
     def _files(self) -> list[Path]:

@@ -27,7 +27,7 @@ import os
 import sys
 import time
 from collections import Counter
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
@@ -262,7 +262,34 @@ def run_sweep(
         run, prepare = job.run, job.prepare
     if backend == "ray":
         import_ray()  # fail before creating anything
+    new = not Path(out).exists()
     store = ResultStore.create(out)
+    try:
+        return _run_in_store(
+            store, scenarios, run, prepare, workers=workers, backend=backend,
+            ray_address=ray_address, retry_errors=retry_errors, progress=progress, stream=stream,
+        )
+    except BaseException:
+        if new:  # refused before its first run (a bad scene, no GL): no empty store left
+            with contextlib.suppress(OSError):
+                store.discard_if_empty()
+        raise
+
+
+def _run_in_store(
+    store: ResultStore,
+    scenarios: Sequence[dict],
+    run: RunFn,
+    prepare: Callable[[Sequence[dict]], None] | None,
+    *,
+    workers: int,
+    backend: str,
+    ray_address: str | None,
+    retry_errors: bool,
+    progress: bool | None,
+    stream: TextIO | None,
+) -> SweepResult:
+    """`run_sweep` once the store exists: skip finished runs, prepare, run, append."""
     with store.writing():
         finished = store.finished()
         todo = []

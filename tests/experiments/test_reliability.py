@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import shutil
 import subprocess
@@ -14,6 +15,7 @@ import pytest
 
 from optobal.cli import main
 from optobal.errors import ConfigError, SceneError
+from optobal.experiments import jobs
 from optobal.experiments import store as store_mod
 from optobal.experiments.preflight import check_scenario_scene, non_finite_fields
 from optobal.experiments.scenario import Scenario
@@ -73,7 +75,7 @@ def test_a_time_step_that_lets_the_ball_pass_through_is_refused_before_any_run(t
     out = tmp_path / "store"
     with pytest.raises(ConfigError, match="timestep=0.05"):
         run_sweep([s.to_dict()], out, workers=1, progress=False, stream=io.StringIO())
-    assert ResultStore(out).count() == 0  # refused before any run
+    assert not out.exists()  # refused before any run: no empty store left behind
 
 
 def test_the_nan_scene_is_refused_by_a_sweep_too(tmp_path):
@@ -82,6 +84,27 @@ def test_the_nan_scene_is_refused_by_a_sweep_too(tmp_path):
     with pytest.raises(SceneError, match="geom_friction of geom floor"):
         run_sweep([s.to_dict()], tmp_path / "store", workers=1, progress=False,
                   stream=io.StringIO())
+    assert not (tmp_path / "store").exists()
+
+
+def test_a_sweep_refused_before_its_first_run_leaves_no_new_store_but_keeps_an_old_one(
+    fake_job, tmp_path
+):
+    def refuse(todo):
+        raise ConfigError("refused by the job (test)")
+
+    jobs.register_job(dataclasses.replace(fake_job, prepare=refuse))
+    scenarios = expand_grid("fake", {"controller": ["a"], "x": [0]})
+    with pytest.raises(ConfigError, match="refused by the job"):
+        run_sweep(scenarios, tmp_path / "new", progress=False, stream=io.StringIO())
+    assert not (tmp_path / "new").exists()
+    jobs.register_job(fake_job)
+    run_sweep(scenarios, tmp_path / "old", progress=False, stream=io.StringIO())
+    jobs.register_job(dataclasses.replace(fake_job, prepare=refuse))
+    more = expand_grid("fake", {"controller": ["b"], "x": [0]})
+    with pytest.raises(ConfigError, match="refused by the job"):
+        run_sweep(more, tmp_path / "old", progress=False, stream=io.StringIO())
+    assert ResultStore(tmp_path / "old").count() == 1
 
 
 def test_a_full_disk_while_writing_a_row_keeps_every_earlier_row_and_no_partial_file(
