@@ -93,7 +93,7 @@ def created_folders(*folders: Path) -> Iterator[None]:
     try:
         yield
     except BaseException:
-        for path in made:  # deepest first
+        for path in sorted(made, key=lambda p: len(p.parts), reverse=True):  # deepest first
             with contextlib.suppress(OSError):
                 path.rmdir()  # only when empty
         raise

@@ -111,6 +111,11 @@ def test_a_run_refused_before_it_starts_leaves_nothing(tmp_path, monkeypatch):
             Scenario.at_level("blind", "low"), tmp_path / "a" / "b", rerun=tmp_path / "r" / "x.rrd"
         )
     assert list(tmp_path.iterdir()) == []
+    with pytest.raises(KeyboardInterrupt):  # the recording's folder inside --out
+        impact.run_and_write(
+            Scenario.at_level("blind", "low"), tmp_path / "a", rerun=tmp_path / "a" / "r" / "x.rrd"
+        )
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_result_json_and_store_rows_get_the_usual_file_mode(tmp_path, umask_022):
