@@ -21,6 +21,7 @@ from optobal.experiments.scenario import (
     RELEASE_HEIGHT_SIGMA_M,
     RELEASE_PHASE_MAX_S,
     Scenario,
+    preset_of,
 )
 from optobal.model import RobotModel
 from optobal.robots import coman
@@ -63,6 +64,7 @@ class RunResult:
             "release_time_s": self.release_time_s,
             "release_drop_height_m": self.release_drop_height_m,
             "stance": self.scenario.robot_stance,
+            "preset": preset_of(self.scenario),
             "pivot_height_m": self.pivot_height_m,
             "metrics": self.metrics.to_dict(),
             "wall_time_s": self.wall_time_s,

@@ -45,6 +45,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from optobal.errors import OptobalError
+from optobal.experiments.output import file_mode
 
 log = logging.getLogger(__name__)
 
@@ -246,6 +247,22 @@ class ResultStore:
         _fsync_dir(self.root / ROWS_DIR)
         return table.num_rows
 
+    def discard_if_empty(self) -> bool:
+        """Remove the store folder when it holds no row and no file but its own (a
+        sweep refused before its first run); returns whether it did. Never called
+        while the lock is held."""
+        own = {MANIFEST, LOCK_FILE, ROWS_DIR, SEGMENTS_DIR}
+        if any(entry.name not in own for entry in self.root.iterdir()):
+            return False
+        if any(any((self.root / sub).iterdir()) for sub in (ROWS_DIR, SEGMENTS_DIR)):
+            return False
+        for sub in (ROWS_DIR, SEGMENTS_DIR):
+            (self.root / sub).rmdir()
+        for name in (MANIFEST, LOCK_FILE):
+            (self.root / name).unlink(missing_ok=True)
+        self.root.rmdir()
+        return True
+
     # ------------------------------------------------------------ reading
 
     def _files(self) -> list[Path]:
@@ -388,6 +405,7 @@ def _replace_atomically(path: Path, write: Callable[[BinaryIO], object]) -> None
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as fh:
+            os.fchmod(fh.fileno(), file_mode())
             write(fh)
             fh.flush()
             os.fsync(fh.fileno())
