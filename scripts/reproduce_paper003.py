@@ -90,7 +90,7 @@ def readme_block(summary: dict) -> str:
     text = document.paper_table(summary)
     return "\n".join([README_BEGIN,
                       f"From [docs/results_paper003.md](docs/results_paper003.md), generated "
-                      f"{summary['meta']['date']}:", "", *text[4:], README_END])
+                      f"{summary['meta']['date']}:", "", *text[2:], README_END])
 
 
 def write_readme(summary: dict) -> None:

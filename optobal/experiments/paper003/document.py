@@ -18,7 +18,9 @@ FIG = "figures/paper003"
 
 def num(x: float, digits: int = 2) -> str:
     """A number with `digits` decimals; '-' for NaN (no such run)."""
-    return "-" if x is None or not math.isfinite(x) else f"{x:.{digits}f}"
+    if x is None or not math.isfinite(x):
+        return "-"
+    return f"{0.0 if round(x, digits) == 0 else x:.{digits}f}"  # no "-0.00"
 
 
 def frac(k: int, n: int) -> str:
