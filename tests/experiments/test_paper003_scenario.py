@@ -8,6 +8,7 @@ import math
 import pytest
 
 from optobal.balance.fixed_gain import fixed_high
+from optobal.balance.supervisor import Mode, Supervisor, SupervisorConfig
 from optobal.errors import ConfigError
 from optobal.experiments.controllers import CONTROLLERS
 from optobal.experiments.impact import scheme_summary
@@ -112,3 +113,26 @@ def test_vision_survives_the_high_level_of_the_paper_preset_leaning_before_the_i
     assert scheme["lean_target_offset_m"] > 0.05
     if scheme["lean_reached_before_impact"]:  # the brace follows the lean (sec. IV-B)
         assert scheme["k_p_min_before_impact_s"] > 0.0
+
+
+def test_k_p_min_is_first_reached_when_the_supervisor_first_lowers_the_stiffness():
+    # eq. 24-25: k_P,min comes with the brace (lean reached) or the absorption (E_SGN > 0)
+    result = run_impact(Scenario.at_level("oracle", "low", duration_s=1.6))
+    ctl = result.controller
+    lowered = [t.time_s for t in ctl.supervisor.transitions
+               if t.target in (Mode.BRACED, Mode.ABSORBING)]
+    assert lowered and ctl.k_min_reached_s == pytest.approx(lowered[0], abs=0.006)
+    assert ctl.k_min_reached_s >= ctl.supervisor.trigger_time_s
+    scheme = scheme_summary(result)
+    assert scheme["k_p_min_before_impact_s"] == pytest.approx(
+        result.metrics.impact_time_s - ctl.k_min_reached_s)
+
+
+def test_the_supervisor_stops_asking_for_predictions_once_the_impact_has_begun():
+    sup = Supervisor(SupervisorConfig(), vision=True)
+    for mode in (Mode.IDLE, Mode.TRACKING, Mode.LEANING, Mode.BRACED):
+        sup.mode = mode
+        assert sup.predicts, mode
+    for mode in (Mode.ABSORBING, Mode.RECOVERING, Mode.SETTLED):
+        sup.mode = mode
+        assert not sup.predicts, mode

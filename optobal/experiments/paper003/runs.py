@@ -109,8 +109,9 @@ def run_row(job: dict) -> dict:
     return row
 
 
-def _paper(reading: str, **extra) -> dict:
-    return {**PENDULUM_PRESETS["paper"].fields(), "reading": reading, **extra}
+def _paper(reading: str) -> dict:
+    """The paper preset's scenario fields under `reading`."""
+    return {**PENDULUM_PRESETS["paper"].fields(), "reading": reading}
 
 
 def level_jobs(section: str, seeds: int, fields: dict, figures: Path | None = None) -> list[dict]:
