@@ -7,7 +7,9 @@ from __future__ import annotations
 
 import os
 import signal
+import textwrap
 import time
+from pathlib import Path
 
 from optobal.errors import ConfigError
 from optobal.experiments.jobs import Job
@@ -76,3 +78,25 @@ FAKE_JOB = Job(
     parameters=lambda: FIELDS,
     controllers=lambda: CONTROLLERS,
 )
+
+
+def write_sweep_script(
+    path: Path, out: Path, xs: list, sleep_s: float, workers: int = 2
+) -> Path:
+    """A script at `path` that runs the fake job's sweep over `xs` (each run sleeping
+    `sleep_s`) into the store `out`: for tests that kill or race a sweep process."""
+    here = Path(__file__).resolve().parent
+    path.write_text(textwrap.dedent(
+        f"""
+        import sys
+        sys.path[:0] = [{str(here)!r}, {str(here.parents[1])!r}]
+        from experiments_fake_jobs import FAKE_JOB
+        from optobal.experiments import jobs, sweep
+        jobs.register_job(FAKE_JOB)
+        if __name__ == "__main__":
+            s = sweep.expand_grid("fake", {{"controller": ["a"], "x": {list(xs)!r},
+                                             "sleep_s": [{sleep_s!r}]}})
+            sweep.run_sweep(s, {str(out)!r}, workers={workers}, progress=False)
+        """
+    ))
+    return path

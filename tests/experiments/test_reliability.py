@@ -7,11 +7,11 @@ import io
 import shutil
 import subprocess
 import sys
-import textwrap
 import time
 from pathlib import Path
 
 import pytest
+from experiments_fake_jobs import write_sweep_script
 
 from optobal.cli import main
 from optobal.errors import ConfigError, SceneError
@@ -23,9 +23,6 @@ from optobal.experiments.store import ResultStore, StoreError
 from optobal.experiments.sweep import expand_grid, run_sweep
 from optobal.paths import SCENES_DIR
 from optobal.sim.scene import build_pendulum_model
-
-HERE = Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
 
 
 @pytest.fixture(autouse=True)
@@ -140,21 +137,7 @@ def test_two_sweeps_on_one_store_at_once_the_second_is_refused_and_the_first_fin
     fake_job, tmp_path
 ):
     out = tmp_path / "store"
-    script = textwrap.dedent(
-        f"""
-        import sys
-        sys.path[:0] = [{str(HERE)!r}, {str(ROOT)!r}]
-        from experiments_fake_jobs import FAKE_JOB
-        from optobal.experiments import jobs, sweep
-        jobs.register_job(FAKE_JOB)
-        if __name__ == "__main__":
-            s = sweep.expand_grid("fake", {{"controller": ["a"], "x": [0, 0.5, 1],
-                                             "sleep_s": [0.5]}})
-            sweep.run_sweep(s, {str(out)!r}, workers=1, progress=False)
-        """
-    )
-    path = tmp_path / "first.py"
-    path.write_text(script)
+    path = write_sweep_script(tmp_path / "first.py", out, [0, 0.5, 1], 0.5, workers=1)
     first = subprocess.Popen([sys.executable, str(path)], stderr=subprocess.PIPE)
     try:
         deadline = time.monotonic() + 60

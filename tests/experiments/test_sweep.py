@@ -9,11 +9,11 @@ import os
 import signal
 import subprocess
 import sys
-import textwrap
 import time
 from pathlib import Path
 
 import pytest
+from experiments_fake_jobs import write_sweep_script
 
 from optobal.cli import main
 from optobal.errors import ConfigError
@@ -21,9 +21,6 @@ from optobal.experiments import sweep as sweep_mod
 from optobal.experiments.jobs import is_volatile, scenario_hash
 from optobal.experiments.store import ResultStore, StoreError
 from optobal.experiments.sweep import Progress, expand_grid, run_sweep
-
-HERE = Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
 
 
 def _quiet():
@@ -172,21 +169,7 @@ def _children(pid: int) -> list[int]:
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
 def test_the_workers_die_when_the_sweep_is_killed_with_sigkill(fake_job, tmp_path):
     out = tmp_path / "store"
-    script = textwrap.dedent(
-        f"""
-        import sys
-        sys.path[:0] = [{str(HERE)!r}, {str(ROOT)!r}]
-        from experiments_fake_jobs import FAKE_JOB
-        from optobal.experiments import jobs, sweep
-        jobs.register_job(FAKE_JOB)
-        if __name__ == "__main__":
-            s = sweep.expand_grid("fake", {{"controller": ["a"], "x": list(range(200)),
-                                             "sleep_s": [0.2]}})
-            sweep.run_sweep(s, {str(out)!r}, workers=2, progress=False)
-        """
-    )
-    path = tmp_path / "orphans.py"
-    path.write_text(script)
+    path = write_sweep_script(tmp_path / "orphans.py", out, list(range(200)), 0.2, workers=2)
     proc = subprocess.Popen([sys.executable, str(path)], start_new_session=True)
     try:
         deadline = time.monotonic() + 60
@@ -275,21 +258,7 @@ def test_a_store_that_cannot_be_written_mid_sweep_stops_it_and_loses_no_earlier_
 
 def test_a_sweep_killed_with_sigkill_leaves_a_readable_store_that_resumes(fake_job, tmp_path):
     out = tmp_path / "store"
-    script = textwrap.dedent(
-        f"""
-        import sys
-        sys.path[:0] = [{str(HERE)!r}, {str(ROOT)!r}]
-        from experiments_fake_jobs import FAKE_JOB
-        from optobal.experiments import jobs, sweep
-        jobs.register_job(FAKE_JOB)
-        if __name__ == "__main__":
-            s = sweep.expand_grid("fake", {{"controller": ["a"], "x": list(range(40)),
-                                             "sleep_s": [0.05]}})
-            sweep.run_sweep(s, {str(out)!r}, workers=2, progress=False)
-        """
-    )
-    path = tmp_path / "kill_me.py"
-    path.write_text(script)
+    path = write_sweep_script(tmp_path / "kill_me.py", out, list(range(40)), 0.05, workers=2)
     proc = subprocess.Popen([sys.executable, str(path)], start_new_session=True)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
