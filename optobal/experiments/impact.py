@@ -18,6 +18,7 @@ import numpy as np
 from optobal.balance.supervisor import Mode
 from optobal.experiments.calibration import TresTable
 from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
+from optobal.experiments.metrics import COP_EDGE_FRACTION
 from optobal.experiments.output import (
     check_out_dir,
     check_output_file,
@@ -92,7 +93,7 @@ def _cop_reading(summary: dict[str, Any]) -> str:
     text = f"{peak:.2f} of the support polygon's half-length"
     if not np.isfinite(summary["metrics"]["impact_speed_mps"]):
         return f"{text} (no impact)"
-    if not peak >= 1.0:
+    if not peak >= COP_EDGE_FRACTION:
         return text
     azimuth = abs((summary["scenario"]["azimuth_deg"] + 180.0) % 360.0 - 180.0)
     side = summary.get("peak_cop_side", "away")

@@ -39,6 +39,11 @@ class Metrics:
         return {k: float(v) for k, v in asdict(self).items()}
 
 
+#: A peak CoP excursion at or above this fraction of the polygon's half-length counts as
+#: the CoP at the polygon's edge (paper 003 Fig. 6-7: the feet rotate about it). Below 1:
+#: the measured CoP of a sole about to rotate stays a few mm inside its edge (contact
+#: patches, the ankle F/T).
+COP_EDGE_FRACTION = 0.95
 #: CoM speed under which the robot counts as settled [m/s]: sway of a quietly standing
 #: compliant robot stays below it.
 SETTLED_COM_SPEED_MPS = 0.02

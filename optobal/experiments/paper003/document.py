@@ -104,8 +104,8 @@ def survival(s: dict, name: str, reading: str) -> list[str]:
     rows = [[label, *(f"{frac(c['survived'], c['runs'])}; {num(c['cop'])}; {num(c['com_cm'], 1)}"
                       for c in (t[label][lv] for lv in LEVEL_NAMES))] for label in t]
     return ["Cells: survived / runs; median peak CoP excursion (fraction of the polygon's "
-            "half-length along the approach; at or above one the CoP reached the heel and "
-            "the feet rotated); median peak CoM displacement [cm].", "",
+            f"half-length along the approach; at or above {num(s['cop_edge_fraction'])} the "
+            "CoP reached the heel and the feet rotated); median peak CoM displacement [cm].", "",
             *_table(["controller", *_level_header(s, reading)], rows), ""]
 
 

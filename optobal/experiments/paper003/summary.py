@@ -11,6 +11,7 @@ import math
 import statistics
 from collections.abc import Callable, Iterable, Sequence
 
+from optobal.experiments.metrics import COP_EDGE_FRACTION
 from optobal.experiments.paper003.runs import (
     CONSTRAINT_MASSES_KG,
     LABELS,
@@ -30,10 +31,6 @@ from optobal.experiments.scenario import (
     READINGS,
 )
 
-#: A peak CoP excursion at or above this fraction of the polygon's half-length counts as
-#: "the CoP ran to the polygon edge" (paper 003 Fig. 6-7). Below 1: the measured CoP of a
-#: sole about to rotate stays a few mm inside its edge (contact patches, the ankle F/T).
-COP_EDGE_FRACTION = 0.95
 GRAVITY_MPS2 = 9.81
 
 
@@ -196,6 +193,7 @@ def summarise(rows: Sequence[dict], meta: dict) -> dict:
     table_a = level_table(a_rows)
     return {
         "meta": meta,
+        "cop_edge_fraction": COP_EDGE_FRACTION,
         "preset": {
             **paper.fields(),
             "ceiling_m": PAPER_CEILING_HEIGHT_M,
