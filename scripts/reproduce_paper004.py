@@ -274,7 +274,7 @@ def write_doc(
         "",
         f"Bisection on the magnitude, each step decided by the majority of {seeds} seeds "
         f"(joint noise), onset {TRIAL_ONSET_S:g} s, watched {TRIAL_S - TRIAL_ONSET_S:g} s "
-        "after it; fall thresholds of `optobal.experiments.outcome` (trunk drop 0.15 m, "
+        "after it; fall thresholds of `optobal.runs.outcome` (trunk drop 0.15 m, "
         "trunk tilt 0.5 rad, sole tilt 0.25 rad).",
         "",
         "| criterion | from | kind | passed | failed | bisection steps | as speed / impulse |",

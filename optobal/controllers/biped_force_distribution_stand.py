@@ -22,7 +22,7 @@ robot's left, pushes toward -y). ``kind``:
 Both act at the same point: where a ray at the CoM height along the approach direction
 meets the robot's collision geoms (``optobal.sim.scene`` places the humanoid's pendulum
 this way). Every threshold and default of this robot's runs lives in this module's
-constants; the fall thresholds are the common ones of ``optobal.experiments.outcome``.
+constants; the fall thresholds are the common ones of ``optobal.runs.outcome``.
 """
 
 from __future__ import annotations
@@ -39,14 +39,15 @@ import mujoco
 import numpy as np
 
 from optobal.errors import ConfigError, invalid
-from optobal.experiments.identity import ScenarioIdentity, run_summary
-from optobal.experiments.outcome import (
+from optobal.paths import SCENES_DIR
+from optobal.runs.identity import ScenarioIdentity
+from optobal.runs.outcome import (
     FALL_FOOT_TILT_RAD,
     FALL_PELVIS_DROP_M,
     FALL_TORSO_TILT_RAD,
     Outcome,
 )
-from optobal.paths import SCENES_DIR
+from optobal.runs.row import run_summary
 from optobal.sim.disturbance import PendulumBall, configure_pendulum
 from optobal.sim.scene import (
     BALL_GEOM,
@@ -551,7 +552,7 @@ def _verdict(
     data: mujoco.MjData, trunk: int, soles: list[int], z0: float
 ) -> tuple[Outcome, str] | None:
     """diverged (non-finite state or a MuJoCo warning), fell (the common thresholds of
-    optobal.experiments.outcome, on the trunk and the soles), or None."""
+    optobal.runs.outcome, on the trunk and the soles), or None."""
     if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
         return Outcome.DIVERGED, "non-finite state"
     warnings = _warnings(data)
@@ -698,7 +699,7 @@ def add_stand_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser
 
 def cmd_stand(args: argparse.Namespace) -> int:
     """Run one `StandConfig` from the command line; write result.json and stand.png."""
-    from optobal.experiments.output import prepare_out_dir, write_json_atomic
+    from optobal.runs.output import prepare_out_dir, write_json_atomic
 
     config = StandConfig(
         robot=args.robot,

@@ -30,8 +30,9 @@ from optobal.balance.scheme import OpticalImpedanceController, SchemeConfig, lea
 from optobal.balance.supervisor import SupervisorConfig
 from optobal.control.sea import SEAController
 from optobal.errors import OptobalError
-from optobal.experiments.output import write_json_atomic
+from optobal.model.shared import robot_model
 from optobal.robots import coman
+from optobal.runs.output import write_json_atomic
 from optobal.sim.scene import PendulumConfig
 from optobal.sim.world import World
 
@@ -80,8 +81,6 @@ def measure_t_res(
 ) -> float:
     """Seconds from the reference switch until the CoM is within `lean_reached_m` of home +
     displacement (inf when not within TIMEOUT_S), standing in `stance`."""
-    from optobal.experiments.runner import robot_model
-
     world = World.pendulum_impact(PendulumConfig(0.05), scene_xml, stance)
     controller = OpticalImpedanceController(
         "calibration", vision=False, config=config, supervisor_config=supervisor

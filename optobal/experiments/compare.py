@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from optobal.errors import ConfigError
-from optobal.experiments.jobs import pair_hash
+from optobal.experiments.jobs import headline_metric, pair_hash
 from optobal.experiments.report import (
     fmt,
     impact_of,
@@ -42,7 +42,6 @@ from optobal.experiments.store import StoreError
 from optobal.viz.style import metric_label, multi_panel_size, plt, save
 
 Row = dict[str, Any]
-DEFAULT_METRIC = "peak_cop_excursion"
 
 
 def sign_test(plus: int, minus: int) -> float:
@@ -221,10 +220,11 @@ def write_comparison(
     a: str,
     b: str,
     out: Path | str | None = None,
-    metric: str = DEFAULT_METRIC,
+    metric: str | None = None,
 ) -> Path:
     """Write ``compare.md`` and ``compare.png`` for controllers `a` vs `b`; returns the
-    markdown path. `out` defaults to ``<store_dir>/compare-<a>-vs-<b>``."""
+    markdown path. `out` defaults to ``<store_dir>/compare-<a>-vs-<b>``; `metric` to the
+    robot's headline metric (`Job.headline_metric`)."""
     store_dir = Path(store_dir)
     rows = load_rows(store_dir)
     cmp = pair_runs(rows, a, b)
@@ -235,6 +235,8 @@ def write_comparison(
             f"{cmp.unpaired_b} of {b} have no partner, {cmp.with_error} pairs had an error"
         )
     names = metric_names(r for pair in cmp.pairs for r in pair)
+    if metric is None:
+        metric = headline_metric(str(cmp.pairs[0][0].get("robot")), names)
     if metric not in names:
         raise ConfigError(f"--metric {metric!r}: allowed values are {', '.join(names)}")
     out = Path(out) if out is not None else store_dir / f"compare-{safe_name(a)}-vs-{safe_name(b)}"
@@ -297,7 +299,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("store", type=Path, metavar="DIR", help="results store (a sweep's --out)")
     p.add_argument("--a", required=True, metavar="CONTROLLER")
     p.add_argument("--b", required=True, metavar="CONTROLLER")
-    p.add_argument("--metric", default=DEFAULT_METRIC, help="metric of the paired scatter")
+    p.add_argument("--metric", help="metric of the paired scatter (default: the robot's "
+                   "headline metric, `run_experiment robots`)")
     p.add_argument("--out", type=Path, metavar="DIR", help="default DIR/compare-A-vs-B")
     p.set_defaults(func=cmd_compare)
     return p

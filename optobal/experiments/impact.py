@@ -19,16 +19,16 @@ from optobal.balance.supervisor import Mode
 from optobal.experiments.calibration import TresTable
 from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
 from optobal.experiments.metrics import COP_EDGE_FRACTION
-from optobal.experiments.output import (
+from optobal.experiments.preflight import check_scenario_scene
+from optobal.experiments.run_progress import RunProgress
+from optobal.experiments.runner import RunResult, run_impact
+from optobal.experiments.scenario import Scenario
+from optobal.runs.output import (
     check_out_dir,
     check_output_file,
     created_folders,
     write_json_atomic,
 )
-from optobal.experiments.preflight import check_scenario_scene
-from optobal.experiments.run_progress import RunProgress
-from optobal.experiments.runner import RunResult, run_impact
-from optobal.experiments.scenario import Scenario
 
 #: What the CoP reaching the polygon's edge means, by side (frontal or rear approach).
 EDGE_WORDS = {"away": "the heel", "toward": "the toes"}

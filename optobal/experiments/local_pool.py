@@ -35,7 +35,8 @@ from dataclasses import dataclass
 
 from optobal.errors import OptobalError
 from optobal.experiments import jobs
-from optobal.experiments.jobs import Row, error_row, execute
+from optobal.experiments.jobs import execute
+from optobal.runs.row import Row, error_row, stamp
 
 #: Runs queued per worker beyond the one it is running (keeps Ctrl-C quick).
 QUEUE_PER_WORKER = 1
@@ -129,7 +130,7 @@ def _crash_row(scenario: dict, deaths: list[WorkerDeath]) -> Row:
         f"the worker process died{who} while running this scenario alone, after a first "
         "try that broke the pool too (a crash in native code, out of memory, or a kill)"
     )
-    return jobs._stamp(error_row(scenario, SweepError(message), math.nan))
+    return stamp(error_row(scenario, SweepError(message), math.nan))
 
 
 def _kill_pool(pool: ProcessPoolExecutor) -> None:
@@ -237,7 +238,7 @@ def _pool_round(
                     lost.append(scenario)
                     continue
                 except Exception as err:  # noqa: BLE001 - e.g. a row that cannot be pickled
-                    row = jobs._stamp(error_row(scenario, err, math.nan))
+                    row = stamp(error_row(scenario, err, math.nan))
                 finished += 1
                 yield scenario, row
     except BaseException:

@@ -15,8 +15,9 @@ from typing import Any
 
 from optobal.errors import ConfigError
 from optobal.experiments import jobs
-from optobal.experiments.jobs import Row, error_row, execute
+from optobal.experiments.jobs import execute
 from optobal.experiments.local_pool import QUEUE_PER_WORKER, RunFn, SweepError
+from optobal.runs.row import Row, error_row, stamp
 
 RAY_INSTALL_HINT = (
     "--backend ray: Ray is not installed. Install the optional extra with "
@@ -103,7 +104,7 @@ def run_ray(
                 try:
                     row = ray.get(ref)
                 except Exception as err:  # noqa: BLE001 - a lost worker or task: data
-                    row = jobs._stamp(error_row(scenario, err, math.nan))
+                    row = stamp(error_row(scenario, err, math.nan))
                 yield scenario, row
     except BaseException:
         for ref in list(inflight):

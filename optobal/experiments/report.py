@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from optobal.errors import ConfigError
+from optobal.experiments.jobs import headline_metric
 from optobal.experiments.store import SCHEMA_VERSION, ResultStore, StoreError
 from optobal.viz.report_plots import (
     SURVIVAL_CAPTION,
@@ -41,6 +42,7 @@ from optobal.viz.report_plots import (
     plot_survival,
 )
 from optobal.viz.report_plots import plot_drop_heights as draw_drop_heights
+from optobal.viz.style import metric_label
 
 G_MPS2 = 9.81
 #: Majority-of-5 rule for a survived drop height (paper 003 repeats each level 5 times).
@@ -370,6 +372,7 @@ def robot_section(rows: Sequence[Row], robot: str, out: Path) -> list[str]:
     lines += [drop_height_table(heights, varied), ""]
     lines += ["### Figures", ""]
     stem = safe_name(robot)
+    headline = headline_metric(robot, metric_names(rows))
     figures = [
         (
             plot_survival_vs_energy(
@@ -380,11 +383,11 @@ def robot_section(rows: Sequence[Row], robot: str, out: Path) -> list[str]:
         (
             plot_metric_boxes(
                 rows,
-                "peak_cop_excursion",
-                out / f"{stem}-cop-excursion.png",
-                f"{robot}: peak CoP excursion / polygon half-length",
+                headline,
+                out / f"{stem}-{safe_name(headline)}.png",
+                f"{robot}: {metric_label(headline)}",
             ),
-            "peak CoP excursion",
+            metric_label(headline),
         ),
         (
             plot_drop_heights(

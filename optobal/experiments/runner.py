@@ -7,34 +7,28 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
 
+from optobal.balance.scheme import ImpactGeometry, ObjectModel, OpticalImpedanceController
 from optobal.control.sea import SEAController
-from optobal.experiments.controllers import make_controller
+from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES, make_controller
 from optobal.experiments.frontend import PerceptionFrontEnd
 from optobal.experiments.metrics import Metrics, Trace, compute_metrics
-from optobal.experiments.outcome import OutcomeDetector, Verdict
 from optobal.experiments.scenario import (
     RELEASE_HEIGHT_SIGMA_M,
     RELEASE_PHASE_MAX_S,
     Scenario,
     preset_of,
 )
-from optobal.model import RobotModel
+from optobal.model.shared import robot_model
 from optobal.robots import coman
+from optobal.runs.outcome import OutcomeDetector, Verdict
 from optobal.sim.world import World
 
 #: After a fall is detected the run goes on this long so the plot shows it [s].
 AFTER_FALL_S = 0.2
-
-
-@lru_cache(maxsize=2)
-def robot_model(robot: str = "coman") -> RobotModel:
-    """The Pinocchio model, built once per process."""
-    return RobotModel(coman.ROBOT_XML)
 
 
 @dataclass
@@ -102,14 +96,12 @@ def run_impact(
     overlap_render: render and process camera frames on a second thread while the
     physics runs (same result either way; see `optobal.experiments.frontend`).
     """
-    from optobal.balance.scheme import ImpactGeometry, ObjectModel, OpticalImpedanceController
-    from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
-
     wall0 = time.perf_counter()
     rng = np.random.default_rng(scenario.seed)
-    drop = float(scenario.drop_height_m + RELEASE_HEIGHT_SIGMA_M * rng.standard_normal())
+    jitter = 1.0 if scenario.release_jitter else 0.0
+    drop = float(scenario.drop_height_m + jitter * RELEASE_HEIGHT_SIGMA_M * rng.standard_normal())
     drop = min(max(drop, 1e-3), scenario.rod_length_m)
-    release_time = scenario.hold_s + float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
+    release_time = scenario.onset_s + jitter * float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
     pendulum = dataclasses.replace(scenario.pendulum, drop_height_m=drop)
     world = World.pendulum_impact(pendulum, scenario.scene_path, scenario.robot_stance)
     model = robot_model(scenario.robot)

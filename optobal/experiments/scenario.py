@@ -5,11 +5,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 from optobal.errors import ConfigError
 from optobal.experiments.controllers import CONTROLLERS
-from optobal.experiments.identity import ScenarioIdentity
 from optobal.robots import coman
+from optobal.runs.disturbance import Disturbance
+from optobal.runs.identity import ScenarioIdentity
 from optobal.sim.scene import PendulumConfig
 
 #: Paper 003 sec. V-A: "ball heights of 73, 77, 81, 85, 89 cm" for an impact "at the robot's
@@ -131,23 +133,35 @@ def preset_of(scenario: Scenario) -> str | None:
 
 
 @dataclass(frozen=True)
-class Scenario(ScenarioIdentity):
+class Scenario(Disturbance, ScenarioIdentity):
     """Everything that defines one pendulum-impact run (SI units).
 
-    hold_s: the ball is held at its release angle this long while the robot settles
-    (and, with vision, the background model is learned), then released.
-    duration_s: total simulated time, hold included.
+    The disturbance fields come from `optobal.runs.disturbance.Disturbance`.
+    duration_s: total simulated time, the hold before the release (onset_s) included.
     """
 
+    #: The humanoid's disturbance is the ball pendulum (`Disturbance`): the drop height
+    #: is required (or a paper level sets it, `at_level`); the preset gives the ball.
+    DISTURBANCES: ClassVar[tuple[str, ...]] = ("ball",)
+
     controller: str
-    drop_height_m: float
+    drop_height_m: float = field(kw_only=True)
     robot: str = "coman"
-    ball_mass_kg: float = PENDULUM_PRESETS[DEFAULT_PRESET].ball_mass_kg
-    ball_radius_m: float = PENDULUM_PRESETS[DEFAULT_PRESET].ball_radius_m
-    rod_length_m: float = PENDULUM_PRESETS[DEFAULT_PRESET].rod_length_m
-    azimuth_deg: float = 0.0
+    ball_mass_kg: float = field(
+        default=PENDULUM_PRESETS[DEFAULT_PRESET].ball_mass_kg, kw_only=True
+    )
+    ball_radius_m: float = field(
+        default=PENDULUM_PRESETS[DEFAULT_PRESET].ball_radius_m, kw_only=True
+    )
+    rod_length_m: float = field(
+        default=PENDULUM_PRESETS[DEFAULT_PRESET].rod_length_m, kw_only=True
+    )
+    #: The ball is held at its release angle this long while the robot settles (and,
+    #: with vision, the background model is learned), then released: the onset [s].
+    onset_s: float = field(default=0.5, kw_only=True)
+    #: A hand-released pendulum: `RELEASE_HEIGHT_SIGMA_M`, `RELEASE_PHASE_MAX_S`.
+    release_jitter: bool = field(default=True, kw_only=True)
     seed: int = 0
-    hold_s: float = 0.5
     duration_s: float = 3.5
     level: str | None = field(default=None)
     scene: str | None = None  # pendulum scene file; None = the robot's scene_pendulum.xml
@@ -180,11 +194,12 @@ class Scenario(ScenarioIdentity):
             raise ConfigError(f"stance={self.stance!r}: allowed values are {', '.join(STANCES)}")
         if self.reading not in READINGS:
             raise ConfigError(f"reading={self.reading!r}: allowed values are {', '.join(READINGS)}")
-        if not (math.isfinite(self.hold_s) and 0.0 <= self.hold_s <= 10.0):
-            raise ConfigError(f"hold_s={self.hold_s!r}: allowed range [0, 10] s")
-        if not (math.isfinite(self.duration_s) and self.hold_s < self.duration_s <= 120.0):
+        self.validate_disturbance()
+        if not (math.isfinite(self.onset_s) and 0.0 <= self.onset_s <= 10.0):
+            raise ConfigError(f"onset_s={self.onset_s!r}: allowed range [0, 10] s")
+        if not (math.isfinite(self.duration_s) and self.onset_s < self.duration_s <= 120.0):
             raise ConfigError(
-                f"duration_s={self.duration_s!r}: allowed range (hold_s={self.hold_s}, 120] s"
+                f"duration_s={self.duration_s!r}: allowed range (onset_s={self.onset_s}, 120] s"
             )
         if self.level is not None:
             expected = level_drop_height(self.level, self.reading)

@@ -12,7 +12,7 @@ import numpy as np
 from optobal.balance.fixed_gain import fixed_high
 from optobal.control.base import BalanceController
 from optobal.control.sea import SEAController
-from optobal.experiments.runner import robot_model
+from optobal.model.shared import robot_model
 from optobal.robots import coman
 from optobal.sim.scene import PendulumConfig
 from optobal.sim.state import RobotState

@@ -45,7 +45,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from optobal.errors import OptobalError
-from optobal.experiments.output import file_mode
+from optobal.runs.output import file_mode
 
 log = logging.getLogger(__name__)
 

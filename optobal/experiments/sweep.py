@@ -33,7 +33,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from optobal.errors import ConfigError, OptobalError
-from optobal.experiments.jobs import get_job, scenario_hash
+from optobal.experiments.jobs import get_job
 from optobal.experiments.local_pool import (
     RunFn,
     SweepError,
@@ -42,6 +42,8 @@ from optobal.experiments.local_pool import (
 )
 from optobal.experiments.ray_backend import import_ray, run_ray
 from optobal.experiments.store import ResultStore
+from optobal.runs.identity import scenario_hash
+from optobal.runs.output import RERUN_DIR_ENV, RERUN_IMAGES_EVERY
 
 __all__ = ["SweepError", "WorkerDeath", "expand_grid", "run_local", "run_ray", "run_sweep"]
 
@@ -76,7 +78,7 @@ def expand_grid(
             )
     if "controller" not in axes:
         raise ConfigError(
-            f"controller: no controllers given; allowed values are {', '.join(job.controllers())}"
+            f"controller: no controllers given; allowed values are {', '.join(job.controllers)}"
         )
     if not isinstance(repeats, int) or repeats < 1:
         raise ConfigError(
@@ -97,7 +99,7 @@ def expand_grid(
         seeds: list[Any] = [None]
     else:
         seeds = list(range(first_seed, first_seed + repeats))
-    controllers = set(job.controllers())
+    controllers = set(job.controllers)
     for name in axes["controller"]:
         if name not in controllers:
             raise ConfigError(
@@ -383,12 +385,6 @@ def axes_from_args(args: argparse.Namespace) -> dict[str, list[Any]]:
             raise ConfigError(f"--param {spec!r}: {name.strip()} is already set by an option")
         axes[name.strip()] = _csv(f"--param {name.strip()}", values)
     return axes
-
-
-#: Where the humanoid's runs write one Rerun recording each (`--rerun-dir`).
-RERUN_DIR_ENV = "OPTOBAL_RERUN_DIR"
-#: In sweeps, camera images go into the recording every Nth frame (~1 MB each).
-RERUN_IMAGES_EVERY = 5
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:

@@ -12,7 +12,7 @@ from optobal.cli import build_parser
 from optobal.controllers import biped_force_distribution as bfd
 from optobal.controllers import biped_force_distribution_stand as stand
 from optobal.errors import ConfigError
-from optobal.experiments.jobs import scenario_hash
+from optobal.runs.identity import scenario_hash
 
 SUMMARY_KEYS = {
     "robot", "controller", "scenario", "scenario_hash", "outcome", "reason", "metrics",

@@ -9,32 +9,32 @@ import os
 import signal
 import textwrap
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
-from optobal.errors import ConfigError
-from optobal.experiments.jobs import Job
+from optobal.runs.identity import ScenarioIdentity
+from optobal.runs.job import Job
 
-FIELDS = ("robot", "controller", "x", "seed", "fail", "crash", "sleep_s", "kill")
-DEFAULTS = {
-    "robot": "fake", "x": 0.0, "seed": 0, "fail": False, "crash": False, "sleep_s": 0.0,
-    "kill": False,
-}
-CONTROLLERS = ("a", "b")
+CONTROLLERS = {"a": "fake controller a", "b": "fake controller b (scores 0.5 more)"}
+
+
+@dataclass(frozen=True)
+class FakeScenario(ScenarioIdentity):
+    """The fake robot's scenario: a number, a seed, and switches that make a run fail."""
+
+    controller: str
+    robot: str = "fake"
+    x: float = 0.0
+    seed: int = 0
+    fail: bool = False
+    crash: bool = False
+    sleep_s: float = 0.0
+    kill: bool = False
 
 
 def fake_scenario(partial: dict) -> dict:
-    unknown = sorted(set(partial) - set(FIELDS))
-    if unknown:
-        raise ConfigError(f"unknown scenario parameter {unknown[0]!r}: allowed are {FIELDS}")
-    d = {**DEFAULTS, **partial}
-    if d.get("controller") not in CONTROLLERS:
-        raise ConfigError(f"controller={d.get('controller')!r}: allowed values are a, b")
-    d["x"] = float(d["x"])
-    d["seed"] = int(d["seed"])
-    d["sleep_s"] = float(d["sleep_s"])
-    for flag in ("fail", "crash", "kill"):
-        d[flag] = d[flag] in (True, "true", "True", "1", 1)
-    return {k: d[k] for k in FIELDS}
+    """The fake job's full scenario dict (as `Job.scenario` makes it)."""
+    return FAKE_JOB.scenario(partial)
 
 
 def fake_run(d: dict) -> dict:
@@ -73,10 +73,10 @@ def probe_threads(d: dict) -> dict:
 
 FAKE_JOB = Job(
     robot="fake",
+    config=FakeScenario,
     run=fake_run,
-    scenario=fake_scenario,
-    parameters=lambda: FIELDS,
-    controllers=lambda: CONTROLLERS,
+    controllers=CONTROLLERS,
+    headline_metric="score",
 )
 
 

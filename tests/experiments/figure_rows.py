@@ -3,8 +3,8 @@ them with equal results), four drop heights, 6 seeds at each but one (2 seeds)."
 
 from __future__ import annotations
 
-from optobal.experiments.identity import scenario_hash
 from optobal.experiments.store import ResultStore
+from optobal.runs.identity import scenario_hash
 
 HEIGHTS = {0.05: "low", 0.13: "moderate", 0.21: "high", 0.3: None}
 

@@ -14,10 +14,10 @@ import pytest
 
 from optobal.cli import main
 from optobal.experiments import impact
-from optobal.experiments.output import write_json_atomic
 from optobal.experiments.run_progress import RunProgress
 from optobal.experiments.scenario import Scenario
 from optobal.experiments.store import ResultStore
+from optobal.runs.output import write_json_atomic
 
 BLIND = ["impact", "--controller", "blind", "--duration", "1.5"]
 

@@ -12,7 +12,6 @@ from optobal.balance.supervisor import Mode, Supervisor, SupervisorConfig
 from optobal.errors import ConfigError
 from optobal.experiments.controllers import CONTROLLERS
 from optobal.experiments.impact import scheme_summary
-from optobal.experiments.outcome import FALL_FOOT_TILT_RAD, Outcome
 from optobal.experiments.runner import robot_model, run_impact
 from optobal.experiments.scenario import (
     LEVELS_BY_READING,
@@ -23,6 +22,7 @@ from optobal.experiments.scenario import (
     Scenario,
     preset_of,
 )
+from optobal.runs.outcome import FALL_FOOT_TILT_RAD, Outcome
 from optobal.sim.scene import PendulumConfig, stance_com
 from optobal.sim.world import World
 

@@ -8,7 +8,6 @@ import pytest
 
 from optobal.cli import main
 from optobal.errors import ConfigError
-from optobal.experiments import jobs
 from optobal.experiments.compare import pair_runs, sign_test, write_comparison
 from optobal.experiments.report import (
     max_survivable_drop_height,
@@ -16,6 +15,7 @@ from optobal.experiments.report import (
     write_report,
 )
 from optobal.experiments.store import ResultStore
+from optobal.runs import row as row_module
 
 LEVELS = {"low": 0.05, "moderate": 0.13, "high": 0.21}
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -33,15 +33,15 @@ def _row(controller, level, seed, outcome, cop=0.5, robot="coman", **extra):
     if level is not None:
         scenario.update(level=level, drop_height_m=LEVELS[level])
     if outcome == "error":
-        row = jobs.error_row(scenario, RuntimeError("solver blew up"), 0.1)
+        row = row_module.error_row(scenario, RuntimeError("solver blew up"), 0.1)
     else:
         summary = {
             "outcome": outcome,
             "reason": "synthetic",
             "metrics": {"peak_cop_excursion": cop, "settling_time_s": 0.4 + seed / 10},
         }
-        row = jobs.flatten_summary(summary, scenario)
-    return jobs._stamp(row)
+        row = row_module.flatten_summary(summary, scenario)
+    return row_module.stamp(row)
 
 
 def _rows() -> list[dict]:
@@ -87,7 +87,7 @@ def test_the_report_counts_survivals_per_controller_and_level_and_groups_by_robo
     assert "| vision | low (0.05 m) | 5 | 0.32 [0.31, 0.33] |" in text
     for name in (
         "coman-survival-vs-energy.png",
-        "coman-cop-excursion.png",
+        "coman-peak_cop_excursion.png",
         "coman-max-drop-height.png",
     ):
         assert f"]({name})" in text

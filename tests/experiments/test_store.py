@@ -13,8 +13,9 @@ import pytest
 from experiments_fake_jobs import fake_run, fake_scenario
 
 from optobal.experiments import store as store_mod
-from optobal.experiments.jobs import execute, scenario_hash
+from optobal.experiments.jobs import execute
 from optobal.experiments.store import ResultStore, StoreError
+from optobal.runs.identity import scenario_hash
 
 
 def _rows(n: int, controller: str = "a") -> list[dict]:

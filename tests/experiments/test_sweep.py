@@ -18,9 +18,10 @@ from experiments_fake_jobs import write_sweep_script
 from optobal.cli import main
 from optobal.errors import ConfigError
 from optobal.experiments import sweep as sweep_mod
-from optobal.experiments.jobs import is_volatile, scenario_hash
 from optobal.experiments.store import ResultStore, StoreError
 from optobal.experiments.sweep import Progress, expand_grid, run_sweep
+from optobal.runs.identity import scenario_hash
+from optobal.runs.row import is_volatile
 
 
 def _quiet():

@@ -8,9 +8,9 @@ import math
 
 import pytest
 
-from optobal.experiments.jobs import is_volatile
 from optobal.experiments.store import ResultStore
 from optobal.experiments.sweep import expand_grid, run_sweep
+from optobal.runs.row import is_volatile
 
 AXES = {"controller": ["fixed-high", "fixed-low"], "level": ["low"], "duration_s": [1.3]}
 

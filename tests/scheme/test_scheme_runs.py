@@ -12,11 +12,11 @@ import pytest
 from optobal.balance.scheme import OpticalImpedanceController
 from optobal.balance.supervisor import Stiffness
 from optobal.experiments.calibration import CalibrationError, TresTable, cache_dir
-from optobal.experiments.outcome import Outcome
 from optobal.experiments.runner import robot_model, run_impact
 from optobal.experiments.scenario import PREVIOUS_DEFAULT, Scenario
 from optobal.model.reduction import DRIVE_INDEX
 from optobal.robots import coman
+from optobal.runs.outcome import Outcome
 from optobal.sim.scene import PendulumConfig
 from optobal.sim.world import World
 

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from optobal.cli import main
-from optobal.experiments.outcome import Outcome
 from optobal.experiments.runner import run_impact
 from optobal.experiments.scenario import PENDULUM_PRESETS, PREVIOUS_DEFAULT, Scenario
+from optobal.runs.outcome import Outcome
 
 # The first three pin optobal's first default scenario (rod 1 m, 6 kg, standing centred);
 # the paper preset's pattern is tested in tests/experiments/test_paper003_scenario.py.

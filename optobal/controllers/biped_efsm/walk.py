@@ -41,8 +41,9 @@ from optobal.controllers.biped_efsm.params import (
     sole_site,
 )
 from optobal.controllers.biped_efsm.wbc import cross3
-from optobal.experiments.identity import ScenarioIdentity, run_summary
-from optobal.experiments.outcome import FALL_PELVIS_DROP_M, FALL_TORSO_TILT_RAD, Outcome
+from optobal.runs.identity import ScenarioIdentity
+from optobal.runs.outcome import FALL_PELVIS_DROP_M, FALL_TORSO_TILT_RAD, Outcome
+from optobal.runs.row import run_summary
 
 ROBOT_NAME = "biped_efsm"
 CONTROLLER_NAME = "efsm_oswbc"
@@ -294,7 +295,7 @@ def run_walk(
             ("ball_force_n", ball_f),
         ):  # fmt: skip
             rec[key].append(val)
-        # --- outcome (thresholds in optobal.experiments.outcome)
+        # --- outcome (thresholds in optobal.runs.outcome)
         warnings = int(data.warning.number.sum())
         if not np.all(np.isfinite(data.qpos)) or warnings:
             verdict = (Outcome.DIVERGED, "non-finite state" if warnings == 0 else "MuJoCo warning")

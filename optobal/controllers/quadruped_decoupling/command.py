@@ -43,7 +43,7 @@ def cmd_trot(args: argparse.Namespace) -> int:
         from optobal.controllers.quadruped_zmp3d.command import cmd_trot as cmd_zmp3d
 
         return cmd_zmp3d(args)
-    from optobal.experiments.output import prepare_out_dir, write_json_atomic
+    from optobal.runs.output import prepare_out_dir, write_json_atomic
 
     from .figures import plot_forces, plot_states
 

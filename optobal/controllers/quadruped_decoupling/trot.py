@@ -21,8 +21,9 @@ import mujoco
 import numpy as np
 
 from optobal.errors import invalid
-from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.paths import SCENES_DIR
+from optobal.runs.identity import ScenarioIdentity
+from optobal.runs.row import run_summary
 from optobal.sim.disturbance import PendulumBall, ball_direction, configure_pendulum
 from optobal.sim.scene import (
     CONTACT_GAP_M,

@@ -31,7 +31,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def cmd_trot(args: argparse.Namespace) -> int:
-    from optobal.experiments.output import prepare_out_dir, write_json_atomic
+    from optobal.runs.output import prepare_out_dir, write_json_atomic
 
     disturbance = "none" if args.disturbance == "none" else args.disturbance
     config = TrotConfig(

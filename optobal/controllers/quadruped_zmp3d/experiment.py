@@ -17,8 +17,9 @@ import mujoco
 import numpy as np
 
 from optobal.errors import invalid
-from optobal.experiments.identity import ScenarioIdentity, run_summary
 from optobal.experiments.scenario import LEVELS
+from optobal.runs.identity import ScenarioIdentity
+from optobal.runs.row import run_summary
 from optobal.sim.disturbance import BALL_DIRECTIONS, PendulumBall, add_pendulum, ball_direction
 from optobal.sim.scene import DEFAULT_ROD_LENGTH_M, ball_mass_scaled_to
 

@@ -14,6 +14,11 @@ from typing import Any
 
 from optobal.errors import ConfigError
 
+#: Set by the sweep's ``--rerun-dir``: runs that can write a Rerun recording write
+#: ``<scenario hash>.rrd`` there, with camera images every `RERUN_IMAGES_EVERY`th frame
+#: (~1 MB each, DESIGN.md).
+RERUN_DIR_ENV = "OPTOBAL_RERUN_DIR"
+RERUN_IMAGES_EVERY = 5
 #: Files whose presence makes a folder "a folder with results".
 RESULT_FILES = ("result.json",)
 

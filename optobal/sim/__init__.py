@@ -1,0 +1,1 @@
+"""MuJoCo world: scenes, stepping, state readers, the off-screen camera, disturbances."""
