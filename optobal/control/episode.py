@@ -3,6 +3,8 @@
 Each robot's runner is a short set-up: it builds its world and controller, then hands
 `run_episode` its hooks. Per physics step ``i`` (time ``i * dt``), in this order:
 
+0. ``sense(i)``: sensors with their own rate take their sample (a camera frame), before
+   anything acts in this step;
 1. ``disturbance(i)``: the disturbance acts (a ball released or placed, a push force
    set or cleared);
 2. every ``tick_steps`` steps: ``tick(i)`` (read the state, update the controller),
@@ -62,6 +64,7 @@ def run_episode(
     actuate: StepHook | None = None,
     tick: StepHook | None = None,
     tick_steps: int = 1,
+    sense: StepHook | None = None,
     disturbance: StepHook | None = None,
     record: StepHook | None = None,
     verdict: Callable[[int], Verdict | None] | None = None,
@@ -75,6 +78,8 @@ def run_episode(
     first: Verdict | None = None
     i = -1
     for i in range(n_steps):
+        if sense is not None:
+            sense(i)
         if disturbance is not None:
             disturbance(i)
         if i % tick_steps == 0:

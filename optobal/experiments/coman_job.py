@@ -16,7 +16,7 @@ from optobal.experiments.coman_cli import add_commands
 from optobal.experiments.controllers import CONTROLLERS, NEEDS_CAMERA, NEEDS_ESTIMATES
 from optobal.experiments.preflight import check_scenes
 from optobal.experiments.runner import run_impact
-from optobal.experiments.scenario import Scenario, level_drop_height
+from optobal.experiments.scenario import LEVELS, Scenario, level_drop_height
 from optobal.robots import coman
 from optobal.runs.job import Job
 from optobal.runs.output import RERUN_DIR_ENV, RERUN_IMAGES_EVERY
@@ -76,4 +76,5 @@ JOB = Job(
     prepare=coman_prepare,
     add_commands=add_commands,
     about="COMAN-like compliant humanoid, paper 003's optical impedance balancing",
+    levels=LEVELS,
 )

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 from optobal.balance.fixed_gain import fixed_high, fixed_low
+from optobal.balance.scheme import OpticalImpedanceController
 from optobal.control.base import BalanceController
 from optobal.errors import ConfigError
+from optobal.experiments.calibration import TresTable
 from optobal.robots import coman
 
 #: name -> what it is (paper 003 section V and DESIGN.md "The balance scheme")
@@ -21,7 +23,7 @@ NEEDS_ESTIMATES = ("vision", "oracle")
 
 
 def make_controller(
-    name: str, scene_xml=None, auto_calibrate: bool = True, stance: str = coman.DEFAULT_STANCE
+    name: str, scene_xml=None, stance: str = coman.DEFAULT_STANCE
 ) -> BalanceController:
     """The controller `name`; the scheme's t_res table is the one of `scene_xml` and `stance`
     (the robot's stance decides how long a lean takes)."""
@@ -31,11 +33,7 @@ def make_controller(
         return fixed_high()
     if name == "fixed-low":
         return fixed_low()
-    from optobal.balance.scheme import OpticalImpedanceController
-
     if name == "blind":
         return OpticalImpedanceController("blind", vision=False)
-    from optobal.experiments.calibration import TresTable
-
-    table = TresTable(scene_xml or coman.SCENE_PENDULUM_XML, auto=auto_calibrate, stance=stance)
+    table = TresTable(scene_xml or coman.SCENE_PENDULUM_XML, stance=stance)
     return OpticalImpedanceController(name, vision=True, t_res=table)

@@ -35,8 +35,11 @@ import mujoco
 import numpy as np
 
 from optobal.robots import coman
+from optobal.sim.camera import CameraNoise, RGBDCamera
 from optobal.sim.world import World
-from perception.pendulum import PendulumBallEstimate, pendulum_acceleration
+from perception.pendulum import PendulumBallEstimate, PendulumTrackerConfig, pendulum_acceleration
+from perception.pipeline import PerceptionPipeline, PipelineConfig
+from perception.tracker import TrackerConfig
 
 #: Slack when comparing a delivery time with the tick's time [s] (float sums of 1 ms).
 _TIME_EPS_S = 1e-9
@@ -91,11 +94,6 @@ class PerceptionFrontEnd:
         self._executor: ThreadPoolExecutor | None = None
         self._pending: tuple[float, Future] | None = None  # (capture stamp, job)
         if camera:
-            from optobal.sim.camera import CameraNoise, RGBDCamera
-            from perception.pendulum import PendulumTrackerConfig
-            from perception.pipeline import PerceptionPipeline, PipelineConfig
-            from perception.tracker import TrackerConfig
-
             noise = CameraNoise() if scenario.camera_noise else None
             self.pipeline = PerceptionPipeline(
                 PipelineConfig(

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from optobal.balance.scheme import OpticalImpedanceController
 from optobal.balance.supervisor import Mode
 from optobal.experiments.calibration import TresTable
 from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
@@ -29,6 +30,7 @@ from optobal.runs.output import (
     created_folders,
     write_json_atomic,
 )
+from optobal.viz.figures import plot_cop
 
 #: What the CoP reaching the polygon's edge means, by side (frontal or rear approach).
 EDGE_WORDS = {"away": "the heel", "toward": "the toes"}
@@ -36,8 +38,6 @@ EDGE_WORDS = {"away": "the heel", "toward": "the toes"}
 
 def scheme_summary(result: RunResult) -> dict | None:
     """Trigger, lean and gain schedule of a paper-003 scheme run (None for fixed gains)."""
-    from optobal.balance.scheme import OpticalImpedanceController
-
     ctl = result.controller
     if not isinstance(ctl, OpticalImpedanceController):
         return None
@@ -212,8 +212,6 @@ def run_and_write(
     the summary written to result.json. Every path is checked before any work; a run
     that fails leaves no empty folder behind. progress: draw the progress line
     (default: when stderr is a terminal)."""
-    from optobal.viz.figures import plot_cop
-
     check_scenario_scene(scenario)  # a bad scene (NaN, too large a time step) fails here
     out = check_out_dir(Path(out), force)
     folders = [out]

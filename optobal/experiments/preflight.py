@@ -18,11 +18,11 @@ import mujoco
 import numpy as np
 
 from optobal.errors import ConfigError, SceneError
+from optobal.runs.units import GRAVITY_M_S2
 from optobal.sim.scene import build_pendulum_model
 
 #: The ball may move at most this fraction of its radius per physics step at impact.
 MAX_BALL_TRAVEL_PER_STEP = 0.25
-GRAVITY_MPS2 = 9.81
 
 # model fields: prefix -> object type whose name the row index gives
 _PREFIX_TYPES = {
@@ -82,7 +82,7 @@ def check_time_step(model: mujoco.MjModel, scene: Path, drop_height_m: float,
     """Refuse a time step at which the ball, at its impact speed sqrt(2 g h), moves more
     than `MAX_BALL_TRAVEL_PER_STEP` of its radius per step."""
     dt = float(model.opt.timestep)
-    speed = math.sqrt(2.0 * GRAVITY_MPS2 * max(drop_height_m, 0.0))
+    speed = math.sqrt(2.0 * GRAVITY_M_S2 * max(drop_height_m, 0.0))
     limit = MAX_BALL_TRAVEL_PER_STEP * ball_radius_m
     if speed * dt > limit:
         raise ConfigError(

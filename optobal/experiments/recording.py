@@ -24,6 +24,8 @@ import numpy as np
 from optobal.errors import ConfigError, RecordingFailed
 from optobal.experiments.scenario import LEVELS, RELEASE_HEIGHT_SIGMA_M, level_drop_height
 from optobal.experiments.standing import StandingRobot
+from optobal.robots import coman
+from optobal.runs.units import GRAVITY_M_S2
 from optobal.sim.camera import CameraNoise, RGBDCamera
 from optobal.sim.frame_source import SimulatedFrameSource
 from optobal.sim.scene import PendulumConfig
@@ -52,14 +54,15 @@ RECORDING_FILES = ("rgb.txt", "depth.txt", "groundtruth.txt", "camera.json")
 
 
 def default_frames(
-    config: PendulumConfig, hold_frames: int = DEFAULT_HOLD_FRAMES, frame_period_s: float = 0.04
+    config: PendulumConfig, hold_frames: int = DEFAULT_HOLD_FRAMES,
+    frame_period_s: float = coman.CAMERA_FRAME_PERIOD_S,
 ) -> int:
     """Frames covering the hold and the swing to the bottom plus 0.12 s.
 
     Quarter period of a pendulum of amplitude phi0: (pi/2) sqrt(L/g) (1 + phi0^2 / 16).
     """
     phi0 = config.release_angle_rad
-    quarter = 0.5 * math.pi * math.sqrt(config.rod_length_m / 9.81) * (1 + phi0 * phi0 / 16)
+    quarter = 0.5 * math.pi * math.sqrt(config.rod_length_m / GRAVITY_M_S2) * (1 + phi0 * phi0 / 16)
     return hold_frames + int(math.ceil((quarter + 0.12) / frame_period_s)) + 1
 
 
@@ -131,7 +134,7 @@ def _metadata(
             "drop_height_m": config.drop_height_m,
             "nominal_drop_height_m": source.nominal_drop_height_m,  # type: ignore[attr-defined]
             "level": level,
-            "impact_speed_mps": math.sqrt(2 * 9.81 * source.nominal_drop_height_m),  # type: ignore[attr-defined]
+            "impact_speed_mps": math.sqrt(2 * GRAVITY_M_S2 * source.nominal_drop_height_m),  # type: ignore[attr-defined]
             "release_time_s": source.release_time_s,
         },
         "seed": seed,

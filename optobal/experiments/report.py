@@ -34,6 +34,7 @@ import numpy as np
 from optobal.errors import ConfigError
 from optobal.experiments.jobs import headline_metric
 from optobal.experiments.store import SCHEMA_VERSION, ResultStore, StoreError
+from optobal.runs.units import GRAVITY_M_S2
 from optobal.viz.report_plots import (
     SURVIVAL_CAPTION,
     DropHeightBar,
@@ -44,7 +45,6 @@ from optobal.viz.report_plots import (
 from optobal.viz.report_plots import plot_drop_heights as draw_drop_heights
 from optobal.viz.style import metric_label
 
-G_MPS2 = 9.81
 #: Majority-of-5 rule for a survived drop height (paper 003 repeats each level 5 times).
 MAJORITY_RUNS = 5
 MAJORITY_NEEDED = 3
@@ -294,7 +294,7 @@ def survival_points(rows: Sequence[Row]) -> dict[str, list[SurvivalPoint]]:
             continue
         if not isinstance(dh, int | float):
             continue
-        energy = round(float(m) * G_MPS2 * float(dh), 6)
+        energy = round(float(m) * GRAVITY_M_S2 * float(dh), 6)
         points[r["controller"]][energy].append(r["outcome"] == "survived")
     return {
         c: [

@@ -12,6 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from optobal.balance.scheme import ImpactGeometry, ObjectModel, OpticalImpedanceController
+from optobal.control.episode import run_episode
 from optobal.control.sea import SEAController
 from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES, make_controller
 from optobal.experiments.frontend import PerceptionFrontEnd
@@ -26,9 +27,6 @@ from optobal.model.shared import robot_model
 from optobal.robots import coman
 from optobal.runs.outcome import OutcomeDetector, Verdict
 from optobal.sim.world import World
-
-#: After a fall is detected the run goes on this long so the plot shows it [s].
-AFTER_FALL_S = 0.2
 
 
 @dataclass
@@ -79,14 +77,194 @@ def _polygon_extent(polygon: NDArray, direction: NDArray) -> tuple[NDArray, floa
 #: The supervisor, the trace and the outcome detector run every TICK_STEPS physics steps
 #: (5 ms, 200 Hz); the SEA law of eq. 5 runs every step (1 kHz) on fresh rotor readings.
 TICK_STEPS = 5
-#: Camera frame period in physics steps: 25 fps (ASUS Xtion PRO Live in paper 003).
-FRAME_STEPS = 40
+
+
+class _TraceRows:
+    """Preallocated rows of the trace, one per tick (`Trace`)."""
+
+    def __init__(self, n_rows: int) -> None:
+        self.n = 0
+        self.t = np.zeros(n_rows)
+        self.cop = np.zeros((n_rows, 3))
+        self.com = np.zeros((n_rows, 3))
+        self.ball = np.zeros((n_rows, 3))
+        self.speed = np.zeros(n_rows)
+        self.contact = np.zeros(n_rows, dtype=bool)
+        self.tau = np.zeros((n_rows, 12))
+        self.sat = np.zeros(n_rows, dtype=bool)
+        self.kp = np.zeros(n_rows)
+        self.tilt = np.zeros(n_rows)
+
+    def trace(self) -> Trace:
+        n = self.n
+        return Trace(
+            time_s=self.t[:n], cop=self.cop[:n], com=self.com[:n], ball=self.ball[:n],
+            ball_speed=self.speed[:n], ball_contact=self.contact[:n],
+            motor_torque=self.tau[:n], saturated=self.sat[:n], k_p_mean=self.kp[:n],
+            sole_tilt=self.tilt[:n],
+        )  # fmt: skip
+
+
+class _ImpactEpisode:
+    """One pendulum impact's world, controller and hooks for `run_episode`."""
+
+    def __init__(self, scenario: Scenario, recorder, overlap_render: bool,
+                 progress: Callable[[float], None] | None) -> None:  # fmt: skip
+        self.scenario, self.recorder, self.progress = scenario, recorder, progress
+        rng = np.random.default_rng(scenario.seed)
+        jitter = 1.0 if scenario.release_jitter else 0.0
+        noise = jitter * RELEASE_HEIGHT_SIGMA_M * rng.standard_normal()
+        drop = float(scenario.drop_height_m + noise)
+        self.drop = min(max(drop, 1e-3), scenario.rod_length_m)
+        self.release_time = scenario.onset_s + jitter * float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
+        pendulum = dataclasses.replace(scenario.pendulum, drop_height_m=self.drop)
+        self.world = world = World.pendulum_impact(
+            pendulum, scenario.scene_path, scenario.robot_stance
+        )
+        self.controller = make_controller(
+            scenario.controller, scenario.scene_path, scenario.robot_stance
+        )
+        self.ball_aware = isinstance(self.controller, OpticalImpedanceController)
+        if self.ball_aware:
+            g = world.pendulum
+            self.controller.configure(
+                ImpactGeometry(g.approach_direction, g.rest_ball_center_world),
+                ObjectModel(scenario.ball_mass_kg, scenario.ball_radius_m),
+            )
+        world.reset(spring_preload=self.controller.reset(world.state(), robot_model()))
+        k_spring = np.array([coman.spring_stiffness(j) for j in coman.SEA_JOINTS])
+        tau_max = np.array([coman.torque_limit(j) for j in coman.SEA_JOINTS])
+        self.sea = SEAController(k_spring, tau_max)
+        self.perception = None
+        if scenario.controller in NEEDS_ESTIMATES:
+            self.perception = PerceptionFrontEnd(
+                scenario, world, rng, camera=scenario.controller in NEEDS_CAMERA,
+                recorder=recorder, overlap=overlap_render,
+            )  # fmt: skip
+        self.pc_center, _ = _polygon_extent(
+            np.array(world.state().support_polygon), world.pendulum.approach_direction
+        )
+        n_steps = int(round(scenario.duration_s / world.dt))
+        self.rows = _TraceRows(n_steps // TICK_STEPS + 1)
+        self.detector: OutcomeDetector | None = None
+        self.polygon = np.zeros((0, 2))
+        self.just_released = False
+        self.state = None
+        self.ref = None
+        self.mean_ref, self.k_p_mean = None, 0.0  # mean K_P of `mean_ref` (immutable)
+        self.tau = np.zeros(12)
+        self.saturated_since_tick = False
+
+    # --- the hooks of run_episode, in the order it calls them -----------------------
+    def sense(self, i: int) -> None:
+        """A camera frame every `coman.CAMERA_FRAME_STEPS` steps (vision, oracle)."""
+        if self.perception is not None and i % coman.CAMERA_FRAME_STEPS == 0:
+            self.perception.on_frame(released=not self.world.ball_held)
+
+    def disturbance(self, i: int) -> None:
+        """Release the ball at the seeded release time (checked on ticks)."""
+        world = self.world
+        if i % TICK_STEPS == 0 and world.ball_held and world.time_s >= self.release_time:
+            world.release_ball()
+            self.just_released = True
+
+    def tick(self, i: int) -> None:
+        """Read the state; the outcome detector starts at the release; estimates due by
+        now reach the scheme; the controller's reference for the next TICK_STEPS."""
+        self.state = state = self.world.state()
+        if self.just_released:
+            self.just_released = False
+            self.detector = OutcomeDetector(float(state.base_position[2]))
+            self.polygon = np.array(state.support_polygon)
+        if self.perception is not None and self.ball_aware:
+            for estimate in self.perception.due(state.time_s):
+                self.controller.observe(state.time_s, estimate, state)
+        self.ref = self.controller.reference(state)
+
+    def record(self, i: int) -> None:
+        state, rows, ball = self.state, self.rows, self.world.ball()
+        n = rows.n
+        rows.t[n] = state.time_s
+        rows.cop[n] = state.cop
+        rows.com[n] = state.com
+        rows.ball[n] = ball.position
+        v = ball.velocity
+        rows.speed[n] = math.sqrt(v.dot(v))
+        rows.contact[n] = ball.in_contact_with_robot
+        rows.tau[n] = self.tau
+        rows.sat[n] = self.saturated_since_tick
+        if self.ref is not self.mean_ref:
+            self.mean_ref, self.k_p_mean = self.ref, float(np.mean(self.ref.k_p))
+        rows.kp[n] = self.k_p_mean
+        rows.tilt[n] = max(state.foot_tilt_rad.values())
+        rows.n = n + 1
+        if self.recorder is not None:
+            self.recorder.on_tick(
+                state, ball, self.pc_center, self.world.pendulum.approach_direction,
+                self.controller,
+            )  # fmt: skip
+        self.saturated_since_tick = False
+        if self.progress is not None and i % 100 == 0:
+            self.progress(state.time_s / self.scenario.duration_s)
+
+    def verdict(self, i: int) -> Verdict | None:
+        """After the release: a divergence or a fall (`OutcomeDetector`); before it, a
+        divergence only (the robot settling is not judged)."""
+        world, state = self.world, self.state
+        if self.detector is None:
+            if world.is_finite() and not world.warnings():
+                return None
+            self.detector = OutcomeDetector(float(state.base_position[2]))
+        found = self.detector.diverged(world.time_s, world.warnings(), world.is_finite())
+        return found if found is not None else self.detector.check(state)
+
+    def actuate(self, i: int) -> None:
+        theta, dtheta = self.world.motor_state()
+        before = self.sea.saturated_steps
+        self.tau = self.sea.command(self.ref, theta, dtheta)
+        self.saturated_since_tick |= self.sea.saturated_steps > before
+
+    def physics(self) -> None:
+        self.world.step(self.tau)
+
+    def close(self) -> None:
+        if self.perception is not None:
+            self.perception.close()
+        if self.recorder is not None:
+            self.recorder.close()
+
+    def result(self, wall0: float) -> RunResult:
+        world, trace = self.world, self.rows.trace()
+        if self.detector is None:  # the run ended before the release
+            self.detector = OutcomeDetector(float(world.state().base_position[2]))
+        polygon = self.polygon if self.polygon.size else np.array(world.state().support_polygon)
+        direction = world.pendulum.approach_direction
+        center, half = _polygon_extent(polygon, direction)
+        metrics = compute_metrics(
+            trace, self.release_time, center, half, direction, world.dt * TICK_STEPS
+        )
+        n = len(trace.time_s)
+        return RunResult(
+            scenario=self.scenario,
+            verdict=self.detector.final(float(trace.time_s[-1]) if n else 0.0),
+            metrics=metrics,
+            trace=trace,
+            release_time_s=self.release_time,
+            release_drop_height_m=self.drop,
+            polygon=polygon,
+            polygon_center=center,
+            polygon_half_length_m=half,
+            approach_direction=direction,
+            pivot_height_m=float(world.pendulum.pivot_world[2]),
+            wall_time_s=time.perf_counter() - wall0,
+            controller=self.controller,
+            perception=self.perception,
+        )
 
 
 def run_impact(
     scenario: Scenario,
     progress: Callable[[float], None] | None = None,
-    auto_calibrate: bool = True,
     recorder=None,
     overlap_render: bool = True,
 ) -> RunResult:
@@ -97,153 +275,13 @@ def run_impact(
     physics runs (same result either way; see `optobal.experiments.frontend`).
     """
     wall0 = time.perf_counter()
-    rng = np.random.default_rng(scenario.seed)
-    jitter = 1.0 if scenario.release_jitter else 0.0
-    drop = float(scenario.drop_height_m + jitter * RELEASE_HEIGHT_SIGMA_M * rng.standard_normal())
-    drop = min(max(drop, 1e-3), scenario.rod_length_m)
-    release_time = scenario.onset_s + jitter * float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
-    pendulum = dataclasses.replace(scenario.pendulum, drop_height_m=drop)
-    world = World.pendulum_impact(pendulum, scenario.scene_path, scenario.robot_stance)
-    model = robot_model(scenario.robot)
-    controller = make_controller(
-        scenario.controller, scenario.scene_path, auto_calibrate, scenario.robot_stance
-    )
-    if isinstance(controller, OpticalImpedanceController):
-        g = world.pendulum
-        controller.configure(
-            ImpactGeometry(g.approach_direction, g.rest_ball_center_world),
-            ObjectModel(scenario.ball_mass_kg, scenario.ball_radius_m),
-        )
-    preload = controller.reset(world.state(), model)
-    world.reset(spring_preload=preload)
-    k_spring = np.array([coman.spring_stiffness(j) for j in coman.SEA_JOINTS])
-    tau_max = np.array([coman.torque_limit(j) for j in coman.SEA_JOINTS])
-    sea = SEAController(k_spring, tau_max)
-    perception = None
-    if scenario.controller in NEEDS_ESTIMATES:
-        perception = PerceptionFrontEnd(
-            scenario,
-            world,
-            rng,
-            camera=scenario.controller in NEEDS_CAMERA,
-            recorder=recorder,
-            overlap=overlap_render,
-        )
-    pc_center, _ = _polygon_extent(
-        np.array(world.state().support_polygon), world.pendulum.approach_direction
-    )
-
-    n_steps = int(round(scenario.duration_s / world.dt))
-    n_rows = n_steps // TICK_STEPS + 1
-    rows_t = np.zeros(n_rows)
-    rows_cop = np.zeros((n_rows, 3))
-    rows_com = np.zeros((n_rows, 3))
-    rows_ball = np.zeros((n_rows, 3))
-    rows_speed = np.zeros(n_rows)
-    rows_contact = np.zeros(n_rows, dtype=bool)
-    rows_tau = np.zeros((n_rows, 12))
-    rows_sat = np.zeros(n_rows, dtype=bool)
-    rows_kp = np.zeros(n_rows)
-    rows_tilt = np.zeros(n_rows)
-
-    detector: OutcomeDetector | None = None
-    polygon = np.zeros((0, 2))
-    stop_at = n_steps
-    n = 0
-    ref = None
-    mean_ref, k_p_mean = None, 0.0  # mean K_P of `mean_ref` (a reference is immutable)
-    tau = np.zeros(12)
-    saturated_since_tick = False
+    run = _ImpactEpisode(scenario, recorder, overlap_render, progress)
     try:
-        for i in range(n_steps):
-            if perception is not None and i % FRAME_STEPS == 0:
-                perception.on_frame(released=not world.ball_held)
-            if i % TICK_STEPS == 0:
-                state = world.state()
-                if world.ball_held and state.time_s >= release_time:
-                    world.release_ball()
-                    detector = OutcomeDetector(float(state.base_position[2]))
-                    polygon = np.array(state.support_polygon)
-                if perception is not None and isinstance(controller, OpticalImpedanceController):
-                    for estimate in perception.due(state.time_s):
-                        controller.observe(state.time_s, estimate, state)
-                ref = controller.reference(state)
-                ball = world.ball()
-                rows_t[n] = state.time_s
-                rows_cop[n] = state.cop
-                rows_com[n] = state.com
-                rows_ball[n] = ball.position
-                v = ball.velocity
-                rows_speed[n] = math.sqrt(v.dot(v))  # np.linalg.norm's arithmetic, no dispatch
-                rows_contact[n] = ball.in_contact_with_robot
-                rows_tau[n] = tau
-                rows_sat[n] = saturated_since_tick
-                if ref is not mean_ref:
-                    mean_ref, k_p_mean = ref, float(np.mean(ref.k_p))
-                rows_kp[n] = k_p_mean
-                rows_tilt[n] = max(state.foot_tilt_rad.values())
-                n += 1
-                if recorder is not None:
-                    recorder.on_tick(
-                        state, ball, pc_center, world.pendulum.approach_direction, controller
-                    )
-                saturated_since_tick = False
-                if detector is not None:
-                    verdict = detector.diverged(world.time_s, world.warnings(), world.is_finite())
-                    if verdict is None:
-                        verdict = detector.check(state)
-                    if verdict is not None and stop_at == n_steps:
-                        stop_at = min(n_steps, i + int(AFTER_FALL_S / world.dt))
-                elif not world.is_finite() or world.warnings():
-                    detector = OutcomeDetector(float(state.base_position[2]))
-                    detector.diverged(world.time_s, world.warnings(), world.is_finite())
-                    stop_at = i
-                if progress is not None and i % 100 == 0:
-                    progress(state.time_s / scenario.duration_s)
-            theta, dtheta = world.motor_state()
-            before = sea.saturated_steps
-            tau = sea.command(ref, theta, dtheta)
-            saturated_since_tick |= sea.saturated_steps > before
-            world.step(tau)
-            if i + 1 >= stop_at:
-                break
+        run_episode(
+            dt=run.world.dt, duration_s=scenario.duration_s, tick_steps=TICK_STEPS,
+            sense=run.sense, disturbance=run.disturbance, tick=run.tick, record=run.record,
+            verdict=run.verdict, actuate=run.actuate, physics=run.physics,
+        )  # fmt: skip
     finally:
-        if perception is not None:
-            perception.close()
-        if recorder is not None:
-            recorder.close()
-    if detector is None:  # the run ended before the release
-        detector = OutcomeDetector(float(world.state().base_position[2]))
-    trace = Trace(
-        time_s=rows_t[:n],
-        cop=rows_cop[:n],
-        com=rows_com[:n],
-        ball=rows_ball[:n],
-        ball_speed=rows_speed[:n],
-        ball_contact=rows_contact[:n],
-        motor_torque=rows_tau[:n],
-        saturated=rows_sat[:n],
-        k_p_mean=rows_kp[:n],
-        sole_tilt=rows_tilt[:n],
-    )
-    if polygon.size == 0:
-        polygon = np.array(world.state().support_polygon)
-    direction = world.pendulum.approach_direction
-    center, half = _polygon_extent(polygon, direction)
-    metrics = compute_metrics(trace, release_time, center, half, direction, world.dt * TICK_STEPS)
-    return RunResult(
-        scenario=scenario,
-        verdict=detector.final(float(trace.time_s[-1]) if n else 0.0),
-        metrics=metrics,
-        trace=trace,
-        release_time_s=release_time,
-        release_drop_height_m=drop,
-        polygon=polygon,
-        polygon_center=center,
-        polygon_half_length_m=half,
-        approach_direction=direction,
-        pivot_height_m=float(world.pendulum.pivot_world[2]),
-        wall_time_s=time.perf_counter() - wall0,
-        controller=controller,
-        perception=perception,
-    )
+        run.close()
+    return run.result(wall0)

@@ -107,7 +107,7 @@ PREVIOUS_DEFAULT: dict[str, float | str] = {
 #: Seeded release variability: a hand-released pendulum repeats its height to a few mm
 #: (sigma 2 mm) and the release falls anywhere in a camera frame period (40 ms).
 RELEASE_HEIGHT_SIGMA_M = 0.002
-RELEASE_PHASE_MAX_S = 0.040
+RELEASE_PHASE_MAX_S = coman.CAMERA_FRAME_PERIOD_S
 #: Perception estimators (`perception.pipeline.PipelineConfig.estimator`): the constant-
 #: acceleration Kalman filter, the paper's five-frame differences, and the pendulum-
 #: constrained filter (knows the rod length: `rod_length_m`, like the ball's mass).
@@ -168,7 +168,7 @@ class Scenario(Disturbance, ScenarioIdentity):
     #: Perception: estimates reach the controller this long after the frame's capture [s]
     #: (default one frame at 25 fps, as the paper's ~35 ms pipeline); frames are dropped
     #: with probability frame_drop; camera_noise applies the depth and RGB noise models.
-    latency_s: float = 0.04
+    latency_s: float = coman.CAMERA_FRAME_PERIOD_S
     frame_drop: float = 0.0
     camera_noise: bool = True
     #: The pendulum-constrained filter by default: it knows the impactor's rod length as

@@ -355,18 +355,22 @@ def _floats(option: str, text: str) -> list[float]:
 
 def axes_from_args(args: argparse.Namespace) -> dict[str, list[Any]]:
     """Parameter axes of a `sweep` command line (see `add_parser`)."""
-    from optobal.experiments.scenario import LEVELS
-
     axes: dict[str, list[Any]] = {"controller": _csv("--controllers", args.controllers)}
     if args.levels is not None and args.drop_heights is not None:
         raise ConfigError("--levels and --drop-heights: give one of them")
     if args.levels is not None:
-        levels = list(LEVELS) if args.levels.strip() == "all" else _csv("--levels", args.levels)
+        known = get_job(args.robot).levels
+        if not known:
+            raise ConfigError(
+                f"--levels: robot {args.robot!r} has no named impact levels; give "
+                "--drop-heights instead"
+            )
+        levels = list(known) if args.levels.strip() == "all" else _csv("--levels", args.levels)
         for level in levels:
-            if level not in LEVELS:
+            if level not in known:
                 raise ConfigError(
                     f"--levels: {level!r} is not a level; allowed values are all, "
-                    f"{', '.join(LEVELS)}"
+                    f"{', '.join(known)}"
                 )
         axes["level"] = levels
     if args.drop_heights is not None:

@@ -23,6 +23,12 @@ DEFAULT_STANCE = "centred"
 BASE_BODY = "pelvis"
 TORSO_BODY = "torso"
 CAMERA = "head_rgbd"
+#: Physics time step [s]: robot.xml's <option timestep> (tests/world/test_coman_model.py).
+PHYSICS_TIMESTEP_S = 0.001
+#: Camera frame period [s]: 25 fps, the ASUS Xtion PRO Live of paper 003 (sec. V-A).
+CAMERA_FRAME_PERIOD_S = 0.04
+#: Physics steps per camera frame (40 at 1 kHz).
+CAMERA_FRAME_STEPS = round(CAMERA_FRAME_PERIOD_S / PHYSICS_TIMESTEP_S)
 IMU_SITE = "imu"
 SIDES = ("r", "l")
 

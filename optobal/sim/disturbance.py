@@ -21,6 +21,7 @@ import mujoco
 import numpy as np
 
 from optobal.errors import invalid
+from optobal.runs.units import GRAVITY_M_S2
 
 from .scene import (
     BALL_GEOM,
@@ -42,7 +43,6 @@ BALL_DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "ball_lateral": (0.0, 1.0, 0.0),
     "ball_frontal": (1.0, 0.0, 0.0),
 }
-GRAVITY_M_S2 = 9.81
 
 
 def ball_direction(kind: str) -> np.ndarray:

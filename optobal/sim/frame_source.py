@@ -23,14 +23,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from optobal.errors import ConfigError
+from optobal.robots import coman
 from optobal.sim.camera import RGBDCamera
 from optobal.sim.world import World
 from perception.frame import Frame, FrameSource, Intrinsics
 
-__all__ = ["SimulatedFrame", "SimulatedFrameSource", "FRAME_PERIOD_STEPS"]
-
-#: Physics steps per camera frame: 40 x 1 ms = 25 fps (DESIGN.md).
-FRAME_PERIOD_STEPS = 40
+__all__ = ["SimulatedFrame", "SimulatedFrameSource"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -77,7 +75,7 @@ class SimulatedFrameSource(FrameSource):
         frames: int,
         hold_frames: int = 8,
         release_rng: np.random.Generator | None = None,
-        steps_per_frame: int = FRAME_PERIOD_STEPS,
+        steps_per_frame: int = coman.CAMERA_FRAME_STEPS,
         truth_every_steps: int = 0,
     ) -> None:
         if world.pendulum is None:

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from optobal.errors import ConfigError, SceneError
 from optobal.robots import coman
+from optobal.runs.units import GRAVITY_M_S2
 
 PIVOT_BODY = "pendulum_pivot"
 PENDULUM_HINGE = "pendulum_hinge"
@@ -93,7 +94,7 @@ class PendulumConfig:
     @property
     def impact_speed_mps(self) -> float:
         """Ideal speed at the bottom of the swing, sqrt(2 g dh) [m/s]."""
-        return math.sqrt(2.0 * 9.81 * self.drop_height_m)
+        return math.sqrt(2.0 * GRAVITY_M_S2 * self.drop_height_m)
 
     @property
     def approach_direction(self) -> NDArray[np.float64]:

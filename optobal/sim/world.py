@@ -17,10 +17,10 @@ from numpy.typing import NDArray
 
 from optobal.errors import ConfigError
 from optobal.robots import coman
+from optobal.runs.units import GRAVITY_M_S2
 from optobal.sim import scene as pendulum_scene
 from optobal.sim.state import BallState, FootWrench, RobotState, frozen, read_only
 
-GRAVITY = 9.81  # [m/s^2], as MuJoCo's default <option gravity>
 #: A foot carries load when its vertical ground reaction exceeds this [N]: 1.6 % of the
 #: robot's weight, above the sensors' noise floor on the real robot (a few N).
 CONTACT_FORCE_N = 5.0
@@ -192,7 +192,7 @@ class World:
             body = model.body(coman.FOOT_BODY[side]).id
             self._feet[side] = dict(
                 body=body,
-                weight=np.array([0.0, 0.0, -GRAVITY * float(model.body_mass[body])]),
+                weight=np.array([0.0, 0.0, -GRAVITY_M_S2 * float(model.body_mass[body])]),
                 site=model.site(coman.ANKLE_FT_SITE[side]).id,
                 force_adr=model.sensor_adr[model.sensor(coman.ANKLE_FORCE_SENSOR[side]).id],
                 torque_adr=model.sensor_adr[model.sensor(coman.ANKLE_TORQUE_SENSOR[side]).id],
@@ -245,7 +245,7 @@ class World:
             [ix.link_dof, ix.rotor_dof, np.arange(bd, bd + 6)]
         ).astype(np.intp)
         self._n_link, self._n_sea = n_link, n_sea
-        self._gravity_weight = self._robot_mass * GRAVITY  # M g [N]
+        self._gravity_weight = self._robot_mass * GRAVITY_M_S2  # M g [N]
         self.ball_held = False
         self.reset()
 

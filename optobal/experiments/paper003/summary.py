@@ -30,8 +30,7 @@ from optobal.experiments.scenario import (
     PREVIOUS_DEFAULT,
     READINGS,
 )
-
-GRAVITY_MPS2 = 9.81
+from optobal.runs.units import GRAVITY_M_S2
 
 
 def median(values: Iterable[float]) -> float:
@@ -162,7 +161,7 @@ def bisection(rows: Sequence[dict], mass_kg: float, rod_m: float) -> dict:
                 lo = max(lo, mine[0]["drop_m"])
             else:
                 hi = min(hi, mine[0]["drop_m"])
-        out[label] = {"survives_m": lo, "falls_m": hi, "energy_j": mass_kg * GRAVITY_MPS2 * lo}
+        out[label] = {"survives_m": lo, "falls_m": hi, "energy_j": mass_kg * GRAVITY_M_S2 * lo}
     blind = out.get("blind", {}).get("survives_m", 0.0)
     ratios = {label: (v["survives_m"] / blind if blind > 0 else math.inf)
               for label, v in out.items() if label != "blind"}
