@@ -22,7 +22,7 @@ length |r| = L_rod (sigma ``rod_length_sigma_m``) and zero radial velocity r . v
 Process noise: white acceleration on v (unmodelled forces) and none on the pivot
 (``PendulumTrackerConfig`` justifies the values).
 
-Track start reuses the constant-acceleration tracker's rules (``tracker.KalmanBallTracker``:
+Track start reuses the constant-acceleration tracker's rules (``KalmanBallTracker``:
 confirmation after 3 hits, or 2 for a ball leaving its release point). At confirmation
 the EKF is initialised from that filter's (p, v) and their covariance, with the pivot one
 rod length from the ball, perpendicular to v, in the vertical plane containing v (a ball
@@ -41,8 +41,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from perception.estimate import BallEstimate, _check_stamp
 from perception.geometry import Measurement
-from perception.tracker import BallEstimate, KalmanBallTracker, TrackerConfig, _check_stamp
+from perception.kalman_tracker import KalmanBallTracker, TrackerConfig
 
 __all__ = [
     "GRAVITY_MPS2",

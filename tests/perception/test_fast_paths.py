@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 from filterpy.kalman import KalmanFilter
 
+from perception.estimate import _transition_and_noise
 from perception.geometry import _largest_eigenvalue_exceeds, _median, _norm3
-from perception.tracker import _kf_predict, _kf_update, _transition_and_noise
+from perception.kalman_tracker import _kf_predict, _kf_update
 
 
 def test_median_and_norm_match_numpy():
