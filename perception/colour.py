@@ -22,7 +22,7 @@ import cv2
 import numpy as np
 from numpy.typing import NDArray
 
-from perception.detector import DetectorConfig, rgb_to_hsv_cv
+from perception.detector_types import DetectorConfig, rgb_to_hsv_cv
 from perception.frame import Frame
 
 __all__ = [
