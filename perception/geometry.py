@@ -14,11 +14,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 from numpy.typing import NDArray
 
 from perception.frame import Frame, Intrinsics, depth_sigma_m
+from perception.outline import outline_points
 
 __all__ = [
     "DepthWindowConfig",
@@ -331,56 +331,18 @@ def silhouette_measurement(
     scanning the whole mask for it.
     """
     h, w = mask.shape
-    # trace the outline inside the blob's box only
-    bx, by, bw, bh = cv2.boundingRect(mask) if bbox is None else bbox
-    if bw == 0 or bh == 0:
+    outline = outline_points(mask, hull_tolerance_px, bbox)
+    if outline is None:
         return None
-    x0, y0 = max(bx - 1, 0), max(by - 1, 0)
-    contours, _ = cv2.findContours(
-        np.ascontiguousarray(mask[y0 : min(by + bh + 1, h), x0 : min(bx + bw + 1, w)]),
-        cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE, offset=(x0, y0),
-    )
-    if not contours:
-        return None
-    contour = max(contours, key=cv2.contourArea)
-    pts = contour.reshape(-1, 2).astype(np.float64)
-    total = len(pts)
-    if hull_tolerance_px is not None and total >= 4:
-        hull_idx = cv2.convexHull(contour, returnPoints=False)
-        try:
-            defects = cv2.convexityDefects(contour, hull_idx)
-        except cv2.error:  # self-intersecting contour: fit every point
-            defects = None
-        if defects is not None:
-            keep_hull = np.ones(total, dtype=bool)
-            defects = defects.reshape(-1, 4)
-            notches = defects[defects[:, 3] / 256.0 > hull_tolerance_px]
-            for start, end, _, _ in notches:  # a notch: drop the arc inside it
-                if start < end:
-                    keep_hull[start + 1 : end] = False
-                else:
-                    keep_hull[start + 1 :] = False
-                    keep_hull[:end] = False
-            pts = pts[keep_hull]
+    pts, total = outline
     keep = ((pts[:, 0] >= border_px) & (pts[:, 0] < w - border_px)
             & (pts[:, 1] >= border_px) & (pts[:, 1] < h - border_px))
     pts = pts[keep]
     if len(pts) < min_points or len(pts) < min_visible_fraction * total:
         return None
     intr = frame.intrinsics
-    # (np.mean, np.linalg.norm(axis=1), pixel_rays and np.std spelled out as the same
-    # ufunc calls, without their per-call overhead)
-    npts = len(pts)
-    centre_px = np.add.reduce(pts, axis=0) / npts
-    # contour pixels are inside the blob: its edge lies half a pixel further out
-    out = pts + 0.5 - centre_px
-    out /= np.maximum(np.sqrt(np.add.reduce(out * out, axis=1, keepdims=True)), 1e-9)
-    uv = pts + 0.5 + 0.5 * out
-    rays = np.ones((npts, 3))
-    rays[:, 0] = (uv[:, 0] - intr.cx) / intr.fx
-    rays[:, 1] = (uv[:, 1] - intr.cy) / intr.fy
-    rays /= np.sqrt(np.add.reduce(rays * rays, axis=1, keepdims=True))
-    wv, *_ = np.linalg.lstsq(rays, np.ones(npts), rcond=None)
+    rays = _outline_rays(intr, pts)
+    wv, *_ = np.linalg.lstsq(rays, np.ones(len(pts)), rcond=None)
     norm_w = _norm3(wv)
     if not (norm_w > 1.0):
         return None
@@ -391,39 +353,17 @@ def silhouette_measurement(
     centre_cam = wv / norm_w * centre_range
     # covariance of w from the residuals, then of the centre by a numerical Jacobian
     f = math.sqrt(intr.fx * intr.fy)
-    resid = rays @ wv - 1.0
-    resid -= np.add.reduce(resid) / npts
-    resid *= resid
-    std = math.sqrt(np.add.reduce(resid) / npts)  # np.std
-    sigma_ang = max(std * cos_a, config.pixel_sigma_px / f)  # [rad]
-    n_eff = max(npts / 4.0, 4.0)
-    ata = rays.T @ rays * (n_eff / npts)
-    try:
-        cov_w = (sigma_ang / cos_a) ** 2 * np.linalg.inv(ata)
-    except np.linalg.LinAlgError:
+    cov_w = _cone_fit_covariance(rays, wv, cos_a, config.pixel_sigma_px / f)
+    if cov_w is None:
         return None
-
-    def centre_of(wx: NDArray[np.float64]) -> NDArray[np.float64]:
-        nw = _norm3(wx)
-        sa = math.sqrt(max(1.0 - 1.0 / (nw * nw), 1e-12))
-        return wx / nw * (r / sa)
-
-    jac = np.empty((3, 3))
-    h = 1e-6 * norm_w
-    for i in range(3):
-        step = np.zeros(3)
-        step[i] = h
-        jac[:, i] = (centre_of(wv + step) - centre_of(wv - step)) / (2 * h)
+    jac = _cone_centre_jacobian(wv, norm_w, r)
     cov_cam = jac @ cov_w @ jac.T
     if _largest_eigenvalue_exceeds(cov_cam, (max_sigma_fraction * centre_range) ** 2,
                                    max_sigma_fraction * centre_range):
         return None
     if range_sigma_fraction > 0.0:
-        e3 = centre_cam / centre_range
-        var_r = float(e3 @ cov_cam @ e3)
-        floor = (range_sigma_fraction * centre_range) ** 2
-        if var_r < floor:
-            cov_cam = cov_cam + (floor - var_r) * np.outer(e3, e3)
+        cov_cam = _floor_range_sigma(cov_cam, centre_cam / centre_range,
+                                     range_sigma_fraction * centre_range)
     rot = frame.camera_to_world[:3, :3]
     surface_z = float(centre_cam[2] - r)
     return Measurement(
@@ -433,3 +373,69 @@ def silhouette_measurement(
         n_depth_pixels=0,
         stamp_s=frame.stamp_s,
     )
+
+
+def _floor_range_sigma(cov_cam: NDArray[np.float64], e3: NDArray[np.float64],
+                       min_sigma_m: float) -> NDArray[np.float64]:
+    """cov_cam with its variance along the unit ray e3 raised to min_sigma_m^2 where it is
+    smaller."""
+    var_r = float(e3 @ cov_cam @ e3)
+    floor = min_sigma_m**2
+    if var_r < floor:
+        cov_cam = cov_cam + (floor - var_r) * np.outer(e3, e3)
+    return cov_cam
+
+
+def _outline_rays(intr: Intrinsics, pts: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(N, 3) unit rays (optical frame) through the ball's edge at outline points pts."""
+    # (np.mean, np.linalg.norm(axis=1) and pixel_rays spelled out as the same ufunc
+    # calls, without their per-call overhead)
+    npts = len(pts)
+    centre_px = np.add.reduce(pts, axis=0) / npts
+    # contour pixels are inside the blob: its edge lies half a pixel further out
+    out = pts + 0.5 - centre_px
+    out /= np.maximum(np.sqrt(np.add.reduce(out * out, axis=1, keepdims=True)), 1e-9)
+    uv = pts + 0.5 + 0.5 * out
+    rays = np.ones((npts, 3))
+    rays[:, 0] = (uv[:, 0] - intr.cx) / intr.fx
+    rays[:, 1] = (uv[:, 1] - intr.cy) / intr.fy
+    rays /= np.sqrt(np.add.reduce(rays * rays, axis=1, keepdims=True))
+    return rays
+
+
+def _cone_fit_covariance(rays: NDArray[np.float64], wv: NDArray[np.float64], cos_a: float,
+                         min_sigma_rad: float) -> NDArray[np.float64] | None:
+    """(3, 3) covariance of the cone fit w (rays . w = 1) from its residuals, their
+    angular sigma floored at min_sigma_rad, neighbouring outline points counted as one in
+    four; None when the rays do not determine w."""
+    npts = len(rays)
+    resid = rays @ wv - 1.0
+    resid -= np.add.reduce(resid) / npts
+    resid *= resid
+    std = math.sqrt(np.add.reduce(resid) / npts)  # np.std
+    sigma_ang = max(std * cos_a, min_sigma_rad)  # [rad]
+    n_eff = max(npts / 4.0, 4.0)
+    ata = rays.T @ rays * (n_eff / npts)
+    try:
+        return (sigma_ang / cos_a) ** 2 * np.linalg.inv(ata)
+    except np.linalg.LinAlgError:
+        return None
+
+
+def _cone_centre_jacobian(wv: NDArray[np.float64], norm_w: float,
+                          radius_m: float) -> NDArray[np.float64]:
+    """(3, 3) Jacobian of the ball centre w / |w| * r / sin(alpha) (cos(alpha) = 1 / |w|)
+    with respect to w, by central differences."""
+
+    def centre_of(wx: NDArray[np.float64]) -> NDArray[np.float64]:
+        nw = _norm3(wx)
+        sa = math.sqrt(max(1.0 - 1.0 / (nw * nw), 1e-12))
+        return wx / nw * (radius_m / sa)
+
+    jac = np.empty((3, 3))
+    h = 1e-6 * norm_w
+    for i in range(3):
+        step = np.zeros(3)
+        step[i] = h
+        jac[:, i] = (centre_of(wv + step) - centre_of(wv - step)) / (2 * h)
+    return jac
