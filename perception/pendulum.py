@@ -11,7 +11,7 @@ State x = (p, v, c): ball centre p, velocity v, pivot c (world frame, z up) [m, 
 The ball moves on the sphere |p - c| = L about the pivot under gravity and the rod's
 tension (a spherical pendulum; the planar, hinged one is the special case). With
 r = p - c, L^2 = r . r, twice differentiating the constraint (r . a + v . v = 0) gives the
-tension and the dynamics
+tension and the dynamics (``pendulum_model``)
 
     p' = v,    v' = -g e_z - ((v . v - g r_z) / L^2) r,    c' = 0,
 
@@ -44,6 +44,7 @@ from numpy.typing import NDArray
 from perception.estimate import BallEstimate, _check_stamp
 from perception.geometry import Measurement
 from perception.kalman_tracker import KalmanBallTracker, TrackerConfig
+from perception.pendulum_model import GRAVITY_MPS2, pendulum_acceleration, propagate_pendulum
 
 __all__ = [
     "GRAVITY_MPS2",
@@ -54,49 +55,8 @@ __all__ = [
     "propagate_pendulum",
 ]
 
-GRAVITY_MPS2 = 9.81
-"""Gravity [m/s^2] of the pendulum models (world z up)."""
-
 _I3 = np.eye(3)
 _EZ = np.array([0.0, 0.0, 1.0])
-
-
-def pendulum_acceleration(x: NDArray[np.float64], gravity: float = GRAVITY_MPS2) -> NDArray:
-    """(K, 3) acceleration of K states x (K, 9) = (p, v, c): gravity plus the rod's tension,
-    v' = -g e_z - ((v . v - g r_z) / |r|^2) r with r = p - c (module docstring)."""
-    r = x[:, :3] - x[:, 6:9]
-    v = x[:, 3:6]
-    tension = (np.einsum("ij,ij->i", v, v) - gravity * r[:, 2]) / np.einsum("ij,ij->i", r, r)
-    a = -tension[:, None] * r
-    a[:, 2] -= gravity
-    return a
-
-
-def _derivative(x: NDArray[np.float64], gravity: float) -> NDArray[np.float64]:
-    d = np.zeros_like(x)
-    d[:, :3] = x[:, 3:6]
-    d[:, 3:6] = pendulum_acceleration(x, gravity)
-    return d
-
-
-def propagate_pendulum(
-    x: NDArray[np.float64],
-    dt_s: float | NDArray[np.float64],
-    gravity: float = GRAVITY_MPS2,
-    max_step_s: float = 0.01,
-) -> NDArray[np.float64]:
-    """States x (K, 9) after dt_s [s] (a scalar, or (K,): one per state) of the pendulum
-    dynamics (RK4, the same number of steps for all, each <= max_step_s)."""
-    dt = np.asarray(dt_s, dtype=np.float64)
-    n = max(1, math.ceil(float(np.max(np.abs(dt))) / max_step_s))
-    h = dt / n if dt.ndim == 0 else (dt / n)[:, None]
-    for _ in range(n):
-        k1 = _derivative(x, gravity)
-        k2 = _derivative(x + 0.5 * h * k1, gravity)
-        k3 = _derivative(x + 0.5 * h * k2, gravity)
-        k4 = _derivative(x + h * k3, gravity)
-        x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    return x
 
 
 def _jacobian(fun, x: NDArray[np.float64], eps: float = 1e-6) -> tuple[NDArray, NDArray]:
