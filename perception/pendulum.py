@@ -66,6 +66,54 @@ def _jacobian(fun, x: NDArray[np.float64], eps: float = 1e-6) -> tuple[NDArray, 
     return out[0], (out[1:] - out[0]).T / eps
 
 
+def _release_guess(release: NDArray, z: NDArray, t_first: float, rod_length_m: float,
+                   gravity: float) -> NDArray | None:
+    """Initial (p_r, c, t_r) of the release fit (``PendulumBallTracker._release_fit``)
+    from the release point and the measurements z (n, 3), the first at t_first: the pivot
+    above p_r, perpendicular to the chord to the newest measurement, in its vertical plane;
+    t_r from the first measurement's arc at the swing's initial tangential acceleration.
+    None when the chord or that acceleration is (nearly) zero."""
+    d = z[-1] - release
+    if np.linalg.norm(d) < 1e-6:
+        return None
+    d /= np.linalg.norm(d)
+    up = _EZ - d[2] * d
+    if np.linalg.norm(up) < 1e-6:
+        return None
+    pivot = release + rod_length_m * up / np.linalg.norm(up)
+    sin0 = math.sqrt(max(1.0 - ((pivot[2] - release[2]) / rod_length_m) ** 2, 0.0))
+    if sin0 < 1e-3:
+        return None
+    arc = float(np.linalg.norm(z[0] - release))
+    t_r = t_first - math.sqrt(2.0 * arc / (gravity * sin0))
+    return np.concatenate([release, pivot, [t_r]])
+
+
+def _residuals_and_jacobian(residuals, theta: NDArray,
+                            eps: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    """The points theta and theta + eps_j e_j (8, 7), the residuals at theta and their
+    Jacobian by forward differences, from one vectorised call of residuals."""
+    pts = np.vstack([theta[None], theta[None] + np.diag(eps)])
+    res = residuals(pts)
+    return pts, res[0], (res[1:] - res[0]).T / eps[None]
+
+
+def _gauss_newton(residuals, theta: NDArray, eps: NDArray, t_first: float,
+                  iterations: int = 20) -> NDArray | None:
+    """theta (p_r, c, t_r) after Gauss-Newton steps on residuals until a step is below
+    1e-7 m and 1e-6 s; None when t_r reaches t_first (the release must come before the
+    first measurement) or it has not converged after iterations steps."""
+    for _ in range(iterations):
+        _, r0, jac = _residuals_and_jacobian(residuals, theta, eps)
+        step = np.linalg.lstsq(jac, -r0, rcond=None)[0]
+        theta = theta + step
+        if theta[6] >= t_first:
+            return None
+        if np.max(np.abs(step[:6])) < 1e-7 and abs(step[6]) < 1e-6:
+            return theta
+    return None
+
+
 @dataclass(frozen=True)
 class PendulumTrackerConfig:
     """Pendulum EKF tuning (``perception.pendulum``).
@@ -302,37 +350,14 @@ class PendulumBallTracker:
                 out.append((p - z[i]) @ w_m[i].T)
             return np.hstack(out)
 
-        # initial guess: pivot above p_r, perpendicular to the chord, in its vertical plane
-        d = z[-1] - release
-        if np.linalg.norm(d) < 1e-6:
+        theta = _release_guess(release, z, t[0], big_l, g)
+        if theta is None:
             return None
-        d /= np.linalg.norm(d)
-        up = _EZ - d[2] * d
-        if np.linalg.norm(up) < 1e-6:
-            return None
-        pivot = release + big_l * up / np.linalg.norm(up)
-        sin0 = math.sqrt(max(1.0 - ((pivot[2] - release[2]) / big_l) ** 2, 0.0))
-        if sin0 < 1e-3:
-            return None
-        arc = float(np.linalg.norm(z[0] - release))
-        t_r = t[0] - math.sqrt(2.0 * arc / (g * sin0))
-        theta = np.concatenate([release, pivot, [t_r]])
         eps = np.array([1e-6] * 6 + [1e-6])
-        for _ in range(20):
-            pts = np.vstack([theta[None], theta[None] + np.diag(eps)])
-            res = residuals(pts)
-            r0, jac = res[0], (res[1:] - res[0]).T / eps[None]
-            step = np.linalg.lstsq(jac, -r0, rcond=None)[0]
-            theta = theta + step
-            if theta[6] >= t[0]:
-                return None
-            if np.max(np.abs(step[:6])) < 1e-7 and abs(step[6]) < 1e-6:
-                break
-        else:
+        theta = _gauss_newton(residuals, theta, eps, t[0])
+        if theta is None:
             return None
-        pts = np.vstack([theta[None], theta[None] + np.diag(eps)])
-        res = residuals(pts)
-        r0, jac = res[0], (res[1:] - res[0]).T / eps[None]
+        pts, r0, jac = _residuals_and_jacobian(residuals, theta, eps)
         dof = len(r0) - len(theta)
         if float(r0 @ r0) > self.config.start.gate_chi2 * dof / 3.0 + 1e-9 and dof > 0:
             return None
