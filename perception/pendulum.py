@@ -11,7 +11,7 @@ State x = (p, v, c): ball centre p, velocity v, pivot c (world frame, z up) [m, 
 The ball moves on the sphere |p - c| = L about the pivot under gravity and the rod's
 tension (a spherical pendulum; the planar, hinged one is the special case). With
 r = p - c, L^2 = r . r, twice differentiating the constraint (r . a + v . v = 0) gives the
-tension and the dynamics
+tension and the dynamics (``pendulum_model``)
 
     p' = v,    v' = -g e_z - ((v . v - g r_z) / L^2) r,    c' = 0,
 
@@ -22,7 +22,7 @@ length |r| = L_rod (sigma ``rod_length_sigma_m``) and zero radial velocity r . v
 Process noise: white acceleration on v (unmodelled forces) and none on the pivot
 (``PendulumTrackerConfig`` justifies the values).
 
-Track start reuses the constant-acceleration tracker's rules (``tracker.KalmanBallTracker``:
+Track start reuses the constant-acceleration tracker's rules (``KalmanBallTracker``:
 confirmation after 3 hits, or 2 for a ball leaving its release point). At confirmation
 the EKF is initialised from that filter's (p, v) and their covariance, with the pivot one
 rod length from the ball, perpendicular to v, in the vertical plane containing v (a ball
@@ -41,8 +41,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from perception.estimate import BallEstimate, _check_stamp
 from perception.geometry import Measurement
-from perception.tracker import BallEstimate, KalmanBallTracker, TrackerConfig, _check_stamp
+from perception.kalman_tracker import KalmanBallTracker, TrackerConfig
+from perception.pendulum_model import GRAVITY_MPS2, pendulum_acceleration, propagate_pendulum
 
 __all__ = [
     "GRAVITY_MPS2",
@@ -53,49 +55,8 @@ __all__ = [
     "propagate_pendulum",
 ]
 
-GRAVITY_MPS2 = 9.81
-"""Gravity [m/s^2] of the pendulum models (world z up)."""
-
 _I3 = np.eye(3)
 _EZ = np.array([0.0, 0.0, 1.0])
-
-
-def pendulum_acceleration(x: NDArray[np.float64], gravity: float = GRAVITY_MPS2) -> NDArray:
-    """(K, 3) acceleration of K states x (K, 9) = (p, v, c): gravity plus the rod's tension,
-    v' = -g e_z - ((v . v - g r_z) / |r|^2) r with r = p - c (module docstring)."""
-    r = x[:, :3] - x[:, 6:9]
-    v = x[:, 3:6]
-    tension = (np.einsum("ij,ij->i", v, v) - gravity * r[:, 2]) / np.einsum("ij,ij->i", r, r)
-    a = -tension[:, None] * r
-    a[:, 2] -= gravity
-    return a
-
-
-def _derivative(x: NDArray[np.float64], gravity: float) -> NDArray[np.float64]:
-    d = np.zeros_like(x)
-    d[:, :3] = x[:, 3:6]
-    d[:, 3:6] = pendulum_acceleration(x, gravity)
-    return d
-
-
-def propagate_pendulum(
-    x: NDArray[np.float64],
-    dt_s: float | NDArray[np.float64],
-    gravity: float = GRAVITY_MPS2,
-    max_step_s: float = 0.01,
-) -> NDArray[np.float64]:
-    """States x (K, 9) after dt_s [s] (a scalar, or (K,): one per state) of the pendulum
-    dynamics (RK4, the same number of steps for all, each <= max_step_s)."""
-    dt = np.asarray(dt_s, dtype=np.float64)
-    n = max(1, math.ceil(float(np.max(np.abs(dt))) / max_step_s))
-    h = dt / n if dt.ndim == 0 else (dt / n)[:, None]
-    for _ in range(n):
-        k1 = _derivative(x, gravity)
-        k2 = _derivative(x + 0.5 * h * k1, gravity)
-        k3 = _derivative(x + 0.5 * h * k2, gravity)
-        k4 = _derivative(x + h * k3, gravity)
-        x = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    return x
 
 
 def _jacobian(fun, x: NDArray[np.float64], eps: float = 1e-6) -> tuple[NDArray, NDArray]:
@@ -103,6 +64,54 @@ def _jacobian(fun, x: NDArray[np.float64], eps: float = 1e-6) -> tuple[NDArray, 
     pts = np.vstack([x[None], x[None] + eps * np.eye(len(x))])
     out = fun(pts)
     return out[0], (out[1:] - out[0]).T / eps
+
+
+def _release_guess(release: NDArray, z: NDArray, t_first: float, rod_length_m: float,
+                   gravity: float) -> NDArray | None:
+    """Initial (p_r, c, t_r) of the release fit (``PendulumBallTracker._release_fit``)
+    from the release point and the measurements z (n, 3), the first at t_first: the pivot
+    above p_r, perpendicular to the chord to the newest measurement, in its vertical plane;
+    t_r from the first measurement's arc at the swing's initial tangential acceleration.
+    None when the chord or that acceleration is (nearly) zero."""
+    d = z[-1] - release
+    if np.linalg.norm(d) < 1e-6:
+        return None
+    d /= np.linalg.norm(d)
+    up = _EZ - d[2] * d
+    if np.linalg.norm(up) < 1e-6:
+        return None
+    pivot = release + rod_length_m * up / np.linalg.norm(up)
+    sin0 = math.sqrt(max(1.0 - ((pivot[2] - release[2]) / rod_length_m) ** 2, 0.0))
+    if sin0 < 1e-3:
+        return None
+    arc = float(np.linalg.norm(z[0] - release))
+    t_r = t_first - math.sqrt(2.0 * arc / (gravity * sin0))
+    return np.concatenate([release, pivot, [t_r]])
+
+
+def _residuals_and_jacobian(residuals, theta: NDArray,
+                            eps: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    """The points theta and theta + eps_j e_j (8, 7), the residuals at theta and their
+    Jacobian by forward differences, from one vectorised call of residuals."""
+    pts = np.vstack([theta[None], theta[None] + np.diag(eps)])
+    res = residuals(pts)
+    return pts, res[0], (res[1:] - res[0]).T / eps[None]
+
+
+def _gauss_newton(residuals, theta: NDArray, eps: NDArray, t_first: float,
+                  iterations: int = 20) -> NDArray | None:
+    """theta (p_r, c, t_r) after Gauss-Newton steps on residuals until a step is below
+    1e-7 m and 1e-6 s; None when t_r reaches t_first (the release must come before the
+    first measurement) or it has not converged after iterations steps."""
+    for _ in range(iterations):
+        _, r0, jac = _residuals_and_jacobian(residuals, theta, eps)
+        step = np.linalg.lstsq(jac, -r0, rcond=None)[0]
+        theta = theta + step
+        if theta[6] >= t_first:
+            return None
+        if np.max(np.abs(step[:6])) < 1e-7 and abs(step[6]) < 1e-6:
+            return theta
+    return None
 
 
 @dataclass(frozen=True)
@@ -341,37 +350,14 @@ class PendulumBallTracker:
                 out.append((p - z[i]) @ w_m[i].T)
             return np.hstack(out)
 
-        # initial guess: pivot above p_r, perpendicular to the chord, in its vertical plane
-        d = z[-1] - release
-        if np.linalg.norm(d) < 1e-6:
+        theta = _release_guess(release, z, t[0], big_l, g)
+        if theta is None:
             return None
-        d /= np.linalg.norm(d)
-        up = _EZ - d[2] * d
-        if np.linalg.norm(up) < 1e-6:
-            return None
-        pivot = release + big_l * up / np.linalg.norm(up)
-        sin0 = math.sqrt(max(1.0 - ((pivot[2] - release[2]) / big_l) ** 2, 0.0))
-        if sin0 < 1e-3:
-            return None
-        arc = float(np.linalg.norm(z[0] - release))
-        t_r = t[0] - math.sqrt(2.0 * arc / (g * sin0))
-        theta = np.concatenate([release, pivot, [t_r]])
         eps = np.array([1e-6] * 6 + [1e-6])
-        for _ in range(20):
-            pts = np.vstack([theta[None], theta[None] + np.diag(eps)])
-            res = residuals(pts)
-            r0, jac = res[0], (res[1:] - res[0]).T / eps[None]
-            step = np.linalg.lstsq(jac, -r0, rcond=None)[0]
-            theta = theta + step
-            if theta[6] >= t[0]:
-                return None
-            if np.max(np.abs(step[:6])) < 1e-7 and abs(step[6]) < 1e-6:
-                break
-        else:
+        theta = _gauss_newton(residuals, theta, eps, t[0])
+        if theta is None:
             return None
-        pts = np.vstack([theta[None], theta[None] + np.diag(eps)])
-        res = residuals(pts)
-        r0, jac = res[0], (res[1:] - res[0]).T / eps[None]
+        pts, r0, jac = _residuals_and_jacobian(residuals, theta, eps)
         dof = len(r0) - len(theta)
         if float(r0 @ r0) > self.config.start.gate_chi2 * dof / 3.0 + 1e-9 and dof > 0:
             return None
