@@ -187,32 +187,7 @@ class World:
         self._robot_mass = float(model.body_subtreemass[self._base])
         self._base_joint_qpos = model.jnt_qposadr[model.body_jntadr[self._base]]
         self._base_joint_dof = model.jnt_dofadr[model.body_jntadr[self._base]]
-        self._feet = {}
-        for side in coman.SIDES:
-            body = model.body(coman.FOOT_BODY[side]).id
-            self._feet[side] = dict(
-                body=body,
-                weight=np.array([0.0, 0.0, -GRAVITY_M_S2 * float(model.body_mass[body])]),
-                site=model.site(coman.ANKLE_FT_SITE[side]).id,
-                force_adr=model.sensor_adr[model.sensor(coman.ANKLE_FORCE_SENSOR[side]).id],
-                torque_adr=model.sensor_adr[model.sensor(coman.ANKLE_TORQUE_SENSOR[side]).id],
-                sole=model.geom(coman.SOLE_GEOM[side]).id,
-            )
-            f = self._feet[side]
-            f["weight_xyz"] = f["weight"].tolist()
-            # sole corners about the sole centre, sole frame: the sole's size is fixed
-            f["corner_offsets"] = _CORNER_SIGNS * model.geom_size[f["sole"]]
-            # Views of the MjData rows `state` reads each tick (MuJoCo allocates MjData's
-            # buffers once, so they stay valid; re-indexing MjData costs more than the read)
-            d, fa, ta = self.data, int(f["force_adr"]), int(f["torque_adr"])
-            f["site_rot"] = d.site_xmat[f["site"]].reshape(3, 3)
-            f["force_sensor"] = d.sensordata[fa : fa + 3]
-            f["torque_sensor"] = d.sensordata[ta : ta + 3]
-            f["ankle_pos"] = d.site_xpos[f["site"]]
-            f["foot_com"] = d.xipos[body]
-            f["sole_pos"] = d.geom_xpos[f["sole"]]
-            f["sole_rot_t"] = d.geom_xmat[f["sole"]].reshape(3, 3).T
-            f["sole_normal_z"] = d.geom_xmat[f["sole"]][8:9]
+        self._feet = {side: self._foot_readers(side) for side in coman.SIDES}
         self._foot_list = [self._feet[side] for side in coman.SIDES]
         self._torso_z = self.data.xmat[self._torso][8:9]
         self._com = self.data.subtree_com[self._base]
@@ -221,6 +196,43 @@ class World:
             g for g in range(model.ngeom) if self._is_robot_body(int(model.geom_bodyid[g]))
         }
         self.servo_home = np.zeros(len(coman.SERVO_JOINTS))
+        self._pendulum_readers(pendulum)
+        self._state_gathers()
+        self._gravity_weight = self._robot_mass * GRAVITY_M_S2  # M g [N]
+        self.ball_held = False
+        self.reset()
+
+    def _foot_readers(self, side: str) -> dict:
+        """Ids, the foot's weight, and views of the MjData rows `state` reads each tick
+        for one foot (MuJoCo allocates MjData's buffers once, so the views stay valid;
+        re-indexing MjData costs more than the read)."""
+        model = self.model
+        body = model.body(coman.FOOT_BODY[side]).id
+        f = dict(
+            body=body,
+            weight=np.array([0.0, 0.0, -GRAVITY_M_S2 * float(model.body_mass[body])]),
+            site=model.site(coman.ANKLE_FT_SITE[side]).id,
+            force_adr=model.sensor_adr[model.sensor(coman.ANKLE_FORCE_SENSOR[side]).id],
+            torque_adr=model.sensor_adr[model.sensor(coman.ANKLE_TORQUE_SENSOR[side]).id],
+            sole=model.geom(coman.SOLE_GEOM[side]).id,
+        )
+        f["weight_xyz"] = f["weight"].tolist()
+        # sole corners about the sole centre, sole frame: the sole's size is fixed
+        f["corner_offsets"] = _CORNER_SIGNS * model.geom_size[f["sole"]]
+        d, fa, ta = self.data, int(f["force_adr"]), int(f["torque_adr"])
+        f["site_rot"] = d.site_xmat[f["site"]].reshape(3, 3)
+        f["force_sensor"] = d.sensordata[fa : fa + 3]
+        f["torque_sensor"] = d.sensordata[ta : ta + 3]
+        f["ankle_pos"] = d.site_xpos[f["site"]]
+        f["foot_com"] = d.xipos[body]
+        f["sole_pos"] = d.geom_xpos[f["sole"]]
+        f["sole_rot_t"] = d.geom_xmat[f["sole"]].reshape(3, 3).T
+        f["sole_normal_z"] = d.geom_xmat[f["sole"]][8:9]
+        return f
+
+    def _pendulum_readers(self, pendulum) -> None:
+        """Hinge and ball addresses of the pendulum (none without one)."""
+        model = self.model
         self._hinge_qpos = self._hinge_dof = None
         self._ball_geom = self._ball_site = -1
         if pendulum is not None:
@@ -230,6 +242,9 @@ class World:
             self._ball_site = model.site(pendulum_scene.BALL_SITE).id
             self._hinge_madr = int(model.dof_Madr[self._hinge_dof])
             self._ball_position = self.data.site_xpos[self._ball_site]  # a view
+
+    def _state_gathers(self) -> None:
+        """Slices and gather indices with which `state` copies qpos and qvel at once."""
         ix = self._ix
         self._rotor_qpos = _as_slice(ix.rotor_qpos)
         self._rotor_dof = _as_slice(ix.rotor_dof)
@@ -245,9 +260,6 @@ class World:
             [ix.link_dof, ix.rotor_dof, np.arange(bd, bd + 6)]
         ).astype(np.intp)
         self._n_link, self._n_sea = n_link, n_sea
-        self._gravity_weight = self._robot_mass * GRAVITY_M_S2  # M g [N]
-        self.ball_held = False
-        self.reset()
 
     @classmethod
     def pendulum_impact(
