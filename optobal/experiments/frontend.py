@@ -62,7 +62,8 @@ class PerceptionFrontEnd:
     """Frames -> (delayed) ball estimates for vision; ground truth for the oracle.
 
     camera: render and run the perception pipeline (vision); False feeds the true ball
-    state (oracle). overlap: render and process each frame on a worker thread while the
+    state (oracle). drop_rng draws which frames are lost, noise_rng the camera's noise:
+    two streams, so changing one fault leaves the other's draws alone. overlap: render and process each frame on a worker thread while the
     simulation goes on (vision only; see the module docstring).
     """
 
@@ -70,7 +71,8 @@ class PerceptionFrontEnd:
         self,
         scenario,
         world: World,
-        rng: np.random.Generator,
+        drop_rng: np.random.Generator,
+        noise_rng: np.random.Generator,
         camera: bool,
         recorder=None,
         overlap: bool = True,
@@ -78,7 +80,7 @@ class PerceptionFrontEnd:
         self.recorder = recorder
         self.scenario = scenario
         self.world = world
-        self.rng = rng
+        self.drop_rng = drop_rng
         self.queue: deque[tuple[float, object]] = deque()  # (delivery time, estimate)
         self.background: list = []
         self.learned = False
@@ -109,7 +111,7 @@ class PerceptionFrontEnd:
             self._executor = ThreadPoolExecutor(1, thread_name_prefix="optobal-render")
             try:
                 self.camera = self._executor.submit(
-                    RGBDCamera, world.model, coman.CAMERA, noise=noise, rng=rng
+                    RGBDCamera, world.model, coman.CAMERA, noise=noise, rng=noise_rng
                 ).result()
             except BaseException:  # no GL: stop the worker before the error goes up
                 self._executor.shutdown(wait=True)
@@ -119,9 +121,9 @@ class PerceptionFrontEnd:
     # --- capture -------------------------------------------------------------------
     def on_frame(self, released: bool) -> None:
         """The camera's shutter at the world's current time."""
-        self._finish()  # the previous frame first: keeps the draws of `rng` in order
+        self._finish()  # the previous frame first: keeps the noise draws in frame order
         t = self.world.time_s
-        if self.scenario.frame_drop > 0 and self.rng.random() < self.scenario.frame_drop:
+        if self.scenario.frame_drop > 0 and self.drop_rng.random() < self.scenario.frame_drop:
             self.dropped += 1
             return
         self.frames += 1

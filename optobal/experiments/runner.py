@@ -111,7 +111,8 @@ class _ImpactEpisode:
     def __init__(self, scenario: Scenario, recorder, overlap_render: bool,
                  progress: Callable[[float], None] | None) -> None:  # fmt: skip
         self.scenario, self.recorder, self.progress = scenario, recorder, progress
-        rng = np.random.default_rng(scenario.seed)
+        # Seeded streams (DESIGN.md "Conventions"): the release, lost frames, camera noise
+        rng, drop_rng, noise_rng = np.random.default_rng(scenario.seed).spawn(3)
         jitter = 1.0 if scenario.release_jitter else 0.0
         noise = jitter * RELEASE_HEIGHT_SIGMA_M * rng.standard_normal()
         drop = float(scenario.drop_height_m + noise)
@@ -138,7 +139,7 @@ class _ImpactEpisode:
         self.perception = None
         if scenario.controller in NEEDS_ESTIMATES:
             self.perception = PerceptionFrontEnd(
-                scenario, world, rng, camera=scenario.controller in NEEDS_CAMERA,
+                scenario, world, drop_rng, noise_rng, camera=scenario.controller in NEEDS_CAMERA,
                 recorder=recorder, overlap=overlap_render,
             )  # fmt: skip
         self.pc_center, _ = _polygon_extent(
