@@ -63,7 +63,8 @@ class PerceptionFrontEnd:
 
     camera: render and run the perception pipeline (vision); False feeds the true ball
     state (oracle). drop_rng draws which frames are lost, noise_rng the camera's noise:
-    two streams, so changing one fault leaves the other's draws alone. overlap: render and process each frame on a worker thread while the
+    two streams, so changing one fault leaves the other's draws alone. overlap: render
+    and process each frame on a worker thread while the
     simulation goes on (vision only; see the module docstring).
     """
 
