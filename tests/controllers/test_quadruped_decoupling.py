@@ -10,11 +10,18 @@ import numpy as np
 import pytest
 
 from optobal.controllers.quadruped_decoupling import decoupling as dc
-from optobal.controllers.quadruped_decoupling import gait, kinematics, params, trot
+from optobal.controllers.quadruped_decoupling import gait, kinematics, metrics, params, trot
 from optobal.controllers.quadruped_decoupling.controller import (
+    FOOT_SINK_M,
     DecouplingTrotController,
     limit_torques,
 )
+from optobal.controllers.quadruped_decoupling.scenario import TrotConfig
+from optobal.controllers.quadruped_decoupling.state import StateReader
+from optobal.errors import ConfigError
+from optobal.robots import quadruped_decoupling as facts
+from optobal.runs.outcome import AFTER_FALL_S
+from optobal.runs.units import GRAVITY_M_S2
 
 GEOM = params.RobotGeometry()
 GAINS = params.VmcGains()
@@ -23,12 +30,12 @@ RNG_SEED = 0  # paper 000; any seed works
 A, B, H = 0.3359, 0.17, 0.599
 FOOT_1 = np.array([A, B, -H])
 FOOT_3 = np.array([-A, -B, -H])
-WEIGHT_N = GEOM.total_mass_kg * params.GRAVITY_M_S2
+WEIGHT_N = GEOM.total_mass_kg * GRAVITY_M_S2
 
 
 @pytest.fixture(scope="module")
 def model() -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_path(str(trot.SCENE_XML))
+    return mujoco.MjModel.from_xml_path(str(facts.SCENE_XML))
 
 
 def _key_data(model: mujoco.MjModel, key: str) -> mujoco.MjData:
@@ -39,17 +46,17 @@ def _key_data(model: mujoco.MjModel, key: str) -> mujoco.MjData:
 
 
 def _foot_sites(model, data) -> np.ndarray:
-    return np.array([data.site_xpos[model.site(params.foot_site_name(i)).id] for i in range(4)])
+    return np.array([data.site_xpos[model.site(facts.foot_site_name(i)).id] for i in range(4)])
 
 
 # --------------------------------------------------------------------------------------
 # The scene (Table I)
 
 
-@pytest.mark.parametrize("xml", [trot.SCENE_XML, trot.SCENE_PENDULUM_XML], ids=lambda p: p.name)
+@pytest.mark.parametrize("xml", [facts.SCENE_XML, facts.SCENE_PENDULUM_XML], ids=lambda p: p.name)
 def test_scene_compiles_and_steps_under_bounded_random_torques_without_warnings(xml):
     model = mujoco.MjModel.from_xml_path(str(xml))
-    data = _key_data(model, params.HOME_KEY)
+    data = _key_data(model, facts.HOME_KEY)
     rng = np.random.default_rng(RNG_SEED)
     lo, hi = model.actuator_ctrlrange.T
     for _ in range(300):
@@ -73,7 +80,7 @@ def test_every_body_joint_actuator_sensor_and_site_is_named(model):
 
 
 def test_twelve_hinges_hip_roll_pitch_knee_each_driven_by_a_230_n_m_motor_of_its_name(model):
-    for name in params.JOINT_NAMES:
+    for name in facts.JOINT_NAMES:
         joint = model.joint(name)
         assert joint.type[0] == mujoco.mjtJoint.mjJNT_HINGE
         act = model.actuator(name)
@@ -84,7 +91,7 @@ def test_twelve_hinges_hip_roll_pitch_knee_each_driven_by_a_230_n_m_motor_of_its
     for leg in range(4):
         for role, axis in axes.items():
             np.testing.assert_allclose(
-                model.jnt_axis[model.joint(params.joint_name(leg, role)).id], axis
+                model.jnt_axis[model.joint(facts.joint_name(leg, role)).id], axis
             )
     assert model.nu == 12
 
@@ -92,18 +99,18 @@ def test_twelve_hinges_hip_roll_pitch_knee_each_driven_by_a_230_n_m_motor_of_its
 def test_masses_and_foot_radius_are_table_one(model):
     assert mujoco.mj_getTotalmass(model) == pytest.approx(45.0, abs=1e-9)
     for leg in range(4):
-        name = params.LEG_NAMES[leg]
+        name = facts.LEG_NAMES[leg]
         assert model.body_mass[model.body(f"{name}_hip").id] == pytest.approx(0.5)
         assert model.body_mass[model.body(f"{name}_upper_leg").id] == pytest.approx(0.3)
         assert model.body_mass[model.body(f"{name}_lower_leg").id] == pytest.approx(0.137)
-        foot = model.geom(params.foot_geom_name(leg))
+        foot = model.geom(facts.foot_geom_name(leg))
         assert foot.size[0] == pytest.approx(0.0351)
     assert model.opt.timestep == pytest.approx(0.001)  # Table III control period
 
 
 def test_home_keyframe_has_the_com_at_table_one_height_and_feet_on_the_floor(model):
-    data = _key_data(model, params.HOME_KEY)
-    trunk = data.xpos[model.body(params.TRUNK_BODY).id]
+    data = _key_data(model, facts.HOME_KEY)
+    trunk = data.xpos[model.body(facts.TRUNK_BODY).id]
     assert trunk[2] == pytest.approx(0.599, abs=1e-9)
     feet = _foot_sites(model, data)
     np.testing.assert_allclose(feet[:, 2], 0.0351, atol=1e-6)  # sphere resting on z = 0
@@ -112,8 +119,8 @@ def test_home_keyframe_has_the_com_at_table_one_height_and_feet_on_the_floor(mod
 
 
 def test_trot_start_keyframe_puts_the_cmpg_three_centimetres_ahead_of_mp(model):
-    data = _key_data(model, params.START_KEY)
-    trunk = data.xpos[model.body(params.TRUNK_BODY).id]
+    data = _key_data(model, facts.START_KEY)
+    trunk = data.xpos[model.body(facts.TRUNK_BODY).id]
     feet = _foot_sites(model, data)
     for i, j in params.DIAGONALS:
         mp = 0.5 * (feet[i] + feet[j])
@@ -127,7 +134,7 @@ def test_trot_start_keyframe_puts_the_cmpg_three_centimetres_ahead_of_mp(model):
 def test_leg_kinematics_matches_the_mujoco_foot_sites_at_random_angles(model):
     rng = np.random.default_rng(RNG_SEED)
     data = mujoco.MjData(model)
-    qadr = [[model.joint(params.joint_name(leg, r)).qposadr[0] for r in params.JOINT_ROLES]
+    qadr = [[model.joint(facts.joint_name(leg, r)).qposadr[0] for r in facts.JOINT_ROLES]
             for leg in range(4)]  # fmt: skip
     for _ in range(5):
         mujoco.mj_resetData(model, data)
@@ -135,7 +142,7 @@ def test_leg_kinematics_matches_the_mujoco_foot_sites_at_random_angles(model):
         for leg in range(4):
             data.qpos[qadr[leg]] = angles[leg]
         mujoco.mj_forward(model, data)
-        trunk = data.xpos[model.body(params.TRUNK_BODY).id]
+        trunk = data.xpos[model.body(facts.TRUNK_BODY).id]
         for leg in range(4):
             ours = trunk + kinematics.foot_position(angles[leg], leg, GEOM)
             np.testing.assert_allclose(ours, _foot_sites(model, data)[leg], atol=1e-9)
@@ -157,29 +164,29 @@ def test_leg_jacobian_is_the_derivative_of_the_kinematics(leg):
 
 
 def _random_pose(model, rng):
-    data = _key_data(model, params.HOME_KEY)
+    data = _key_data(model, facts.HOME_KEY)
     quat = np.array([1.0, 0.0, 0.0, 0.0]) + 0.1 * rng.standard_normal(4)
     data.qpos[3:7] = quat / np.linalg.norm(quat)
     angles = np.array([0.0, 0.7, -1.4]) + 0.2 * rng.standard_normal((4, 3))
     for leg in range(4):
-        for k, role in enumerate(params.JOINT_ROLES):
-            data.qpos[model.joint(params.joint_name(leg, role)).qposadr[0]] = angles[leg, k]
+        for k, role in enumerate(facts.JOINT_ROLES):
+            data.qpos[model.joint(facts.joint_name(leg, role)).qposadr[0]] = angles[leg, k]
     mujoco.mj_forward(model, data)
-    rotation = data.xmat[model.body(params.TRUNK_BODY).id].reshape(3, 3).copy()
+    rotation = data.xmat[model.body(facts.TRUNK_BODY).id].reshape(3, 3).copy()
     return data, angles, rotation
 
 
 def _dofs(model, leg):
-    return [model.joint(params.joint_name(leg, r)).dofadr[0] for r in params.JOINT_ROLES]
+    return [model.joint(facts.joint_name(leg, r)).dofadr[0] for r in facts.JOINT_ROLES]
 
 
 def test_contact_jacobian_is_mujocos_jacobian_of_the_lower_leg_point_at_the_ground(model):
     data, angles, rotation = _random_pose(model, np.random.default_rng(3))
     jacp, jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
     for leg in range(4):
-        site = data.site_xpos[model.site(params.foot_site_name(leg)).id]
+        site = data.site_xpos[model.site(facts.foot_site_name(leg)).id]
         point = site - np.array([0.0, 0.0, GEOM.foot_radius_m])
-        body = model.body(f"{params.LEG_NAMES[leg]}_lower_leg").id
+        body = model.body(f"{facts.LEG_NAMES[leg]}_lower_leg").id
         mujoco.mj_jac(model, data, jacp, jacr, point, body)
         ours = kinematics.contact_jacobian(angles[leg], leg, GEOM, rotation)
         np.testing.assert_allclose(ours, jacp[:, _dofs(model, leg)], atol=1e-9)
@@ -387,8 +394,8 @@ def test_region_n_holds_points_on_the_diagonal_near_mp_and_nothing_else(diagonal
 
 
 def test_evaluation_index_reproduces_the_papers_numbers():
-    assert trot.evaluation_index(0.5, 0.005, 0.5) == pytest.approx(0.9929, abs=5e-5)
-    assert trot.evaluation_index(0.43, 0.0012, 0.5) == pytest.approx(0.9010, abs=5e-5)
+    assert metrics.evaluation_index(0.5, 0.005, 0.5) == pytest.approx(0.9929, abs=5e-5)
+    assert metrics.evaluation_index(0.43, 0.0012, 0.5) == pytest.approx(0.9010, abs=5e-5)
 
 
 @pytest.mark.parametrize(
@@ -397,39 +404,134 @@ def test_evaluation_index_reproduces_the_papers_numbers():
         ({"speed_m_s": -0.1}, "speed_m_s"),
         ({"speed_m_s": 3.0}, "speed_m_s"),
         ({"robot": "spot"}, "robot"),
+        ({"controller": "pace"}, "controller"),
         ({"duration_s": 0.0}, "duration_s"),
         ({"seed": -1}, "seed"),
         ({"disturbance": "kick"}, "disturbance"),
-        ({"disturbance": "lateral", "disturbance_magnitude": -1.0}, "disturbance_magnitude"),
-        ({"disturbance": "ball_lateral", "disturbance_magnitude": 2.0}, "disturbance_magnitude"),
-        ({"disturbance": "frontal", "disturbance_time_s": 30.0}, "disturbance_time_s"),
+        ({"disturbance": "push", "push_impulse_n_s": -1.0}, "push_impulse_n_s"),
+        ({"disturbance": "push", "push_impulse_n_s": 5.0, "push_force_n": 50.0}, "push"),
+        ({"disturbance": "ball", "drop_height_m": 2.0}, "drop_height_m"),
+        ({"disturbance": "ball", "ball_mass_kg": 0.0}, "ball_mass_kg"),
+        ({"disturbance": "push", "onset_s": 30.0}, "onset_s"),
+        ({"onset_s": -1.0}, "onset_s"),
+        ({"azimuth_deg": float("nan")}, "azimuth_deg"),
+        ({"release_jitter": True}, "release_jitter"),
         ({"joint_noise_rad": 1.0}, "joint_noise_rad"),
     ],
 )
 def test_bad_parameters_are_refused_with_their_name_and_range(kwargs, name):
-    with pytest.raises(ValueError, match=name):
-        trot.TrotConfig(**kwargs)
+    with pytest.raises(ConfigError, match=name):
+        TrotConfig(**kwargs)
 
 
 def test_unknown_scenario_keys_are_refused_by_name():
-    with pytest.raises(ValueError, match="gait"):
-        trot.TrotConfig.from_dict({"gait": "pace"})
+    with pytest.raises(ConfigError, match="gait"):
+        TrotConfig.from_dict({"gait": "pace"})
+    with pytest.raises(ConfigError, match="ric"):  # a controller is one axis: no ric field
+        TrotConfig.from_dict({"ric": False})
+
+
+def test_a_push_without_a_size_is_the_default_impulse_and_text_is_coerced():
+    assert TrotConfig(disturbance="push").push_impulse_n_s == 15.0
+    assert TrotConfig(disturbance="push", push_force_n=40.0).push_impulse_n_s is None
+    assert TrotConfig().push_impulse_n_s is None  # no push: no impulse
+    c = TrotConfig.from_dict({"speed_m_s": "0.3", "seed": "2", "disturbance": "ball"},
+                             coerce=True)  # fmt: skip
+    assert (c.speed_m_s, c.seed, c.disturbance) == (0.3, 2, "ball")
+
+
+def test_the_default_ball_is_the_humanoids_scaled_to_this_robots_mass():
+    assert TrotConfig().ball_mass_kg == facts.BALL_MASS_KG == pytest.approx(6.0 * 45.0 / 31.2)
 
 
 def test_controller_refuses_a_negative_speed_and_a_step_before_reset(model):
     with pytest.raises(ValueError, match="speed_m_s"):
         DecouplingTrotController(speed_m_s=-0.5)
+    state = StateReader(model).read(_key_data(model, facts.START_KEY))
     with pytest.raises(ValueError, match="reset"):
-        DecouplingTrotController().step(model, mujoco.MjData(model))
+        DecouplingTrotController().step(state)
+    with pytest.raises(ValueError, match="home_joint_angles_rad"):
+        DecouplingTrotController().reset(state, np.zeros(12))
+
+
+def test_the_state_is_read_only_and_the_controller_names_itself(model):
+    data = _key_data(model, facts.START_KEY)
+    reader = StateReader(model)
+    state = reader.read(data)
+    for name in ("trunk_position_m", "trunk_rotation", "joint_angles_rad", "imu_quat_wxyz"):
+        with pytest.raises(ValueError, match="read-only"):
+            getattr(state, name)[0] = 1.0
+    assert state.joint_angles_rad.shape == (4, 3)
+    np.testing.assert_array_equal(state.trunk_position_m, data.xpos[reader.trunk])
+    ctrl = DecouplingTrotController(ric=False)
+    assert ctrl.name == "decoupling" and DecouplingTrotController().name == "decoupling-ric"
+    assert ctrl.telemetry() == {}
+    ctrl.reset(state, reader.home_joint_angles(model))
+    torques = ctrl.step(state)
+    assert torques.shape == (12,) and np.all(np.isfinite(torques))
+    scalars = ctrl.telemetry()
+    assert scalars["time_s"] == state.time_s and scalars["intervening"] == 0.0
+    assert all(isinstance(v, float) for v in scalars.values())
 
 
 def test_config_hash_is_stable_and_is_the_jobs_scenario_hash_algorithm():
-    config = trot.TrotConfig(speed_m_s=0.5, ric=False, seed=3)
+    config = TrotConfig(speed_m_s=0.5, controller="decoupling", seed=3)
     text = json.dumps(config.to_dict(), sort_keys=True, separators=(",", ":"))
     assert config.hash() == hashlib.sha256(text.encode()).hexdigest()[:16]
-    assert config.hash() == trot.TrotConfig(speed_m_s=0.5, ric=False, seed=3).hash()
-    assert config.hash() != trot.TrotConfig(speed_m_s=0.5, ric=True, seed=3).hash()
-    assert trot.TrotConfig.from_dict(config.to_dict()) == config
+    assert config.hash() == TrotConfig(speed_m_s=0.5, controller="decoupling", seed=3).hash()
+    assert config.hash() != TrotConfig(speed_m_s=0.5, controller="decoupling-ric", seed=3).hash()
+    assert TrotConfig.from_dict(config.to_dict()) == config
+
+
+# --------------------------------------------------------------------------------------
+# Disturbances: directions, the push force, the ball's place and scene
+
+
+@pytest.mark.parametrize(
+    "azimuth, force",
+    [(-90.0, [0.0, 150.0, 0.0]), (0.0, [-150.0, 0.0, 0.0]), (90.0, [0.0, -150.0, 0.0]),
+     (180.0, [150.0, 0.0, 0.0])],
+)  # fmt: skip
+def test_a_push_pushes_away_from_where_it_comes_from_exactly(azimuth, force):
+    f = trot.push_force(TrotConfig(disturbance="push", azimuth_deg=azimuth))  # 15 N s / 0.1 s
+    np.testing.assert_array_equal(f, force)
+    assert not np.signbit(f[f == 0.0]).any()  # no negative zeros
+    by_force = TrotConfig(disturbance="push", azimuth_deg=azimuth, push_force_n=150.0)
+    np.testing.assert_array_equal(trot.push_force(by_force), force)
+
+
+def test_the_ball_touches_the_trunk_box_side_it_comes_from():
+    assert trot.trunk_surface_distance(np.array([0.0, 1.0, 0.0])) == 0.1
+    assert trot.trunk_surface_distance(np.array([-1.0, 0.0, 0.0])) == 0.4
+    diagonal = np.array([np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0])
+    assert trot.trunk_surface_distance(diagonal) == pytest.approx(0.1 * np.sqrt(2.0))
+
+
+def test_the_pendulum_scene_takes_the_scenarios_ball_mass_rod_radius_and_plane():
+    model = trot.load_model(TrotConfig(disturbance="ball", azimuth_deg=90.0, ball_mass_kg=5.0,
+                                       rod_length_m=0.8, ball_radius_m=0.08))  # fmt: skip
+    ball = model.geom("ball")
+    assert model.body_mass[ball.bodyid[0]] == pytest.approx(5.0 + 0.001)  # + the rod's
+    assert ball.size[0] == pytest.approx(0.08)
+    np.testing.assert_allclose(ball.pos, [0.0, 0.0, -0.8])
+    np.testing.assert_allclose(model.jnt_axis[model.joint("pendulum_hinge").id], [1, 0, 0])
+    default = trot.load_model(TrotConfig(disturbance="ball"))
+    assert default.geom("ball").size[0] == facts.SCENE_BALL_RADIUS_M
+    assert default.body_mass[default.geom("ball").bodyid[0]] == pytest.approx(
+        facts.BALL_MASS_KG + 0.001
+    )
+
+
+def test_a_fall_runs_on_for_after_fall_s_and_a_divergence_stops_at_once():
+    fell = trot.run_trot(TrotConfig(duration_s=1.0, disturbance="push", onset_s=0.3,
+                                    push_impulse_n_s=1e6))  # fmt: skip
+    assert fell.outcome == "fell" and "trunk tilted" in fell.reason
+    rows = len(fell.trace["time_s"])
+    assert rows == round(fell.outcome_time_s / 0.001) + round(AFTER_FALL_S / 0.001)
+    diverged = trot.run_trot(TrotConfig(duration_s=1.0, disturbance="push", onset_s=0.3,
+                                        push_impulse_n_s=1e9))  # fmt: skip
+    assert diverged.outcome == "diverged" and "mjWARN_BADQACC" in diverged.reason
+    assert len(diverged.trace["time_s"]) == 302  # the step that diverged is the last row
 
 
 def test_torque_limits_clip_at_230_and_stop_pushing_a_joint_past_21_rad_s():
@@ -444,7 +546,8 @@ def test_torque_limits_clip_at_230_and_stop_pushing_a_joint_past_21_rad_s():
 
 @pytest.fixture(scope="module")
 def ten_second_trot() -> trot.TrotResult:
-    return trot.run_trot(trot.TrotConfig(duration_s=10.0, ric=True, seed=RNG_SEED))
+    return trot.run_trot(TrotConfig(duration_s=10.0, controller="decoupling-ric",
+                                     seed=RNG_SEED))
 
 
 def test_a_ten_second_trot_with_ric_survives_and_moves_forward(ten_second_trot):
@@ -470,7 +573,7 @@ def test_the_summary_has_the_jobs_row_shape(ten_second_trot):
 
 
 def test_same_seed_same_trajectory_and_another_seed_another():
-    runs = [trot.run_trot(trot.TrotConfig(duration_s=0.6, seed=s)) for s in (1, 1, 2)]
+    runs = [trot.run_trot(TrotConfig(duration_s=0.6, seed=s)) for s in (1, 1, 2)]
     a, b, c = (r.trace["com_m"] for r in runs)
     np.testing.assert_array_equal(a, b)
     assert not np.array_equal(a, c)
@@ -479,17 +582,18 @@ def test_same_seed_same_trajectory_and_another_seed_another():
 def _contact_wrench_trot(duration_s: float, **options) -> dict[str, np.ndarray]:
     """A trot without RIC logging, per step, the ground's wrench on the robot about the
     trunk CoM from MuJoCo's contact forces, beside the controller's M1 [F_i, F_i+2]."""
-    model = mujoco.MjModel.from_xml_path(str(trot.SCENE_XML))
-    data = _key_data(model, params.START_KEY)
+    model = mujoco.MjModel.from_xml_path(str(facts.SCENE_XML))
+    data = _key_data(model, facts.START_KEY)
+    reader = StateReader(model)
     ctrl = DecouplingTrotController(0.5, ric=False, **options)
-    ctrl.reset(model, data)
-    trunk = model.body(params.TRUNK_BODY).id
-    feet = [model.geom(params.foot_geom_name(leg)).id for leg in range(4)]
+    ctrl.reset(reader.read(data), reader.home_joint_angles(model))
+    trunk = model.body(facts.TRUNK_BODY).id
+    feet = [model.geom(facts.foot_geom_name(leg)).id for leg in range(4)]
     out = {k: [] for k in ("t", "actual", "model", "touch")}
     f6 = np.zeros(6)
     for _ in range(int(duration_s / model.opt.timestep)):
         mujoco.mj_step1(model, data)
-        data.ctrl[:] = ctrl.step(model, data)
+        data.ctrl[reader.actuators.reshape(-1)] = ctrl.step(reader.read(data))
         com = data.xpos[trunk].copy()
         mujoco.mj_step2(model, data)  # contacts and their forces now belong together
         wrench, touch = np.zeros(6), np.zeros(4)
@@ -501,17 +605,15 @@ def _contact_wrench_trot(duration_s: float, **options) -> dict[str, np.ndarray]:
                     force = con.frame.reshape(3, 3).T @ f6[:3] * (-1 if con.geom1 == geom else 1)
                     wrench += np.concatenate([force, np.cross(con.pos - com, force)])
                     touch[leg] += force[2]
-        out["t"].append(ctrl.telemetry.time_s)
+        out["t"].append(ctrl.last.time_s)
         out["actual"].append(wrench)
-        out["model"].append(ctrl.telemetry.wrench_realised)
+        out["model"].append(ctrl.last.wrench_realised)
         out["touch"].append(touch)
     return {k: np.asarray(v) for k, v in out.items()}
 
 
 @pytest.fixture(scope="module")
 def mid_stance_log() -> dict[str, np.ndarray]:
-    from optobal.controllers.quadruped_decoupling.controller import FOOT_SINK_M
-
     return _contact_wrench_trot(2.5, leg_gravity_compensation=True, touchdown_aim_m=FOOT_SINK_M)
 
 
@@ -542,9 +644,9 @@ def test_the_swing_foot_touches_down_close_to_q_t_not_early(mid_stance_log):
 
 
 def test_a_lateral_push_mid_trot_is_reported_with_its_peak_deviation():
-    config = trot.TrotConfig(
-        duration_s=3.0, disturbance="lateral", disturbance_time_s=2.0, disturbance_magnitude=10.0
-    )
+    # from the right (azimuth -90 deg): pushes toward +y, the old "lateral" impulse
+    config = TrotConfig(duration_s=3.0, disturbance="push", azimuth_deg=-90.0, onset_s=2.0,
+                        push_impulse_n_s=10.0)  # fmt: skip
     r = trot.run_trot(config)
     assert r.outcome in ("survived", "fell")
     assert r.metrics["peak_lateral_deviation_m"] > 0.005  # 10 N s moved it sideways

@@ -99,7 +99,8 @@ def _fake_trot(n: int = 400) -> SimpleNamespace:
         "angular_velocity_rad_s": wave, "wrench_realised": np.hstack([wave, wave]),
         "intervening": t > 2.0, "tilt_rad": 0.05 * np.sin(t), "torque_n_m": np.hstack([wave] * 4),
     }
-    return SimpleNamespace(trace=trace, config=SimpleNamespace(ric=True, duration_s=4.0),
+    return SimpleNamespace(trace=trace, config=SimpleNamespace(controller="decoupling-ric",
+                                                               duration_s=4.0),
                            sim_time_s=4.0)
 
 

@@ -1,8 +1,10 @@
-"""The ``run_experiment trot`` subcommand: parse, validate (TrotConfig), run, write.
+"""``run_experiment trot --robot quadruped_decoupling`` (the default robot of ``trot``).
 
-Writes ``result.json`` (the summary row) and two figures (``states.png``,
-``forces.png``) to ``--out``. Command-line glue only: it reuses the experiments'
-output-folder helpers, imported when the command runs.
+The ``trot`` command is shared with the other quadruped (`optobal.runs.commands.
+shared_command`): this package adds only its own option group and its handler, which
+reads the shared options (`add_run_args`) and its own, never the other robot's. Writes
+``result.json`` (the summary) and two figures (``states.png``, ``forces.png``, like the
+paper's Fig. 11-17) into ``--out``.
 """
 
 from __future__ import annotations
@@ -10,70 +12,60 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from .trot import DISTURBANCES, ROBOT, TrotConfig, run_trot
+from optobal.runs.commands import (
+    add_robot_handler,
+    common_fields,
+    shared_command,
+    summary_block,
+    write_run,
+)
+from optobal.runs.output import json_text
+
+from .figures import plot_forces, plot_states
+from .scenario import HEADLINE_METRIC, ROBOT, TrotConfig
+from .trot import TrotResult, run_trot
+
+COMMAND = "trot"
+#: This robot's own options -> scenario field (defaults None: the dataclass's).
+OWN_OPTIONS = {"speed": "speed_m_s", "joint_noise": "joint_noise_rad"}
+FIGURES = {"states": "states.png", "forces": "forces.png"}
 
 
-def add_trot_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    """Register ``trot`` on the run_experiment subparsers."""
-    p = sub.add_parser("trot", help="a quadruped trot (paper 000: decoupling + RIC)")
-    p.add_argument("--robot", default=ROBOT, choices=[ROBOT, "quadruped_zmp3d"],
-                   help=f"robot (default {ROBOT!r})")  # fmt: skip
-    from optobal.controllers.quadruped_zmp3d.command import add_arguments
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Serve ``trot --robot quadruped_decoupling`` (also ``trot`` without ``--robot``)."""
+    p = shared_command(sub, COMMAND, "a quadruped trot (run_experiment robots lists them)")
+    g = p.add_argument_group(f"--robot {ROBOT} (paper 000)")
+    g.add_argument("--speed", type=float, default=None, metavar="M_S",
+                   help="commanded average speed [m/s] "
+                        f"(default {TrotConfig.speed_m_s:g})")  # fmt: skip
+    g.add_argument("--joint-noise", type=float, default=None, metavar="RAD",
+                   help="standard deviation of the seeded start-posture joint error [rad] "
+                        f"(default {TrotConfig.joint_noise_rad:g})")  # fmt: skip
+    add_robot_handler(p, ROBOT, cmd_trot, default=True)
 
-    add_arguments(p)  # --terrain, --method, ... (paper 002)
-    p.add_argument("--no-ric", action="store_true", help="without region intervention")
-    p.add_argument("--speed", type=float, default=0.5, metavar="M_S",
-                   help="commanded average speed [m/s] (default 0.5)")  # fmt: skip
-    p.add_argument("--duration", type=float, default=20.0, metavar="S",
-                   help="simulated time [s] (default 20)")  # fmt: skip
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--disturbance", default="none", metavar="KIND",
-                   help=f"one of {', '.join(DISTURBANCES)}")  # fmt: skip
-    p.add_argument("--magnitude", type=float, default=None,
-                   help="impulse [N s] or ball drop height [m] (default per kind)")  # fmt: skip
-    p.add_argument("--disturbance-time", type=float, default=10.0, metavar="S")
-    p.add_argument("--out", type=Path, help="output folder (default runs/trot-...)")
-    p.add_argument("--force", action="store_true", help="overwrite results already in --out")
-    p.set_defaults(func=cmd_trot)
-    return p
+
+def config_from_args(args: argparse.Namespace) -> TrotConfig:
+    """The scenario of the options given (the others take the dataclass's defaults)."""
+    given = common_fields(args)
+    for dest, name in OWN_OPTIONS.items():
+        value = getattr(args, dest)
+        if value is not None:
+            given[name] = value
+    return TrotConfig.from_dict(given)
+
+
+def _summary(result: TrotResult) -> dict:
+    return {**result.summary(), "files": dict(FIGURES)}
+
+
+def _figures(result: TrotResult, out: Path) -> None:
+    plot_states(result, out / FIGURES["states"])
+    plot_forces(result, out / FIGURES["forces"])
 
 
 def cmd_trot(args: argparse.Namespace) -> int:
-    if args.robot == "quadruped_zmp3d":
-        from optobal.controllers.quadruped_zmp3d.command import cmd_trot as cmd_zmp3d
-
-        return cmd_zmp3d(args)
-    from optobal.runs.output import prepare_out_dir, write_json_atomic
-
-    from .figures import plot_forces, plot_states
-
-    config = TrotConfig(
-        robot=args.robot,
-        speed_m_s=args.speed,
-        duration_s=args.duration,
-        ric=not args.no_ric,
-        seed=args.seed,
-        disturbance=args.disturbance,
-        disturbance_magnitude=args.magnitude,
-        disturbance_time_s=args.disturbance_time,
-    )
-    out = args.out or Path("runs") / (
-        f"trot-{config.controller}-{config.speed_m_s:g}mps-{config.disturbance}-seed{config.seed}"
-    )
-    out = prepare_out_dir(Path(out), args.force)
-    result = run_trot(config)
-    plot_states(result, out / "states.png")
-    plot_forces(result, out / "forces.png")
-    summary = result.summary()
-    summary["files"] = {"states": "states.png", "forces": "forces.png"}
-    write_json_atomic(out / "result.json", summary)
-    m = {k: result.metrics.get(k, float("nan"))
-         for k in ("average_speed_m_s", "lateral_max_m", "evaluation_index")}  # fmt: skip
-    print(
-        f"{config.controller} {config.speed_m_s:g} m/s, {config.disturbance}, seed "
-        f"{config.seed}: {result.outcome} [{result.reason}] | average speed "
-        f"{m['average_speed_m_s']:.3f} m/s, lateral max "
-        f"{m['lateral_max_m']:.4f} m, E {m['evaluation_index']:.4f}"
-        f" | wall {result.wall_time_s:.1f} s for {result.sim_time_s:.1f} s simulated -> {out}"
-    )
+    config = config_from_args(args)
+    out = args.out or Path("runs") / f"{COMMAND}-{ROBOT}-{config.controller}-seed{config.seed}"
+    summary = write_run(out, args.force, lambda: run_trot(config), _summary, _figures)
+    print(json_text(summary) if args.json else summary_block(summary, HEADLINE_METRIC, out))
     return 0

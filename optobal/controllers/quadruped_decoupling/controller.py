@@ -1,5 +1,7 @@
-"""The paper-000 trot controller on a MuJoCo model: state readers, then the equations.
+"""The paper-000 trot controller: a typed robot state in, joint torques out.
 
+It never touches MuJoCo: the runner reads a `TrotState` each tick
+(`optobal.controllers.quadruped_decoupling.state`) and applies the returned torques.
 Per control period (1 ms, Table III):
 1. state of the body: CoM position and velocity, roll-pitch-yaw and angular velocity
    (the CoM is the trunk's: the paper's rigid-body model neglects the 8 % leg mass);
@@ -17,7 +19,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
 from optobal.controllers.orientation import body_angles_from_quat
@@ -25,18 +26,13 @@ from optobal.controllers.orientation import body_angles_from_quat
 from . import decoupling as dc
 from . import gait
 from .kinematics import contact_jacobian, foot_jacobian, foot_position, leg_gravity_torques
-from .params import (
-    DIAGONALS,
-    HOME_KEY,
-    IMU_GYRO_SENSOR,
-    IMU_QUAT_SENSOR,
-    JOINT_ROLES,
-    TRUNK_BODY,
-    GaitParams,
-    RobotGeometry,
-    VmcGains,
-    joint_name,
-)
+from .params import DIAGONALS, GaitParams, RobotGeometry, VmcGains
+from .state import TrotState
+
+#: Controller names (one scenario axis): the paper's method with region intervention
+#: control (sec. 3.4) and the same without it (the paper's own comparison, sec. 4.2-4.4).
+CONTROLLER_RIC = "decoupling-ric"
+CONTROLLER_NO_RIC = "decoupling"
 
 
 def limit_torques(
@@ -86,9 +82,11 @@ class TrotTelemetry:
 class DecouplingTrotController:
     """Trot with six-dimensional force decoupling and region intervention (paper 000).
 
-    Usage: ``reset(model, data)`` once with the start state in ``data`` (after
-    ``mj_forward``), then every physics step, with position- and velocity-dependent
-    quantities current, ``data.ctrl[:] = step(model, data)``.
+    Usage: ``reset(state, home_joint_angles_rad)`` once on the start state, then every
+    control period ``torques = step(state)``: the joint torques (12,) [N m] in the order
+    of `optobal.robots.quadruped_decoupling.JOINT_NAMES` (paper legs, hip roll to knee),
+    the state's position- and velocity-dependent quantities current. ``last`` holds what
+    the paper plots of the latest period (`TrotTelemetry`); ``telemetry()`` its scalars.
     """
 
     def __init__(
@@ -104,7 +102,8 @@ class DecouplingTrotController:
     ) -> None:
         """Args:
         speed_m_s: commanded average speed V_exp [m/s], in [0, 1.5].
-        ric: region intervention control (sec. 3.4) on.
+        ric: region intervention control (sec. 3.4) on (controller ``decoupling-ric``)
+            or off (``decoupling``).
         geometry, gains, gait_params: Table I, II, III (defaults: the paper's).
         contact_point_jacobian: map stance forces with the Jacobian of the ground
             contact point (eq. 12 for a foot of radius r); False: of the sphere
@@ -124,6 +123,7 @@ class DecouplingTrotController:
             raise ValueError(f"speed_m_s must be in [0, 1.5] m/s, got {speed_m_s!r}")
         self.speed_m_s = float(speed_m_s)
         self.ric = bool(ric)
+        self.name = CONTROLLER_RIC if self.ric else CONTROLLER_NO_RIC
         self.geometry = geometry if geometry is not None else RobotGeometry()
         self.gains = gains if gains is not None else VmcGains()
         self.gait = gait_params if gait_params is not None else GaitParams()
@@ -132,124 +132,160 @@ class DecouplingTrotController:
         if not (np.isfinite(touchdown_aim_m) and abs(touchdown_aim_m) <= 0.02):
             raise ValueError(f"touchdown_aim_m must be in [-0.02, 0.02] m, got {touchdown_aim_m!r}")
         self.touchdown_aim_m = float(touchdown_aim_m)
-        self.telemetry: TrotTelemetry | None = None
+        self.last: TrotTelemetry | None = None
         self._ready = False
 
     # ---- setup ---------------------------------------------------------------------
 
-    def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        """Resolve names; nominal feet ^B O_f (eq. 1) from the ``home`` keyframe; desired
-        height, lateral position and yaw from the state in ``data``; clock to zero.
+    def reset(self, state: TrotState, home_joint_angles_rad: np.ndarray) -> None:
+        """Nominal feet ^B O_f (eq. 1) from the joint angles (4, 3) of the balanced posture
+        (the ``home`` keyframe); desired height, lateral position and yaw from `state`;
+        clock to zero.
 
         Raises:
-            ValueError: the model lacks the home keyframe or a named element.
+            ValueError: the home angles are not a finite (4, 3) array.
         """
-        try:
-            key = model.key(HOME_KEY)
-        except KeyError as err:
-            raise ValueError(f"model has no keyframe named {HOME_KEY!r}") from err
-        self._trunk = model.body(TRUNK_BODY).id
-        self._quat_adr = int(model.sensor(IMU_QUAT_SENSOR).adr[0])
-        self._gyro_adr = int(model.sensor(IMU_GYRO_SENSOR).adr[0])
-        names = [[joint_name(leg, r) for r in JOINT_ROLES] for leg in range(4)]
-        self._qadr = np.array([[model.joint(n).qposadr[0] for n in row] for row in names])
-        self._dadr = np.array([[model.joint(n).dofadr[0] for n in row] for row in names])
-        self._act = np.array([[model.actuator(n).id for n in row] for row in names])
+        home = np.asarray(home_joint_angles_rad, dtype=float)
+        if home.shape != (4, 3) or not np.all(np.isfinite(home)):
+            raise ValueError(
+                f"home_joint_angles_rad must be a finite (4, 3) array, got shape {home.shape}"
+            )
         g = self.geometry
         # Eq. 1: the balanced posture's feet in {B} (the trunk is level there).
         self._nominal = np.array(
-            [foot_position(key.qpos[self._qadr[leg]], leg, g) for leg in range(4)]
+            [foot_position(home[leg], leg, g) for leg in range(4)]
         )  # (4, 3) foot-sphere centres
-        self._com0 = data.xpos[self._trunk].copy()
-        self._yaw0 = float(self._angles(data)[2])
-        self._t0 = float(data.time)
+        self._com0 = np.array(state.trunk_position_m)
+        self._yaw0 = float(self._angles(state)[2])
+        self._t0 = float(state.time_s)
         self._half = -1  # index of the current half period; -1 = not started
         self._lift = np.zeros((4, 3))  # lift-off positions in {B}
         self._lift_vx = np.zeros(4)  # foot x velocity in {B} at lift-off
         self._land_x = self._nominal[:, 0].copy()  # landing points in {B}
-        self.telemetry = None
+        self.last = None
         self._ready = True
 
     # ---- state readers ---------------------------------------------------------------
 
-    def _angles(self, data: mujoco.MjData) -> np.ndarray:
-        return body_angles_from_quat(data.sensordata[self._quat_adr : self._quat_adr + 4])
+    @staticmethod
+    def _angles(state: TrotState) -> np.ndarray:
+        return body_angles_from_quat(state.imu_quat_wxyz)
 
-    def _rotation(self, data: mujoco.MjData) -> np.ndarray:
-        return data.xmat[self._trunk].reshape(3, 3)
+    @staticmethod
+    def _angular_velocity(state: TrotState) -> np.ndarray:
+        return state.trunk_rotation @ state.imu_gyro_rad_s  # world axes
 
-    def _angular_velocity(self, data: mujoco.MjData) -> np.ndarray:
-        gyro = data.sensordata[self._gyro_adr : self._gyro_adr + 3]
-        return self._rotation(data) @ gyro  # world axes
-
-    def _com_velocity(self, data: mujoco.MjData) -> np.ndarray:
-        return data.qvel[0:3].copy()  # free joint: world-frame linear velocity of the trunk
-
-    def feet_in_body(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def feet_in_body(self, state: TrotState) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Foot-sphere centres (4, 3), their velocities (4, 3) in {B}, and world-axis leg
         Jacobians (4, 3, 3), from the joint angles via eq. 7-8."""
-        r = self._rotation(data)
-        w = self._angular_velocity(data)
+        r = state.trunk_rotation
+        w = self._angular_velocity(state)
         pos = np.zeros((4, 3))
         vel = np.zeros((4, 3))
         jac = np.zeros((4, 3, 3))
         for leg in range(4):
-            q = data.qpos[self._qadr[leg]]
-            qd = data.qvel[self._dadr[leg]]
+            q = state.joint_angles_rad[leg]
+            qd = state.joint_velocities_rad_s[leg]
             jac[leg] = r @ foot_jacobian(q, leg, self.geometry)
             pos[leg] = r @ foot_position(q, leg, self.geometry)
             vel[leg] = jac[leg] @ qd + np.cross(w, pos[leg])
         return pos, vel, jac
 
     def _stance_jacobian(
-        self, data: mujoco.MjData, leg: int, centre_jacobian: np.ndarray
+        self, state: TrotState, leg: int, centre_jacobian: np.ndarray
     ) -> np.ndarray:
         """Eq. 12's Jacobian: of the ground contact point, or of the sphere centre when
         ``contact_point_jacobian`` is off (the first version's mapping)."""
         if not self.contact_point_jacobian:
             return centre_jacobian
-        q = data.qpos[self._qadr[leg]]
-        return contact_jacobian(q, leg, self.geometry, self._rotation(data))
+        q = state.joint_angles_rad[leg]
+        return contact_jacobian(q, leg, self.geometry, state.trunk_rotation)
+
+    def _leg_weight(self, state: TrotState, leg: int) -> np.ndarray:
+        """The leg's own gravity torques (the `leg_gravity_compensation` option)."""
+        q = state.joint_angles_rad[leg]
+        return leg_gravity_torques(q, leg, self.geometry, state.trunk_rotation)
 
     # ---- control ---------------------------------------------------------------------
 
-    def step(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
-        """One control period: actuator torques (nu,) [N m]; sets ``self.telemetry``.
+    def step(self, state: TrotState) -> np.ndarray:
+        """One control period: joint torques (12,) [N m]; sets ``self.last``.
 
         Raises:
             ValueError: called before ``reset``.
         """
         if not self._ready:
-            raise ValueError("call reset(model, data) before step(model, data)")
-        g, k, gp = self.geometry, self.gains, self.gait
-        t = float(data.time) - self._t0
-        t_half = gp.stance_s
+            raise ValueError("call reset(state, home_joint_angles_rad) before step(state)")
+        g = self.geometry
+        t = float(state.time_s) - self._t0
+        t_half = self.gait.stance_s
         half = int(np.floor(t / t_half + 1e-9))
         stance = half % 2
         swing = 1 - stance
-        com = data.xpos[self._trunk].copy()
-        vel = self._com_velocity(data)
-        angles = self._angles(data)
-        omega = self._angular_velocity(data)
-        feet, feet_vel, jac = self.feet_in_body(data)
-        rotation = self._rotation(data)
+        com = state.trunk_position_m
+        vel = state.trunk_velocity_m_s
+        angles = self._angles(state)
+        omega = self._angular_velocity(state)
+        feet, feet_vel, jac = self.feet_in_body(state)
         contact = feet - np.array([0.0, 0.0, g.foot_radius_m])  # ground contact points
+        self._plan_landing(half, swing, feet, float(vel[0]), t_half)
 
-        if half != self._half:  # leg switch: the new swing legs lift off (eq. 25-27)
+        tau = np.zeros((4, 3))
+        i, j = DIAGONALS[stance]
+        wrench, grf, intervening = self._stance(state, stance, (com, vel, angles, omega),
+                                                contact, jac, tau)  # fmt: skip
+        targets = self._swing(state, t - half * t_half, stance, feet, feet_vel, jac, tau)
+
+        tau = limit_torques(tau, state.joint_velocities_rad_s, g.torque_limit_n_m,
+                            g.speed_limit_rad_s)  # fmt: skip
+        self.last = TrotTelemetry(
+            time_s=float(state.time_s),
+            com_m=com,
+            com_velocity_m_s=vel,
+            angles_rad=angles,
+            angular_velocity_rad_s=omega,
+            wrench_desired=wrench,
+            wrench_realised=dc.wrench_of_forces(contact[i], contact[j], grf),
+            stance=stance,
+            intervening=intervening,
+            grf_n=grf,
+            torque_n_m=tau.reshape(-1),
+            swing_target_m=targets,
+            swing_actual_m=feet[list(DIAGONALS[swing])],
+        )
+        return tau.reshape(-1)
+
+    def _plan_landing(
+        self, half: int, swing: int, feet: np.ndarray, v_now: float, t_half: float
+    ) -> None:
+        """At a leg switch the new swing legs record their lift-off state (eq. 25-27);
+        every period their landing points follow eq. 24 with the present ^B V_XCoM
+        (Raibert's rule), so the CoM-MP offset at the next switch matches the speed."""
+        gp = self.gait
+        if half != self._half:  # leg switch: the new swing legs lift off
             self._half = half
             for leg in DIAGONALS[swing]:
                 self._lift[leg] = feet[leg]
-                self._lift_vx[leg] = -float(vel[0])  # a standing foot moves at -V_CoM in {B}
-        # Eq. 24 with the present ^B V_XCoM (Raibert's rule): the landing point follows the
-        # speed until touch-down, so the CoM-MP offset at the next switch matches it.
-        v_now = float(vel[0])
+                self._lift_vx[leg] = -v_now  # a standing foot moves at -V_CoM in {B}
         s = gait.distance_factor(v_now, self.speed_m_s, gp.distance_factors, gp.slow_fraction)
         x_offset = gait.landing_offset(v_now, t_half, s)
         for leg in DIAGONALS[swing]:
             self._land_x[leg] = self._nominal[leg, 0] + x_offset
 
-        tau = np.zeros((4, 3))
-        # Stance: eq. 3 -> eq. 9-11 (or 31) -> eq. 12.
+    def _stance(
+        self,
+        state: TrotState,
+        stance: int,
+        body: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+        contact: np.ndarray,
+        jac: np.ndarray,
+        tau: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, bool]:
+        """Stance: eq. 3 -> eq. 9-11 (or 31 inside N with RIC) -> eq. 12, into `tau`.
+        `body`: CoM position, velocity, roll-pitch-yaw, angular velocity. Returns the
+        desired wrench, the stance GRFs [F_i, F_i+2] and whether RIC intervened."""
+        g, k, gp = self.geometry, self.gains, self.gait
+        com, vel, angles, omega = body
         i, j = DIAGONALS[stance]
         desired_pos = np.array([com[0], self._com0[1], self._com0[2]])
         wrench = dc.com_vmc_wrench(
@@ -264,18 +300,32 @@ class DecouplingTrotController:
         passive = "y" if intervening else "x"
         grf = dc.ground_reaction_forces(contact[i], contact[j], wrench, passive)
         for leg, force in ((i, grf[0:3]), (j, grf[3:6])):
-            tau[leg] = dc.stance_torques(self._stance_jacobian(data, leg, jac[leg]), force)
+            tau[leg] = dc.stance_torques(self._stance_jacobian(state, leg, jac[leg]), force)
             if self.leg_gravity_compensation:
-                tau[leg] += leg_gravity_torques(data.qpos[self._qadr[leg]], leg, g, rotation)
+                tau[leg] += self._leg_weight(state, leg)
+        return wrench, grf, bool(intervening)
 
-        # Swing: eq. 25-27 -> eq. 28 -> eq. 29.
-        ts = t - half * t_half
+    def _swing(
+        self,
+        state: TrotState,
+        ts: float,
+        stance: int,
+        feet: np.ndarray,
+        feet_vel: np.ndarray,
+        jac: np.ndarray,
+        tau: np.ndarray,
+    ) -> np.ndarray:
+        """Swing: eq. 25-27 -> eq. 28 -> eq. 29, into `tau`, at `ts` into the swing.
+        Returns the swing-foot targets (2, 3) in {B}."""
+        k, gp = self.gains, self.gait
+        t_half = gp.stance_s
+        i, j = DIAGONALS[stance]
         # Touch-down height: the ground surface, touchdown_aim_m (FOOT_SINK_M) above the
         # loaded stance feet, so the foot is down at Q T_fly even when the body rides off
         # its nominal height (eq. 27 lands at ^B O_fz, which assumes the body at it).
         z_land = 0.5 * (feet[i, 2] + feet[j, 2]) + self.touchdown_aim_m
         targets = np.zeros((2, 3))
-        for n, leg in enumerate(DIAGONALS[swing]):
+        for n, leg in enumerate(DIAGONALS[1 - stance]):
             x_d, vx_d = gait.swing_x(
                 ts, t_half, self._lift[leg, 0], self._lift_vx[leg], self._land_x[leg]
             )
@@ -290,25 +340,18 @@ class DecouplingTrotController:
             )
             tau[leg] = dc.swing_torques(jac[leg], force)
             if self.leg_gravity_compensation:
-                tau[leg] += leg_gravity_torques(data.qpos[self._qadr[leg]], leg, g, rotation)
+                tau[leg] += self._leg_weight(state, leg)
+        return targets
 
-        qd = np.array([data.qvel[self._dadr[leg]] for leg in range(4)])
-        tau = limit_torques(tau, qd, g.torque_limit_n_m, g.speed_limit_rad_s)
-        ctrl = np.zeros(model.nu)
-        ctrl[self._act.reshape(-1)] = tau.reshape(-1)
-        self.telemetry = TrotTelemetry(
-            time_s=float(data.time),
-            com_m=com,
-            com_velocity_m_s=vel,
-            angles_rad=angles,
-            angular_velocity_rad_s=omega,
-            wrench_desired=wrench,
-            wrench_realised=dc.wrench_of_forces(contact[i], contact[j], grf),
-            stance=stance,
-            intervening=bool(intervening),
-            grf_n=grf,
-            torque_n_m=tau.reshape(-1),
-            swing_target_m=targets,
-            swing_actual_m=feet[list(DIAGONALS[swing])],
-        )
-        return ctrl
+    def telemetry(self) -> dict[str, float]:
+        """Scalars of the latest period (empty before the first): the stance diagonal,
+        whether RIC acts, and the virtual wrench the GRFs realise (eq. 13)."""
+        tl = self.last
+        if tl is None:
+            return {}
+        out = {"time_s": tl.time_s, "stance": float(tl.stance),
+               "intervening": float(tl.intervening)}  # fmt: skip
+        for k, axis in enumerate(("force_x_n", "force_y_n", "force_z_n",
+                                  "torque_x_n_m", "torque_y_n_m", "torque_z_n_m")):  # fmt: skip
+            out[f"realised_{axis}"] = float(tl.wrench_realised[k])
+        return out

@@ -13,7 +13,9 @@ from typing import Literal
 
 import numpy as np
 
-from .params import GRAVITY_M_S2, VmcGains
+from optobal.runs.units import GRAVITY_M_S2
+
+from .params import VmcGains
 
 #: Which virtual force is left passive: "x" for the trot (eq. 10-11), "y" inside the
 #: region-intervention area N (eq. 31-32).

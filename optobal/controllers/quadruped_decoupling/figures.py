@@ -8,7 +8,9 @@ import numpy as np
 
 from optobal.viz.style import multi_panel_size, plt, save
 
-from .trot import TrotResult, steady_window
+from .metrics import steady_window
+from .scenario import RIC_BY_CONTROLLER
+from .trot import TrotResult
 
 EVERY = 5  # plot every 5th control period (5 ms): the figures stay small
 PALETTE = 64  # colours kept in the PNG: a quarter of the size, same look
@@ -39,7 +41,7 @@ def plot_states(result: TrotResult, path: Path) -> Path:
     t = tr["time_s"]
     com = tr["com_m"] - tr["com_m"][0]
     vel, ang, om = tr["com_velocity_m_s"], tr["angles_rad"], tr["angular_velocity_rad_s"]
-    ric = "with" if result.config.ric else "without"
+    ric = "with" if RIC_BY_CONTROLLER[result.config.controller] else "without"
     plt, fig, axes = _axes(4, 3, f"CoM states {ric} RIC (grey: steady window)")
     labels = "xyz"
     for k in range(3):
@@ -59,7 +61,7 @@ def plot_forces(result: TrotResult, path: Path) -> Path:
     tr = {k: v[::EVERY] for k, v in result.trace.items()}
     t = tr["time_s"]
     w = tr["wrench_realised"]
-    ric = "with" if result.config.ric else "without"
+    ric = "with" if RIC_BY_CONTROLLER[result.config.controller] else "without"
     plt, fig, axes = _axes(3, 3, f"Virtual forces / torques realised {ric} RIC")
     names = ["Fx [N]", "Fy [N]", "Fz [N]", "Tx [N m]", "Ty [N m]", "Tz [N m]"]
     for k in range(6):

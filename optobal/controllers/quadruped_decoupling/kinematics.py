@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from optobal.runs.units import GRAVITY_M_S2
+
 from .params import LEG_END, LEG_SIDE, RobotGeometry
 
 
@@ -81,7 +83,7 @@ def leg_gravity_torques(
     leg: int,
     geometry: RobotGeometry,
     rotation: np.ndarray,
-    gravity_m_s2: float = 9.81,
+    gravity_m_s2: float = GRAVITY_M_S2,
 ) -> np.ndarray:
     """Joint torques that hold the leg's own links against gravity (3,) [N m].
 

@@ -1,9 +1,11 @@
-"""One place for the paper-000 robot's facts, the controller's gains and the MJCF names.
+"""The paper-000 controller's parameter sets: Table I (robot), Table II (gains), Table III
+(adjusting factors) and section 4.1 (gait), as frozen dataclasses, and the leg order.
 
 Paper 000: "Balance control based on six-dimensional spatial mechanics and velocity
 adjustment through region intervention and foot landing for quadruped robot".
-Table I (robot), Table II (gains), Table III (adjusting factors) and section 4.1 (gait).
 Values from the paper are marked "Table ..."; every other number says why it was chosen.
+The robot's facts (scene files, MJCF names, masses, lengths) are
+`optobal.robots.quadruped_decoupling`; `RobotGeometry`'s defaults are those facts.
 """
 
 from __future__ import annotations
@@ -11,48 +13,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-GRAVITY_M_S2 = 9.81  # paper sec. 2.2: "g is the gravitational acceleration, 9.81 m/s^2"
+from optobal.robots import quadruped_decoupling as facts
 
-# Paper leg numbering (sec. 2.2): leg 1 left front, 2 right front, 3 right hind, 4 left
-# hind. Index i here is paper leg i + 1, so the trot diagonals are (i, i + 2): legs 1-3
-# and 2-4, the pairing of eq. 5 ("foot i and foot i+2").
-LEG_NAMES: tuple[str, str, str, str] = ("lf", "rf", "rh", "lh")
+# Paper leg numbering (sec. 2.2, `facts.LEG_NAMES`): index i here is paper leg i + 1, so
+# the trot diagonals are (i, i + 2): legs 1-3 and 2-4, the pairing of eq. 5 ("foot i and
+# foot i+2").
 DIAGONALS: tuple[tuple[int, int], tuple[int, int]] = ((0, 2), (1, 3))
 #: +1 for the left legs (hip offset and L0 towards +y), -1 for the right legs.
 LEG_SIDE: tuple[int, int, int, int] = (1, -1, -1, 1)
 #: +1 for the front legs, -1 for the hind legs.
 LEG_END: tuple[int, int, int, int] = (1, 1, -1, -1)
-JOINT_ROLES: tuple[str, str, str] = ("hip_roll", "hip_pitch", "knee")  # theta_0..theta_2
-
-# MJCF names (scenes/quadruped_decoupling/robot.xml); no name appears twice as a literal.
-TRUNK_BODY = "trunk"
-ROOT_JOINT = "root"
-HOME_KEY = "home"  # balanced posture: CMPG over MP, feet at their nominal ^B P_foot
-START_KEY = "trot_start"  # sec. 4.1: CMPG 0.03 m ahead of MP
-IMU_SITE = "imu"
-IMU_QUAT_SENSOR = "imu_quat"
-IMU_GYRO_SENSOR = "imu_gyro"
-
-
-def joint_name(leg: int, role: str) -> str:
-    """MJCF name of a leg joint and of the motor that drives it, e.g. ``lf_knee``."""
-    return f"{LEG_NAMES[leg]}_{role}"
-
-
-def foot_site_name(leg: int) -> str:
-    """Site at the centre of the foot sphere of ``leg`` (its touch-sensor volume too)."""
-    return f"{LEG_NAMES[leg]}_foot"
-
-
-def foot_geom_name(leg: int) -> str:
-    return f"{LEG_NAMES[leg]}_foot"
-
-
-def touch_sensor_name(leg: int) -> str:
-    return f"{LEG_NAMES[leg]}_foot_touch"
-
-
-JOINT_NAMES: tuple[str, ...] = tuple(joint_name(leg, r) for leg in range(4) for r in JOINT_ROLES)
 
 
 def _check_positive(name: str, value: float) -> None:
@@ -75,20 +45,20 @@ class RobotGeometry:
     reading (a body's electronics sit above its leg axes).
     """
 
-    total_mass_kg: float = 45.0  # Table I "mass of robot"
-    hip_mass_kg: float = 0.5  # Table I, the hip roll link (between roll and pitch axes)
-    upper_leg_mass_kg: float = 0.3  # Table I
-    lower_leg_mass_kg: float = 0.137  # Table I, foot included
-    l0_m: float = 0.1172  # Table I L0: hip roll axis to hip pitch axis (lateral)
-    l1_m: float = 0.3681  # Table I L1: upper leg, hip pitch to knee
-    l2_m: float = 0.3525  # Table I L2: lower leg, knee to foot-sphere centre
-    foot_radius_m: float = 0.0351  # Table I
-    com_height_m: float = 0.599  # Table I "initial height of CoM" (trunk CoM, home pose)
-    hip_x_m: float = 0.3359  # Table I "distance from hip to CoM"
-    hip_y_m: float = 0.0528
-    hip_z_m: float = 0.0085
-    torque_limit_n_m: float = 230.0  # Table I "maximum motor torque"
-    speed_limit_rad_s: float = 21.0  # Table I "maximum motor rotating speed"
+    total_mass_kg: float = facts.TOTAL_MASS_KG  # Table I "mass of robot"
+    hip_mass_kg: float = facts.HIP_MASS_KG  # Table I, the hip roll link
+    upper_leg_mass_kg: float = facts.UPPER_LEG_MASS_KG  # Table I
+    lower_leg_mass_kg: float = facts.LOWER_LEG_MASS_KG  # Table I, foot included
+    l0_m: float = facts.L0_M  # Table I L0: hip roll axis to hip pitch axis (lateral)
+    l1_m: float = facts.L1_M  # Table I L1: upper leg, hip pitch to knee
+    l2_m: float = facts.L2_M  # Table I L2: lower leg, knee to foot-sphere centre
+    foot_radius_m: float = facts.FOOT_RADIUS_M  # Table I
+    com_height_m: float = facts.COM_HEIGHT_M  # Table I "initial height of CoM" (trunk)
+    hip_x_m: float = facts.HIP_OFFSET_M[0]  # Table I "distance from hip to CoM"
+    hip_y_m: float = facts.HIP_OFFSET_M[1]
+    hip_z_m: float = facts.HIP_OFFSET_M[2]
+    torque_limit_n_m: float = facts.TORQUE_LIMIT_N_M  # Table I "maximum motor torque"
+    speed_limit_rad_s: float = facts.SPEED_LIMIT_RAD_S  # Table I "maximum motor speed"
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -154,7 +124,7 @@ class GaitParams:
     """
 
     period_s: float = 1.0  # sec. 4.1: "the operating period of the legs is 1 s"
-    control_period_s: float = 0.001  # Table III "control period 1 ms"
+    control_period_s: float = facts.TIMESTEP_S  # Table III "control period 1 ms"
     distance_factors: tuple[float, float, float] = (0.85, 0.75, 0.55)  # Table III S
     slow_fraction: float = 0.5  # ours: the S = 0.55 band covers the start-up
     time_factor_q: float = 0.94  # Table III Q (eq. 27), range 0.9..1

@@ -1,266 +1,68 @@
-"""The paper-000 trot as one run: config, simulation, disturbance, outcome, metrics.
+"""The paper-000 trot as one run: the scene, the episode's hooks, the result.
 
 `run_trot(TrotConfig(...))` simulates the Spotmini-like robot of Table I trotting at the
 commanded speed from the ``trot_start`` keyframe (CMPG 0.03 m ahead of MP, sec. 4.1)
-and returns a `TrotResult` whose ``summary()`` is the flat row shape of
-``optobal.experiments.jobs`` (robot, controller, scenario, scenario_hash, outcome,
-reason, metrics, wall_time_s, sim_time_s).
+with `optobal.control.episode.run_episode`, and returns a `TrotResult` whose
+``summary()`` is `optobal.runs.row.run_summary`'s shape.
 
-Every threshold and default of this robot's runs lives in this module's constants.
+Per physics step (1 ms), in the episode loop's order:
+
+1. ``disturbance``: MuJoCo's first stage (``mj_step1``: positions, velocities,
+   sensors), then the disturbance acts on that state: the push force set or cleared,
+   the ball placed (then ``mj_forward``) or withdrawn;
+2. ``tick``: the controller steps on the `TrotState` read there; ``record``: the trace
+   row of its telemetry; ``verdict``: what the previous physics step ended in (below);
+3. ``actuate``: the torques into ``data.ctrl``; ``physics``: ``mj_step2``, the row's
+   trunk tilt as MuJoCo holds it then, and the outcome of the finished step
+   (`optobal.runs.outcome`: a divergence, non-finite qpos/qvel or any MuJoCo warning; a
+   fall, the trunk dropped or tilted).
+
+The outcome is read *after* the physics step while the loop asks for it before one, so
+the verdict hook reports at step i + 1 what the physics of step i ended in: a fall then
+runs on for `AFTER_FALL_S` after that step as before, and a divergence stops the world
+at once (the hooks of step i + 1 do nothing: a diverged state is not stepped again). An
+outcome found after the very last step is taken after the loop.
+
+Disturbance details of this robot (the vocabulary: `optobal.runs.disturbance`): a push
+is a constant force on the trunk CoM for ``push_duration_s``, away from
+``azimuth_deg``; the ball is put at the bottom of its swing beside the trunk box (world
+axes: the trot holds the yaw within ~0.02 rad) at ``onset_s``, moving toward it at
+sqrt(2 g dh), and withdrawn `optobal.sim.scene.BALL_WITHDRAW_S` later.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import mujoco
 import numpy as np
 
-from optobal.errors import invalid
-from optobal.paths import SCENES_DIR
-from optobal.runs.identity import ScenarioIdentity
+from optobal.control.episode import run_episode
+from optobal.robots import quadruped_decoupling as facts
+from optobal.runs.outcome import AFTER_FALL_S, Outcome, Verdict, divergence_reason, fall_reason
 from optobal.runs.row import run_summary
-from optobal.sim.disturbance import PendulumBall, ball_direction, configure_pendulum
-from optobal.sim.scene import (
-    CONTACT_GAP_M,
-    DEFAULT_BALL_RADIUS_M,
-    DEFAULT_ROD_LENGTH_M,
-    ball_mass_scaled_to,
-)
+from optobal.sim.disturbance import PendulumBall, configure_pendulum
+from optobal.sim.scene import BALL_GEOM, BALL_SITE, CONTACT_GAP_M, ROD_GEOM
 
 from .controller import DecouplingTrotController
-from .params import JOINT_NAMES, START_KEY, TRUNK_BODY, RobotGeometry
+from .metrics import trot_metrics
+from .scenario import RIC_BY_CONTROLLER, ROBOT, TrotConfig
+from .state import StateReader
 
-ROBOT = "quadruped_decoupling"
-CONTROLLER = "decoupling-ric"  # with region intervention; "decoupling" without
-#: Controller name -> RIC on: the names ``optobal.experiments.jobs`` registers.
-CONTROLLERS: dict[str, bool] = {CONTROLLER: True, "decoupling": False}
-ROBOTS = (ROBOT,)
-SCENE_DIR = SCENES_DIR / ROBOT
-SCENE_XML = SCENE_DIR / "scene.xml"
-SCENE_PENDULUM_XML = SCENE_DIR / "scene_pendulum.xml"
-
-# ---- outcome thresholds (the one place for this robot) --------------------------------
-#: Trunk drop below its start height [m]: the trot keeps it within ~1 cm; 0.15 m needs
-#: the knees folded far past the stance posture (CoM 0.6 m): the robot is collapsing.
-FALL_HEIGHT_DROP_M = 0.15
-#: Trunk tilt from upright [rad]: at 0.5 rad (29 deg) a diagonal stance has lost its
-#: support line; the trot's attitude stays within ~0.02 rad.
-FALL_TILT_RAD = 0.5
-#: After a fall the run goes on this long so the traces show it [s].
-AFTER_FALL_S = 0.2
-
-# ---- metrics --------------------------------------------------------------------------
-#: Start of the steady-state window [s] (paper sec. 4.2: "only the steady condition is
-#: studied"; our start-up transient from rest settles within ~3 s). Runs shorter than
-#: twice this use their second half.
-STEADY_START_S = 5.0
-
-# ---- disturbances ---------------------------------------------------------------------
-DISTURBANCES = ("none", "lateral", "frontal", "ball_lateral", "ball_frontal")
-#: Impulses are a constant force on the trunk CoM over this long [s] (a shove).
-IMPULSE_DURATION_S = 0.1
-#: Default impulse [N s]: 15 N s changes the 45 kg robot's speed by 0.33 m/s, scaled
-#: from the humanoid's ~9 N s backward limit for 31 kg by mass and a margin.
-DEFAULT_IMPULSE_N_S = 15.0
-#: Pendulum of the humanoid scene (DESIGN.md "The pendulum"): 1.0 m rod, 0.1 m ball,
-#: 6 kg against the 31.2 kg humanoid, here scaled to body mass: 6 x 45 / 31.2 = 8.65 kg.
-BALL_MASS_KG = ball_mass_scaled_to(RobotGeometry().total_mass_kg)
-BALL_ROD_M = DEFAULT_ROD_LENGTH_M
-BALL_RADIUS_M = DEFAULT_BALL_RADIUS_M
-#: Default drop height [m]: the humanoid's "moderate" level (impact at 1.6 m/s).
-DEFAULT_DROP_HEIGHT_M = 0.13
 #: Gap between ball and trunk when the ball is put in place at the bottom of its swing.
 BALL_GAP_M = CONTACT_GAP_M
-#: Trunk half-extents [m] (robot.xml box 0.80 x 0.20 x 0.15): where the ball touches.
-TRUNK_HALF_LENGTH_M = 0.40
-TRUNK_HALF_WIDTH_M = 0.10
-
-# ---- ranges ---------------------------------------------------------------------------
-MAX_SPEED_M_S = 1.0  # the Table III S values were tuned around 0.5 m/s
-MAX_DURATION_S = 120.0
-MAX_JOINT_NOISE_RAD = 0.05
-#: Seeded set-up error of every leg joint at the start [rad]: a robot put down by hand
-#: or by a homing routine is not placed more precisely than about a milliradian.
-DEFAULT_JOINT_NOISE_RAD = 0.001
-
-
-@dataclass(frozen=True)
-class TrotConfig(ScenarioIdentity):
-    """One trot run (SI units). Frozen and validated; ``hash()`` is stable.
-
-    speed_m_s: commanded average speed V_exp, [0, 1] m/s (paper: 0.5).
-    duration_s: simulated time, (0, 120] s.
-    ric: region intervention control on (paper sec. 3.4) or off.
-    seed: seeds the start posture's joint noise (numpy Generator), integer >= 0.
-    disturbance: "none", "lateral" / "frontal" impulse (magnitude in N s; lateral
-        pushes toward +y, frontal toward -x as a hit from the front would), or
-        "ball_lateral" / "ball_frontal" (the pendulum ball from +y / +x; magnitude is the
-        drop height in m, at most the rod length).
-    disturbance_magnitude: None takes the kind's default.
-    disturbance_time_s: when the disturbance starts, within [0, duration_s).
-    joint_noise_rad: standard deviation of the seeded start-posture error.
-    """
-
-    speed_m_s: float = 0.5
-    duration_s: float = 20.0
-    ric: bool = True
-    seed: int = 0
-    disturbance: str = "none"
-    disturbance_magnitude: float | None = None
-    disturbance_time_s: float = 10.0
-    joint_noise_rad: float = DEFAULT_JOINT_NOISE_RAD
-    robot: str = field(default=ROBOT)
-
-    def __post_init__(self) -> None:
-        if self.robot not in ROBOTS:
-            raise invalid("robot", self.robot, f"allowed values are {', '.join(ROBOTS)}")
-        if not (isinstance(self.speed_m_s, (int, float)) and math.isfinite(self.speed_m_s)):
-            raise invalid("speed_m_s", self.speed_m_s, f"allowed range [0, {MAX_SPEED_M_S}] m/s")
-        if not 0.0 <= self.speed_m_s <= MAX_SPEED_M_S:
-            raise invalid("speed_m_s", self.speed_m_s, f"allowed range [0, {MAX_SPEED_M_S}] m/s")
-        if not (math.isfinite(self.duration_s) and 0.0 < self.duration_s <= MAX_DURATION_S):
-            raise invalid("duration_s", self.duration_s, f"allowed range (0, {MAX_DURATION_S}] s")
-        if not isinstance(self.ric, bool):
-            raise invalid("ric", self.ric, "must be True or False")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
-            raise invalid("seed", self.seed, "must be an integer >= 0")
-        if self.disturbance not in DISTURBANCES:
-            raise invalid("disturbance", self.disturbance, f"allowed values are {DISTURBANCES}")
-        if not (math.isfinite(self.joint_noise_rad) and 0 <= self.joint_noise_rad):
-            raise invalid("joint_noise_rad", self.joint_noise_rad, "allowed range [0, 0.05] rad")
-        if self.joint_noise_rad > MAX_JOINT_NOISE_RAD:
-            raise invalid("joint_noise_rad", self.joint_noise_rad, "allowed range [0, 0.05] rad")
-        magnitude = self.disturbance_magnitude
-        if magnitude is None:
-            magnitude = self._default_magnitude()
-            object.__setattr__(self, "disturbance_magnitude", float(magnitude))
-        if not (math.isfinite(magnitude) and magnitude >= 0.0):
-            raise invalid("disturbance_magnitude", magnitude, "must be finite and >= 0")
-        if self.disturbance.startswith("ball") and magnitude > BALL_ROD_M:
-            raise invalid(
-                "disturbance_magnitude",
-                magnitude,
-                f"a ball's drop height must be in [0, {BALL_ROD_M}] m (the rod length)",
-            )
-        t = self.disturbance_time_s
-        if not (math.isfinite(t) and 0.0 <= t):
-            raise invalid(
-                "disturbance_time_s", t, f"allowed range [0, duration_s={self.duration_s})"
-            )
-        if self.disturbance != "none" and t >= self.duration_s:
-            raise invalid(
-                "disturbance_time_s", t, f"allowed range [0, duration_s={self.duration_s})"
-            )
-
-    def _default_magnitude(self) -> float:
-        if self.disturbance in ("lateral", "frontal"):
-            return DEFAULT_IMPULSE_N_S
-        if self.disturbance.startswith("ball"):
-            return DEFAULT_DROP_HEIGHT_M
-        return 0.0
-
-    @property
-    def controller(self) -> str:
-        return CONTROLLER if self.ric else "decoupling"
-
-
-PARAMETERS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(TrotConfig))
-
-
-# --------------------------------------------------------------------------------------
-# Metrics (pure functions of the trace)
-
-
-def evaluation_index(
-    average_speed_m_s: float,
-    max_lateral_m: float,
-    expected_speed_m_s: float,
-    expected_lateral_m: float = 0.0,
-) -> float:
-    """Eq. 33: E = 1 - sqrt((V_ave - V_exp)^2 + (P_Ymax - P_Yexp)^2) / sqrt(|V_exp| + |P_Yexp|).
-
-    Raises:
-        ValueError: V_exp = P_Yexp = 0 (the index is undefined).
-    """
-    denom = math.sqrt(abs(expected_speed_m_s) + abs(expected_lateral_m))
-    if denom == 0.0:
-        raise ValueError("eq. 33 needs |V_exp| + |P_Yexp| > 0, got both 0")
-    num = math.hypot(average_speed_m_s - expected_speed_m_s, max_lateral_m - expected_lateral_m)
-    return 1.0 - num / denom
-
-
-def steady_window(duration_s: float) -> tuple[float, float]:
-    """The steady-state window [start, end] of a run of ``duration_s`` [s]."""
-    start = STEADY_START_S if duration_s >= 2 * STEADY_START_S else duration_s / 2.0
-    return start, duration_s
-
-
-def trot_metrics(trace: dict[str, np.ndarray], config: TrotConfig) -> dict[str, float]:
-    """Paper 000 sec. 4 quantities over the steady window, plus run-wide peaks.
-
-    Ranges are max - min over the window. ``lateral_max_m`` is max |y - y_0| (P_Ymax of
-    eq. 33, y_0 the start). For a disturbed run the steady window is taken before the
-    disturbance when it ends there; the disturbance metrics are run-wide after it.
-    """
-    t = trace["time_s"]
-    nan = float("nan")
-    out: dict[str, float] = {}
-    start, end = steady_window(config.duration_s)
-    if config.disturbance != "none" and config.disturbance_time_s > start:
-        end = config.disturbance_time_s
-    w = (t >= start) & (t <= end)
-    com, vel = trace["com_m"], trace["com_velocity_m_s"]
-    ang, omega = trace["angles_rad"], trace["angular_velocity_rad_s"]
-    wrench = trace["wrench_realised"]
-    y0 = float(com[0, 1]) if len(t) else 0.0
-    if w.sum() >= 2:
-        tw = t[w]
-        span = float(tw[-1] - tw[0])
-        v_ave = float((com[w][-1, 0] - com[w][0, 0]) / span) if span > 0 else nan
-        lat = np.abs(com[w, 1] - y0)
-        out.update(
-            average_speed_m_s=v_ave,
-            speed_range_m_s=float(np.ptp(vel[w, 0])),
-            lateral_range_m=float(np.ptp(com[w, 1])),
-            lateral_max_m=float(lat.max()),
-            height_range_m=float(np.ptp(com[w, 2])),
-            vertical_speed_range_m_s=float(np.ptp(vel[w, 2])),
-            roll_range_rad=float(np.ptp(ang[w, 0])),
-            pitch_range_rad=float(np.ptp(ang[w, 1])),
-            yaw_range_rad=float(np.ptp(ang[w, 2])),
-            roll_rate_range_rad_s=float(np.ptp(omega[w, 0])),
-            pitch_rate_range_rad_s=float(np.ptp(omega[w, 1])),
-            yaw_rate_range_rad_s=float(np.ptp(omega[w, 2])),
-            force_x_range_n=float(np.ptp(wrench[w, 0])),
-            force_y_range_n=float(np.ptp(wrench[w, 1])),
-            force_z_range_n=float(np.ptp(wrench[w, 2])),
-            intervention_fraction=float(np.mean(trace["intervening"][w])),
-            steady_window_s=span,
-        )
-        if config.speed_m_s > 0:
-            out["evaluation_index"] = evaluation_index(v_ave, float(lat.max()), config.speed_m_s)
-        else:
-            out["evaluation_index"] = nan
-    torque = trace["torque_n_m"]
-    out["peak_torque_n_m"] = float(np.abs(torque).max()) if len(t) else nan
-    out["distance_m"] = float(com[-1, 0] - com[0, 0]) if len(t) else nan
-    if config.disturbance != "none" and len(t):
-        after = t >= config.disturbance_time_s
-        if after.any():
-            i0 = int(np.argmax(after))
-            out["peak_tilt_after_disturbance_rad"] = float(trace["tilt_rad"][after].max())
-            out["peak_lateral_deviation_m"] = float(np.abs(com[after, 1] - com[i0, 1]).max())
-            out["peak_height_drop_m"] = float((com[0, 2] - com[after, 2]).max())
-    return out
-
-
-# --------------------------------------------------------------------------------------
-# The run
+#: Outcome of a run that neither fell nor diverged.
+SURVIVED_REASON = "trotting at the end"
+#: The trace's arrays, one row per control period: the controller's `TrotTelemetry`
+#: fields (the record hook) and the trunk tilt after the physics step (the physics hook).
+TELEMETRY_KEYS = (
+    "time_s", "com_m", "com_velocity_m_s", "angles_rad", "angular_velocity_rad_s",
+    "wrench_desired", "wrench_realised", "intervening", "stance", "torque_n_m",
+)  # fmt: skip
+TRACE_KEYS = (*TELEMETRY_KEYS, "tilt_rad")
 
 
 @dataclass
@@ -281,7 +83,7 @@ class TrotResult:
         return float(t[-1]) if len(t) else 0.0
 
     def summary(self) -> dict[str, Any]:
-        """The row shape of ``optobal.experiments.jobs``."""
+        """`optobal.runs.row.run_summary` of this run (its ``scenario``: the full dict)."""
         return run_summary(
             ROBOT,
             self.config.controller,
@@ -296,21 +98,33 @@ class TrotResult:
 
 
 def load_model(config: TrotConfig) -> mujoco.MjModel:
-    """The scene for ``config``: flat floor, or the pendulum scene set up for the ball."""
-    if not config.disturbance.startswith("ball"):
-        return mujoco.MjModel.from_xml_path(str(SCENE_XML))
-    spec = mujoco.MjSpec.from_file(str(SCENE_PENDULUM_XML))
-    configure_pendulum(spec, BALL_MASS_KG, ball_direction(config.disturbance))
+    """The scene for ``config``: the flat floor, or the pendulum scene with the ball's
+    mass, swing plane and (when not the scene's) rod and radius of the scenario."""
+    if config.disturbance != "ball":
+        return mujoco.MjModel.from_xml_path(str(facts.SCENE_XML))
+    spec = mujoco.MjSpec.from_file(str(facts.SCENE_PENDULUM_XML))
+    configure_pendulum(spec, config.ball_mass_kg, config.source_direction)
+    length, radius = config.rod_length_m, config.ball_radius_m
+    if (length, radius) != (facts.SCENE_ROD_LENGTH_M, facts.SCENE_BALL_RADIUS_M):
+        spec.geom(BALL_GEOM).pos = [0.0, 0.0, -length]
+        spec.geom(BALL_GEOM).size = [radius, 0.0, 0.0]
+        spec.geom(ROD_GEOM).fromto = [0.0, 0.0, 0.0, 0.0, 0.0, -(length - radius)]
+        spec.site(BALL_SITE).pos = [0.0, 0.0, -length]
     return spec.compile()
 
 
-def _impulse_force(kind: str, magnitude_n_s: float) -> np.ndarray:
-    direction = np.array([0.0, 1.0, 0.0]) if kind == "lateral" else np.array([-1.0, 0.0, 0.0])
-    return direction * magnitude_n_s / IMPULSE_DURATION_S
+def trunk_surface_distance(direction: np.ndarray) -> float:
+    """Distance [m] from the trunk CoM along the horizontal unit vector `direction` to
+    the side of the trunk box it crosses (world axes)."""
+    half_x, half_y, _ = facts.TRUNK_HALF_EXTENTS_M
+    dx, dy = abs(float(direction[0])), abs(float(direction[1]))
+    return min(half_x / dx if dx > 0.0 else math.inf, half_y / dy if dy > 0.0 else math.inf)
 
 
-def _tilt(data: mujoco.MjData, trunk: int) -> float:
-    return float(np.arccos(np.clip(data.xmat[trunk][8], -1.0, 1.0)))
+def push_force(config: TrotConfig) -> np.ndarray:
+    """The push's constant force on the trunk CoM (3,) [N]: away from where it comes
+    from (``0.0 - direction``: an exact axis, without negative zeros)."""
+    return (0.0 - config.source_direction) * config.push_force_profile_n
 
 
 def _warnings(data: mujoco.MjData) -> dict[str, int]:
@@ -319,120 +133,141 @@ def _warnings(data: mujoco.MjData) -> dict[str, int]:
     }
 
 
+def _tilt(rotation: np.ndarray) -> float:
+    """Trunk tilt from upright [rad], from its orientation matrix (z axis against z)."""
+    return float(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0)))
+
+
+class _TrotRun:
+    """One run's world, controller and trace, and the episode's hooks (module docstring)."""
+
+    def __init__(self, config: TrotConfig) -> None:
+        self.config = config
+        model = self.model = load_model(config)
+        data = self.data = mujoco.MjData(model)
+        mujoco.mj_resetDataKeyframe(model, data, model.key(facts.START_KEY).id)
+        rng = np.random.default_rng(config.seed)
+        legs = np.array([model.joint(n).qposadr[0] for n in facts.JOINT_NAMES])
+        data.qpos[legs] += config.joint_noise_rad * rng.standard_normal(legs.size)
+        mujoco.mj_forward(model, data)
+        self.reader = StateReader(model)
+        ric = RIC_BY_CONTROLLER[config.controller]
+        self.controller = DecouplingTrotController(config.speed_m_s, ric=ric)
+        self.controller.reset(self.reader.read(data), self.reader.home_joint_angles(model))
+        self.trunk = self.reader.trunk
+        self.z0 = float(data.xpos[self.trunk, 2])
+        self.ball = (
+            PendulumBall(model, config.drop_height_m, config.source_direction,
+                         rod_length_m=config.rod_length_m, radius_m=config.ball_radius_m,
+                         gap_m=BALL_GAP_M)
+            if config.disturbance == "ball" else None
+        )  # fmt: skip
+        self.push = push_force(config) if config.disturbance == "push" else None
+        self.rows: dict[str, list] = {k: [] for k in TRACE_KEYS}
+        self.torques = np.zeros(len(facts.JOINT_NAMES))
+        #: The first outcome a physics step ended in (None: none yet).
+        self.outcome: Verdict | None = None
+        self.halted = False  # diverged: nothing is stepped any more
+
+    # ---- the hooks, in the loop's order ------------------------------------------------
+
+    def disturb(self, i: int) -> None:
+        if self.halted:
+            return
+        model, data, config = self.model, self.data, self.config
+        mujoco.mj_step1(model, data)
+        since_onset = float(data.time) - config.onset_s
+        if self.push is not None:
+            on = 0.0 <= since_onset < config.push_duration_s
+            data.xfrc_applied[self.trunk, :3] = self.push if on else 0.0
+        elif self.ball is not None and since_onset >= 0.0 and not self.ball.placed:
+            centre = data.xpos[self.trunk] + self.ball.direction * trunk_surface_distance(
+                self.ball.direction
+            )
+            self.ball.place(data, self.ball.rest_centre(centre))
+            mujoco.mj_forward(model, data)
+        elif self.ball is not None and self.ball.due_for_withdrawal(since_onset):
+            self.ball.withdraw(data)
+
+    def tick(self, i: int) -> None:
+        if self.halted:
+            return
+        self.torques = self.controller.step(self.reader.read(self.data))
+
+    def record(self, i: int) -> None:
+        if self.halted:
+            return
+        tl = self.controller.last
+        assert tl is not None
+        for key in TELEMETRY_KEYS:
+            self.rows[key].append(getattr(tl, key))
+
+    def verdict(self, i: int) -> Verdict | None:
+        return self.outcome  # found by the physics of step i - 1
+
+    def actuate(self, i: int) -> None:
+        if self.halted:
+            return
+        ctrl = np.zeros(self.model.nu)
+        ctrl[self.reader.actuators.reshape(-1)] = self.torques
+        self.data.ctrl[:] = ctrl
+
+    def physics(self) -> None:
+        if self.halted:
+            return
+        mujoco.mj_step2(self.model, self.data)
+        # The row's tilt as MuJoCo holds it after the step: the tick state's, unless the
+        # step reset a bad acceleration (then the reset state's, as the run always had).
+        self.rows["tilt_rad"].append(_tilt(self.data.xmat[self.trunk].reshape(3, 3)))
+        if self.outcome is None:
+            self.outcome = self._outcome()
+            self.halted = self.outcome is not None and self.outcome.outcome is Outcome.DIVERGED
+
+    def _outcome(self) -> Verdict | None:
+        """Diverged or fell after this physics step, or None. The trunk's position and
+        orientation are those of the step's first stage (mj_step2 integrates qpos but
+        does not recompute the kinematics): the state the controller saw."""
+        data = self.data
+        finite = bool(np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel)))
+        reason = divergence_reason(_warnings(data), finite)
+        if reason is not None:
+            return Verdict(Outcome.DIVERGED, reason, float(data.time))
+        drop = self.z0 - float(data.xpos[self.trunk, 2])
+        tilt = _tilt(data.xmat[self.trunk].reshape(3, 3))
+        reason = fall_reason(drop, tilt, drop_body="trunk", tilt_body="trunk")
+        if reason is not None:
+            return Verdict(Outcome.FELL, reason, float(data.time))
+        return None
+
+    def trace(self) -> dict[str, np.ndarray]:
+        return {k: np.asarray(v) for k, v in self.rows.items()}
+
+
 def run_trot(config: TrotConfig) -> TrotResult:
     """Simulate ``config`` to its end (or shortly after a fall). Deterministic per seed."""
     wall0 = time.perf_counter()
-    model = load_model(config)
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(START_KEY).id)
-    rng = np.random.default_rng(config.seed)
-    legs = np.array([model.joint(n).qposadr[0] for n in JOINT_NAMES])
-    data.qpos[legs] += config.joint_noise_rad * rng.standard_normal(legs.size)
-    mujoco.mj_forward(model, data)
-    controller = DecouplingTrotController(config.speed_m_s, ric=config.ric)
-    controller.reset(model, data)
-    trunk = model.body(TRUNK_BODY).id
-    z0 = float(data.xpos[trunk, 2])
-
-    ball = (
-        PendulumBall(
-            model,
-            config.disturbance_magnitude,
-            ball_direction(config.disturbance),
-            rod_length_m=BALL_ROD_M,
-            radius_m=BALL_RADIUS_M,
-            gap_m=BALL_GAP_M,
-        )
-        if config.disturbance.startswith("ball")
-        else None
+    run = _TrotRun(config)
+    end = run_episode(
+        dt=run.model.opt.timestep,
+        duration_s=config.duration_s,
+        physics=run.physics,
+        actuate=run.actuate,
+        tick=run.tick,
+        disturbance=run.disturb,
+        record=run.record,
+        verdict=run.verdict,
+        after_fall_s=AFTER_FALL_S,
     )
-    impulse = (
-        _impulse_force(config.disturbance, config.disturbance_magnitude)
-        if config.disturbance in ("lateral", "frontal")
-        else np.zeros(3)
-    )
-
-    n_steps = int(round(config.duration_s / model.opt.timestep))
-    rows: dict[str, list] = {k: [] for k in (
-        "time_s", "com_m", "com_velocity_m_s", "angles_rad", "angular_velocity_rad_s",
-        "wrench_desired", "wrench_realised", "intervening", "stance", "torque_n_m", "tilt_rad",
-    )}  # fmt: skip
-    outcome, reason, outcome_time = "survived", "trotting at the end", config.duration_s
-    stop_at = n_steps
-    for i in range(n_steps):
-        mujoco.mj_step1(model, data)
-        t = float(data.time)
-        td = t - config.disturbance_time_s
-        if config.disturbance in ("lateral", "frontal"):
-            data.xfrc_applied[trunk, :3] = impulse if 0.0 <= td < IMPULSE_DURATION_S else 0.0
-        elif ball is not None and td >= 0.0 and not ball.placed:
-            _place_ball(config, data, trunk, ball)
-            mujoco.mj_forward(model, data)
-        elif ball is not None and ball.due_for_withdrawal(td):
-            ball.withdraw(data)
-        data.ctrl[:] = controller.step(model, data)
-        mujoco.mj_step2(model, data)
-        tl = controller.telemetry
-        assert tl is not None
-        rows["time_s"].append(tl.time_s)
-        rows["com_m"].append(tl.com_m)
-        rows["com_velocity_m_s"].append(tl.com_velocity_m_s)
-        rows["angles_rad"].append(tl.angles_rad)
-        rows["angular_velocity_rad_s"].append(tl.angular_velocity_rad_s)
-        rows["wrench_desired"].append(tl.wrench_desired)
-        rows["wrench_realised"].append(tl.wrench_realised)
-        rows["intervening"].append(tl.intervening)
-        rows["stance"].append(tl.stance)
-        rows["torque_n_m"].append(tl.torque_n_m)
-        rows["tilt_rad"].append(_tilt(data, trunk))
-        if stop_at == n_steps:
-            verdict = _verdict(data, trunk, z0)
-            if verdict is not None:
-                outcome, reason = verdict
-                outcome_time = float(data.time)
-                stop_at = i + 1 if outcome == "diverged" else i + 1 + int(AFTER_FALL_S / 0.001)
-        if i + 1 >= stop_at:
-            break
-    trace = {k: np.asarray(v) for k, v in rows.items()}
+    verdict = end.verdict or run.outcome  # or found by the physics of the last step
+    if verdict is None:
+        verdict = Verdict(Outcome.SURVIVED, SURVIVED_REASON, config.duration_s)
+    trace = run.trace()
     return TrotResult(
         config=config,
-        outcome=outcome,
-        reason=reason,
-        outcome_time_s=outcome_time,
+        outcome=str(verdict.outcome),
+        reason=verdict.reason,
+        outcome_time_s=verdict.time_s,
         trace=trace,
         metrics=trot_metrics(trace, config),
         wall_time_s=time.perf_counter() - wall0,
     )
-
-
-def _place_ball(config: TrotConfig, data: mujoco.MjData, trunk: int, ball: PendulumBall) -> None:
-    """Put the ball at the bottom of its swing beside the trunk, moving at sqrt(2 g dh)
-    toward it: the state a pendulum released from dh reaches at its lowest point."""
-    half = TRUNK_HALF_WIDTH_M if config.disturbance == "ball_lateral" else TRUNK_HALF_LENGTH_M
-    ball.place(data, ball.rest_centre(data.xpos[trunk] + ball.direction * half))
-
-
-def _verdict(data: mujoco.MjData, trunk: int, z0: float) -> tuple[str, str] | None:
-    """diverged (non-finite state or a MuJoCo warning), fell (thresholds above), or None."""
-    if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
-        return "diverged", "non-finite state"
-    warnings = _warnings(data)
-    if warnings:
-        return "diverged", "MuJoCo warning: " + ", ".join(f"{k} x{v}" for k, v in warnings.items())
-    drop = z0 - float(data.xpos[trunk, 2])
-    if drop > FALL_HEIGHT_DROP_M:
-        return "fell", f"trunk dropped {drop:.3f} m > {FALL_HEIGHT_DROP_M} m"
-    tilt = _tilt(data, trunk)
-    if tilt > FALL_TILT_RAD:
-        return "fell", f"trunk tilted {tilt:.2f} rad > {FALL_TILT_RAD} rad"
-    return None
-
-
-def run_job(scenario: dict[str, Any]) -> dict[str, Any]:
-    """For ``optobal.experiments.jobs``: flat scenario dict -> summary dict."""
-    return run_trot(TrotConfig.from_dict(scenario)).summary()
-
-
-def scenario_from_dict(values: dict[str, Any]) -> dict[str, Any]:
-    """For ``optobal.experiments.jobs``: partial flat dict -> full validated flat dict."""
-    return TrotConfig.from_dict(values).to_dict()
