@@ -11,7 +11,8 @@ those inputs, times
   min ||M1 F - w||^2_W + alpha ||F||^2 subject to F_z >= f_min and the linearised
   friction cone |F_x|, |F_y| <= mu F_z, solved by OSQP (setup once, then per step an
   update of P and q and a warm-started solve, the way a controller would use it);
-- the whole controller step (state readers + kinematics + decoupling + swing VMC).
+- the whole controller step (reading the typed state from MuJoCo + kinematics +
+  decoupling + swing VMC).
 
     python benchmarks/quadruped_decoupling_speed.py [--steps 2000]
 
@@ -30,8 +31,9 @@ import numpy as np
 
 from optobal.controllers.quadruped_decoupling import decoupling as dc
 from optobal.controllers.quadruped_decoupling.controller import DecouplingTrotController
-from optobal.controllers.quadruped_decoupling.params import DIAGONALS, START_KEY
-from optobal.controllers.quadruped_decoupling.trot import SCENE_XML
+from optobal.controllers.quadruped_decoupling.params import DIAGONALS
+from optobal.controllers.quadruped_decoupling.state import StateReader
+from optobal.robots.quadruped_decoupling import SCENE_XML, START_KEY
 
 MU = 0.6  # friction coefficient of the QP's cone (a common conservative choice)
 F_MIN_N = 5.0  # minimum normal force per stance foot [N]
@@ -46,16 +48,19 @@ def record_inputs(steps: int) -> tuple[list, float]:
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(START_KEY).id)
     mujoco.mj_forward(model, data)
+    reader = StateReader(model)
     ctl = DecouplingTrotController(0.5, ric=True)
-    ctl.reset(model, data)
+    ctl.reset(reader.read(data), reader.home_joint_angles(model))
+    actuators = reader.actuators.reshape(-1)
     inputs, costs = [], []
     for _ in range(steps):
         mujoco.mj_step1(model, data)
         t0 = time.perf_counter()
-        data.ctrl[:] = ctl.step(model, data)
+        state = reader.read(data)
+        data.ctrl[actuators] = ctl.step(state)
         costs.append(time.perf_counter() - t0)
-        tl = ctl.telemetry
-        feet, _, _ = ctl.feet_in_body(data)
+        tl = ctl.last
+        feet, _, _ = ctl.feet_in_body(state)
         i, j = DIAGONALS[tl.stance]
         contact = feet - np.array([0.0, 0.0, ctl.geometry.foot_radius_m])
         inputs.append((contact[i].copy(), contact[j].copy(), tl.wrench_desired.copy(),

@@ -5,9 +5,10 @@ Runs the 0.5 m/s trot with and without region intervention (RIC) and the cross-r
 disturbances (lateral and frontal impulses, the pendulum ball scaled to body mass), then
 writes the comparison with the paper's numbers and small figures like its Fig. 11-17.
 
-    python scripts/reproduce_paper000.py [--duration 20] [--quick]
+    python scripts/reproduce_paper000.py [--duration 20] [--quick] [--out MD] [--figures DIR]
 
-``--quick`` bounds the run (5 s trots, no disturbances) for a smoke test.
+``--quick`` bounds the run (5 s trots, no disturbances) for a smoke test; with ``--out``
+and ``--figures`` elsewhere it leaves docs/ alone.
 """
 
 from __future__ import annotations
@@ -18,14 +19,12 @@ import sys
 import time
 from pathlib import Path
 
+from optobal.controllers.quadruped_decoupling.controller import CONTROLLER_NO_RIC, CONTROLLER_RIC
 from optobal.controllers.quadruped_decoupling.figures import plot_forces, plot_states
-from optobal.controllers.quadruped_decoupling.trot import (
-    BALL_MASS_KG,
-    TrotConfig,
-    TrotResult,
-    run_trot,
-    steady_window,
-)
+from optobal.controllers.quadruped_decoupling.metrics import steady_window
+from optobal.controllers.quadruped_decoupling.scenario import TrotConfig
+from optobal.controllers.quadruped_decoupling.trot import TrotResult, run_trot
+from optobal.robots.quadruped_decoupling import BALL_MASS_KG
 
 REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "results_paper000.md"
@@ -86,36 +85,53 @@ def _progress(text: str) -> None:
 
 def run_pair(duration_s: float) -> tuple[TrotResult, TrotResult]:
     runs = []
-    for ric in (True, False):
+    for controller in (CONTROLLER_RIC, CONTROLLER_NO_RIC):
         t0 = time.perf_counter()
-        r = run_trot(TrotConfig(duration_s=duration_s, ric=ric))
-        _progress(f"trot ric={ric}: {r.outcome} in {time.perf_counter() - t0:.1f} s")
+        r = run_trot(TrotConfig(duration_s=duration_s, controller=controller))
+        _progress(f"trot {controller}: {r.outcome} in {time.perf_counter() - t0:.1f} s")
         runs.append(r)
     return runs[0], runs[1]
 
 
 #: Smaller impulses [N s] with RIC, to bracket where the trot stops surviving.
 SCAN_IMPULSES_N_S = (3.0, 6.0, 10.0)
+#: When the disturbances come [s] (into a 15 s trot).
+DISTURBANCE_ONSET_S = 10.0
+#: The document's disturbances (its table's names) in the scenario's vocabulary: a push
+#: pushes away from its azimuth (lateral: from -y, toward +y; frontal: from +x, toward
+#: -x); a ball comes from its azimuth (lateral: from +y; frontal: from +x).
+KINDS: dict[str, dict] = {
+    "lateral": {"disturbance": "push", "azimuth_deg": -90.0},
+    "frontal": {"disturbance": "push", "azimuth_deg": 0.0},
+    "ball_lateral": {"disturbance": "ball", "azimuth_deg": 90.0},
+    "ball_frontal": {"disturbance": "ball", "azimuth_deg": 0.0},
+}
+
+
+def disturbance_label(config: TrotConfig) -> str:
+    """The document's name of a disturbed run's disturbance: kind and size (N s or m)."""
+    where = {"disturbance": config.disturbance, "azimuth_deg": config.azimuth_deg}
+    kind = next(k for k, v in KINDS.items() if v == where)
+    size = config.push_impulse_n_s if config.disturbance == "push" else config.drop_height_m
+    return f"{kind} {size:g}"
 
 
 def run_disturbances(duration_s: float) -> list[TrotResult]:
-    kinds = ("lateral", "frontal", "ball_lateral", "ball_frontal")
+    common = {"duration_s": duration_s, "onset_s": DISTURBANCE_ONSET_S}
     configs = [
-        TrotConfig(duration_s=duration_s, ric=ric, disturbance=kind, disturbance_time_s=10.0)
-        for kind in kinds
-        for ric in (True, False)
+        TrotConfig(**common, controller=controller, **KINDS[kind])
+        for kind in KINDS
+        for controller in (CONTROLLER_RIC, CONTROLLER_NO_RIC)
     ]
     configs += [
-        TrotConfig(duration_s=duration_s, disturbance=kind, disturbance_magnitude=j,
-                   disturbance_time_s=10.0)
+        TrotConfig(**common, **KINDS[kind], push_impulse_n_s=j)
         for kind in ("lateral", "frontal")
         for j in SCAN_IMPULSES_N_S
-    ]  # fmt: skip
+    ]
     out = []
     for config in configs:
         r = run_trot(config)
-        _progress(f"{config.disturbance} {config.disturbance_magnitude:g} ric={config.ric}: "
-                  f"{r.outcome} ({r.reason})")  # fmt: skip
+        _progress(f"{disturbance_label(config)} {config.controller}: {r.outcome} ({r.reason})")
         out.append(r)
     return out
 
@@ -162,7 +178,8 @@ def write_doc(ric: TrotResult, noric: TrotResult, disturbed: list[TrotResult]) -
         lines += [
             "## Disturbances mid-trot (cross-robot comparison)",
             "",
-            "Applied at t = 10 s of a 15 s trot. Impulses: a constant force on the trunk CoM for",
+            f"Applied at t = {DISTURBANCE_ONSET_S:g} s of a 15 s trot. Impulses: a constant force"
+            " on the trunk CoM for",
             "0.1 s, 15 N s by default (lateral: toward +y; frontal: toward -x), then smaller",
             "ones with RIC to bracket the limit. Ball: the humanoid",
             f"scene's pendulum (1 m rod, 0.1 m ball) with the mass scaled to body mass,"
@@ -176,8 +193,9 @@ def write_doc(ric: TrotResult, noric: TrotResult, disturbed: list[TrotResult]) -
         for r in disturbed:
             m = r.metrics
             lines.append(
-                f"| {r.config.disturbance} {r.config.disturbance_magnitude:g} | "
-                f"{'on' if r.config.ric else 'off'} | {r.outcome} | {r.reason} | "
+                f"| {disturbance_label(r.config)} | "
+                f"{'on' if r.config.controller == CONTROLLER_RIC else 'off'} | {r.outcome} | "
+                f"{r.reason} | "
                 f"{_fmt(m.get('peak_tilt_after_disturbance_rad'))} | "
                 f"{_fmt(m.get('peak_lateral_deviation_m'))} | "
                 f"{_fmt(m.get('peak_height_drop_m'))} |"
@@ -208,15 +226,16 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--duration", type=float, default=20.0, help="trot length [s]")
     parser.add_argument("--quick", action="store_true", help="5 s trots, no disturbances")
     parser.add_argument("--out", type=Path, default=DOC, help="markdown file to write")
+    parser.add_argument("--figures", type=Path, default=FIG_DIR, help="folder of the figures")
     args = parser.parse_args(argv)
     duration = 5.0 if args.quick else args.duration
     ric, noric = run_pair(duration)
     disturbed = [] if args.quick else run_disturbances(15.0)
-    FIG_DIR.mkdir(parents=True, exist_ok=True)
-    plot_states(ric, FIG_DIR / "states_ric.png")
-    plot_forces(ric, FIG_DIR / "forces_ric.png")
-    plot_states(noric, FIG_DIR / "states_noric.png")
-    plot_forces(noric, FIG_DIR / "forces_noric.png")
+    args.figures.mkdir(parents=True, exist_ok=True)
+    plot_states(ric, args.figures / "states_ric.png")
+    plot_forces(ric, args.figures / "forces_ric.png")
+    plot_states(noric, args.figures / "states_noric.png")
+    plot_forces(noric, args.figures / "forces_noric.png")
     args.out.write_text(write_doc(ric, noric, disturbed))
     _progress(f"wrote {args.out}")
     return 0
