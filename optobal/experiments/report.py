@@ -78,7 +78,27 @@ class Impact:
     label: str
 
 
+def is_ball_impact(row: Row) -> bool:
+    """The run's disturbance is the ball pendulum (rows without the column: the humanoid's
+    stores before the shared vocabulary, always a ball)."""
+    return row.get("scenario.disturbance", "ball") == "ball"
+
+
+def _push_label(row: Row) -> str:
+    impulse, force = row.get("scenario.push_impulse_n_s"), row.get("scenario.push_force_n")
+    if isinstance(impulse, int | float):
+        return f"push {impulse:g} N s"
+    return f"push {force:g} N x {row.get('scenario.push_duration_s'):g} s"
+
+
 def impact_of(row: Row) -> Impact:
+    """The row's impact for grouping: its ball's drop height (and level), its push, or
+    no disturbance."""
+    kind = row.get("scenario.disturbance", "ball")
+    if kind == "none":
+        return Impact(math.inf, "no disturbance")
+    if kind == "push":
+        return Impact(math.inf, _push_label(row))
     dh = row.get("scenario.drop_height_m")
     level = row.get("scenario.level")
     if isinstance(dh, int | float) and math.isfinite(dh):
@@ -226,7 +246,7 @@ def max_survivable_drop_height(
     groups: dict[tuple[str, tuple], dict[float, list[Row]]] = defaultdict(lambda: defaultdict(list))
     for r in rows:
         dh = r.get("scenario.drop_height_m")
-        if r["outcome"] == "error" or not isinstance(dh, int | float):
+        if r["outcome"] == "error" or not is_ball_impact(r) or not isinstance(dh, int | float):
             continue
         groups[(r["controller"], condition_of(r, varied))][float(dh)].append(r)
     results = []
@@ -290,7 +310,7 @@ def survival_points(rows: Sequence[Row]) -> dict[str, list[SurvivalPoint]]:
     points: dict[str, dict[float, list[bool]]] = defaultdict(lambda: defaultdict(list))
     for r in rows:
         m, dh = r.get("scenario.ball_mass_kg"), r.get("scenario.drop_height_m")
-        if r["outcome"] == "error" or not isinstance(m, int | float):
+        if r["outcome"] == "error" or not is_ball_impact(r) or not isinstance(m, int | float):
             continue
         if not isinstance(dh, int | float):
             continue

@@ -161,3 +161,18 @@ def test_report_and_compare_commands_write_files_and_reject_a_missing_store(
     empty = ResultStore.create(tmp_path / "empty").root
     assert main(["report", str(empty)]) == 2
     assert "holds no rows yet" in capsys.readouterr().err
+
+
+def test_push_and_undisturbed_runs_are_not_counted_as_ball_impacts():
+    from optobal.experiments.report import impact_of, max_survivable_drop_height, survival_points
+
+    base = {"controller": "a", "outcome": "survived", "scenario.ball_mass_kg": 4.0,
+            "scenario.drop_height_m": 0.13}  # fmt: skip
+    push = {**base, "scenario.disturbance": "push", "scenario.push_impulse_n_s": 2.5}
+    calm = {**base, "scenario.disturbance": "none"}
+    ball = {**base, "scenario.disturbance": "ball"}
+    assert impact_of(push).label == "push 2.5 N s" and impact_of(calm).label == "no disturbance"
+    assert impact_of(ball).label == "0.13 m"
+    assert survival_points([push, calm]) == {}
+    assert sum(len(p) for p in survival_points([ball, push]).values()) == 1
+    assert max_survivable_drop_height([push, calm], []) == []
