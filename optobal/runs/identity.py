@@ -80,10 +80,12 @@ def coerce_value(name: str, value: Any, annotation: Any) -> Any:
     if not isinstance(annotation, str):
         annotation = getattr(annotation, "__name__", str(annotation))
     kinds = {part.strip() for part in annotation.split("|")}
-    if value is None or (isinstance(value, str) and value.lower() in ("none", "null")):
+    if value is None or (
+        "None" in kinds and isinstance(value, str) and value.lower() in ("none", "null")
+    ):
         if "None" in kinds:
             return None
-        raise ConfigError(f"{name}={value!r}: a value of type {annotation} is required")
+        raise ConfigError(f"{name}=None: a value of type {annotation} is required")
     try:
         if "bool" in kinds:
             if isinstance(value, bool):
