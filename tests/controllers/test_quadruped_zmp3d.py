@@ -31,23 +31,35 @@ from optobal.controllers.quadruped_zmp3d import (
     zmp_from_cog,
     zmp_reference,
 )
-from optobal.controllers.quadruped_zmp3d.params import (
+from optobal.controllers.quadruped_zmp3d.controller import FeedForwardTrot, joint_targets
+from optobal.controllers.quadruped_zmp3d.experiment import run_experiment
+from optobal.controllers.quadruped_zmp3d.footholds import foothold_on_edge, foothold_too_steep
+from optobal.controllers.quadruped_zmp3d.job import run as run_job
+from optobal.controllers.quadruped_zmp3d.moments import (
+    multibody_moments,
+    plan_with_roll_adjustment,
+    point_mass_moments,
+)
+from optobal.controllers.quadruped_zmp3d.scenario import TrotConfig, make_plan
+from optobal.controllers.quadruped_zmp3d.scene import build_terrain_spec, load_model, ray_height
+from optobal.controllers.quadruped_zmp3d.simulate import run_trot
+from optobal.controllers.quadruped_zmp3d.swing import (
+    constant_velocity_warp,
+    required_clearance_m,
+    swing_clearance_m,
+)
+from optobal.controllers.quadruped_zmp3d.zmp import condensed_prediction, tracking_cost
+from optobal.errors import ConfigError
+from optobal.robots.quadruped_zmp3d import (
+    BALL_MASS_KG,
     BASE_BODY,
+    DEFAULT_DROP_HEIGHT_M,
+    DEFAULT_PUSH_IMPULSE_N_S,
     HOME_KEY,
-    JOINT_NAMES,
+    SCENE_FLAT_XML,
     foot_site_name,
     joint_name,
-    shank_body_name,
-    thigh_body_name,
 )
-from optobal.controllers.quadruped_zmp3d.scene import (
-    SCENE_FLAT_XML,
-    build_terrain_spec,
-    load_model,
-    ray_height,
-)
-from optobal.controllers.quadruped_zmp3d.swing import required_clearance_m, swing_clearance_m
-from optobal.controllers.quadruped_zmp3d.zmp import condensed_prediction, tracking_cost
 
 OMEGA = GaitParams().omega_s2
 GEOMETRY = RobotGeometry()
@@ -432,20 +444,9 @@ def _step_without_warnings(model: mujoco.MjModel, seconds: float) -> mujoco.MjDa
     return data
 
 
-def test_flat_scene_has_table1_masses_named_elements_and_stands_without_warnings():
+def test_flat_scene_stands_at_its_planned_height_without_warnings():
+    # The model's masses, names and lengths: tests/world/test_robot_facts_quadruped_zmp3d.py
     model = mujoco.MjModel.from_xml_path(str(SCENE_FLAT_XML))
-    assert model.nq == 19 and model.nv == 18 and model.nu == 12
-    assert model.body(BASE_BODY).mass[0] == pytest.approx(10.0)
-    for leg in range(4):
-        assert model.body(thigh_body_name(leg)).mass[0] == pytest.approx(0.1)
-        assert model.body(shank_body_name(leg)).mass[0] == pytest.approx(0.1)
-        assert model.body(thigh_body_name(leg)).ipos[2] == pytest.approx(-0.2)
-        assert model.body(shank_body_name(leg)).ipos[2] == pytest.approx(-0.3)
-        assert model.site(foot_site_name(leg)).id >= 0
-    assert float(np.sum(model.body_mass)) == pytest.approx(10.8, abs=0.01)
-    for name in JOINT_NAMES:
-        assert model.actuator(name).trnid[0] == model.joint(name).id
-        assert model.dof_armature[model.joint(name).dofadr[0]] > 0.0
     data = _step_without_warnings(model, 2.0)
     assert data.body(BASE_BODY).xpos[2] == pytest.approx(0.7, abs=0.03)
 
@@ -473,8 +474,6 @@ def test_build_terrain_spec_accepts_names_and_rejects_unknown_ones():
 
 
 def test_feed_forward_trot_on_flat_ground_walks_one_metre_without_falling():
-    from optobal.controllers.quadruped_zmp3d.simulate import run_trot
-
     plan = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=16))
     run = run_trot(plan, extra_time_s=0.3, record_every=20)
     assert not run.fell, run.reason
@@ -489,8 +488,6 @@ def test_feed_forward_trot_on_flat_ground_walks_one_metre_without_falling():
 
 
 def test_footholds_with_an_edge_margin_keep_off_the_step_edge():
-    from optobal.controllers.quadruped_zmp3d.gait import foothold_on_edge
-
     terrain = make_terrain("step")
     assert foothold_on_edge(terrain, 0.48, 0.15, 0.06)
     assert not foothold_on_edge(terrain, 0.40, 0.15, 0.06)
@@ -510,8 +507,6 @@ def test_vertical_landing_puts_the_last_waypoint_straight_above_the_foothold():
 
 
 def test_constant_velocity_swing_keeps_its_ends_and_has_constant_phase_speed_mid_swing():
-    from optobal.controllers.quadruped_zmp3d.swing import constant_velocity_warp
-
     tau = np.linspace(0.0, 1.0, 401)
     s, ds, dds = constant_velocity_warp(tau)
     assert s[0] == 0.0 and abs(s[-1] - 1.0) < 1e-12 and ds[0] == 0.0 and ds[-1] == 0.0
@@ -536,8 +531,6 @@ def test_joint_targets_do_not_jump_when_a_foot_passes_over_the_step_edge():
 
 
 def test_zmp_ground_plans_the_zmp_on_z0_and_tumbles_more_than_zmp3d_on_the_step():
-    from optobal.controllers.quadruped_zmp3d.moments import point_mass_moments
-
     terrain = make_terrain("step")
     gait = GaitParams(n_steps=16, edge_margin_m=0.06)
     p3 = plan_trot(terrain, GEOMETRY, gait)
@@ -549,8 +542,6 @@ def test_zmp_ground_plans_the_zmp_on_z0_and_tumbles_more_than_zmp3d_on_the_step(
 
 
 def test_multibody_moment_of_the_planned_trot_is_small_and_larger_than_the_point_mass_one():
-    from optobal.controllers.quadruped_zmp3d.moments import multibody_moments, point_mass_moments
-
     plan = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=4))
     mb, pm = multibody_moments(plan).stats(), point_mass_moments(plan).stats()
     assert pm["m13_max_abs_nm"] < 0.15
@@ -558,8 +549,6 @@ def test_multibody_moment_of_the_planned_trot_is_small_and_larger_than_the_point
 
 
 def test_doubling_the_step_time_reduces_the_planned_multibody_moment():
-    from optobal.controllers.quadruped_zmp3d.moments import multibody_moments
-
     fast = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=4))
     slow = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=4, step_time_s=0.8))
     f, s = multibody_moments(fast).stats(), multibody_moments(slow).stats()
@@ -569,11 +558,6 @@ def test_doubling_the_step_time_reduces_the_planned_multibody_moment():
 
 
 def test_roll_adjustment_does_not_increase_the_planned_multibody_moment():
-    from optobal.controllers.quadruped_zmp3d.moments import (
-        multibody_moments,
-        plan_with_roll_adjustment,
-    )
-
     plan = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=2, dwell_s=0.2))
     rolled = plan_with_roll_adjustment(plan)
     assert any(abs(r) > 1e-3 for r in rolled.roll_rad)
@@ -584,11 +568,10 @@ def test_roll_adjustment_does_not_increase_the_planned_multibody_moment():
 
 
 def test_sag_compensation_removes_the_knee_deflection_of_a_standing_robot():
-    from optobal.controllers.quadruped_zmp3d.simulate import run_trot
-
     plan = plan_trot(make_terrain("flat"), GEOMETRY, GaitParams(n_steps=2, dwell_s=0.5))
     plain = run_trot(plan, extra_time_s=0.0, record_every=100)
-    comp = run_trot(plan, extra_time_s=0.0, record_every=100, sag_compensation=True)
+    compensated = FeedForwardTrot(plan, sag_compensation=True)
+    comp = run_trot(plan, controller=compensated, extra_time_s=0.0, record_every=100)
     i = np.searchsorted(plain.t_s, 0.4)
     sag_plain = plain.planned_base_pos_m[i, 2] - plain.base_pos_m[i, 2]
     sag_comp = comp.planned_base_pos_m[i, 2] - comp.base_pos_m[i, 2]
@@ -596,53 +579,52 @@ def test_sag_compensation_removes_the_knee_deflection_of_a_standing_robot():
 
 
 def test_trot_config_names_a_bad_field_and_hashes_stably():
-    from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, scenario_from_dict
-
-    with pytest.raises(ValueError, match="terrain"):
+    with pytest.raises(ConfigError, match="terrain"):
         TrotConfig(terrain="moon")
-    with pytest.raises(ValueError, match="method"):
-        TrotConfig(method="zmp2d")
-    with pytest.raises(ValueError, match="body_feedback_gain"):
+    with pytest.raises(ConfigError, match="controller"):
+        TrotConfig(controller="zmp2d")
+    with pytest.raises(ConfigError, match="body_feedback_gain"):
         TrotConfig(body_feedback_gain=2.0)
-    with pytest.raises(ValueError, match="unknown parameter"):
-        scenario_from_dict({"speed": 1})
+    with pytest.raises(ConfigError, match="unknown parameter"):
+        TrotConfig.from_dict({"speed": 1})
+    with pytest.raises(ConfigError, match="unknown parameter"):
+        TrotConfig.from_dict({"method": "zmp3d"})  # the controller is the axis now
     assert TrotConfig().hash() == TrotConfig.from_dict(TrotConfig().to_dict()).hash()
-    assert TrotConfig().hash() != TrotConfig(method="zmp-ground").hash()
+    assert TrotConfig().hash() != TrotConfig(controller="zmp-ground").hash()
+    assert TrotConfig.from_dict({"n_steps": "2", "body_feedback_gain": "0.5"}, coerce=True) == (
+        TrotConfig(n_steps=2, body_feedback_gain=0.5)
+    )
 
 
 def test_run_job_returns_the_common_summary_row_for_a_short_flat_trot():
-    from optobal.controllers.quadruped_zmp3d.experiment import run_job
-
-    row = run_job({"terrain": "flat", "n_steps": 2})
+    row = run_job(TrotConfig(terrain="flat", n_steps=2).to_dict())
     assert set(row) >= {"robot", "controller", "scenario", "scenario_hash", "outcome",
                         "reason", "metrics", "wall_time_s", "sim_time_s"}  # fmt: skip
     assert row["robot"] == "quadruped_zmp3d" and row["outcome"] == "survived"
+    assert row["controller"] == "zmp3d" and row["scenario"]["controller"] == "zmp3d"
+    assert row["metrics"]["peak_tumbling_moment_nm"] == max(
+        row["metrics"]["sim_m13_max_abs_nm"], row["metrics"]["sim_m24_max_abs_nm"]
+    )
     assert all(isinstance(v, float) for v in row["metrics"].values())
 
 
-def test_a_lateral_impulse_pushes_the_trotting_body_sideways():
-    from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, run_experiment
-
+def test_a_push_from_the_right_pushes_the_trotting_body_toward_the_left():
     quiet = run_experiment(TrotConfig(terrain="flat", n_steps=4))
     pushed = run_experiment(
-        TrotConfig(terrain="flat", n_steps=4, disturbance="lateral", disturbance_time_s=1.2)
+        TrotConfig(terrain="flat", n_steps=4, disturbance="push", azimuth_deg=-90.0, onset_s=1.2)
     )
+    assert pushed.config.push_impulse_n_s == DEFAULT_PUSH_IMPULSE_N_S
     assert pushed.run.base_pos_m[-1, 1] - quiet.run.base_pos_m[-1, 1] > 0.01
 
 
 def test_the_pendulum_ball_hits_the_trunk_from_the_left_and_the_run_says_so_deterministically():
-    from optobal.controllers.quadruped_zmp3d.experiment import (
-        BALL_MASS_KG,
-        TrotConfig,
-        run_experiment,
-    )
-
     config = TrotConfig(
         terrain="flat",
         n_steps=4,
-        disturbance="ball_lateral",
-        disturbance_magnitude=0.01,
-        disturbance_time_s=1.2,
+        disturbance="ball",
+        azimuth_deg=90.0,
+        drop_height_m=0.01,
+        onset_s=1.2,
     )
     a, b = run_experiment(config), run_experiment(config)
     m = a.metrics
@@ -657,21 +639,24 @@ def test_the_pendulum_ball_hits_the_trunk_from_the_left_and_the_run_says_so_dete
     assert np.array_equal(a.run.base_pos_m, b.run.base_pos_m)
 
 
-def test_ball_and_disturbance_time_errors_name_the_parameter():
-    from optobal.controllers.quadruped_zmp3d.experiment import DEFAULT_DROP_HEIGHT_M, TrotConfig
-
-    with pytest.raises(ValueError, match="disturbance_magnitude"):
-        TrotConfig(disturbance="ball_frontal", disturbance_magnitude=1.5)
-    with pytest.raises(ValueError, match="disturbance_time_s"):
-        TrotConfig(n_steps=4, disturbance="ball_lateral", disturbance_time_s=5.0)
-    with pytest.raises(ValueError, match="disturbance"):
-        TrotConfig(disturbance="ball_from_above")
-    assert TrotConfig(disturbance="ball_lateral").disturbance_magnitude == DEFAULT_DROP_HEIGHT_M
+def test_ball_and_onset_errors_name_the_parameter():
+    with pytest.raises(ConfigError, match="drop_height_m"):
+        TrotConfig(disturbance="ball", drop_height_m=1.5)
+    with pytest.raises(ConfigError, match="onset_s"):
+        TrotConfig(n_steps=4, disturbance="ball", azimuth_deg=90.0, onset_s=5.0)
+    with pytest.raises(ConfigError, match="disturbance"):
+        TrotConfig(disturbance="ball_lateral")  # the old kinds are an azimuth now
+    with pytest.raises(ConfigError, match="push_impulse_n_s"):
+        TrotConfig(disturbance="push", push_impulse_n_s=1.0, push_force_n=10.0)
+    with pytest.raises(ConfigError, match="release_jitter"):
+        TrotConfig(disturbance="ball", release_jitter=True)
+    ball = TrotConfig(disturbance="ball")
+    assert ball.drop_height_m == DEFAULT_DROP_HEIGHT_M and ball.ball_mass_kg == BALL_MASS_KG
+    assert ball.push_impulse_n_s is None
+    assert TrotConfig(disturbance="push", push_force_n=20.0).push_impulse_n_s is None
 
 
 def test_the_slope_rule_puts_profile_footholds_on_its_gentle_patches_only():
-    from optobal.controllers.quadruped_zmp3d.gait import foothold_too_steep
-
     terrain = make_terrain("eq35")
     assert foothold_too_steep(terrain, 0.7, 0.15, 0.02, np.radians(25.0))  # a ripple flank
     assert not foothold_too_steep(terrain, 0.56, 0.15, 0.02, np.radians(25.0))  # a patch
@@ -696,22 +681,17 @@ def test_the_slope_rule_puts_profile_footholds_on_its_gentle_patches_only():
 def test_body_feedback_acts_on_the_height_only():
     # Horizontal body feedback on point feet cannot move the CoM off the diagonal
     # support line, it only rolls the body; it made the flat trot fall (docs).
-    from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, make_plan
-    from optobal.controllers.quadruped_zmp3d.simulate import _targets
-
     plan = make_plan(TrotConfig(terrain="flat", n_steps=2))
     t = 1.2
     p, _ = plan.base_pose(t)
     q_ff = plan.joint_targets(t)
     shifted = p + np.array([-0.02, 0.03, 0.0])
-    assert np.allclose(_targets(plan, t, shifted, 0.5), q_ff)
+    assert np.allclose(joint_targets(plan, t, shifted, 0.5), q_ff)
     sagged = p - np.array([0.0, 0.0, 0.01])
-    assert not np.allclose(_targets(plan, t, sagged, 0.5), q_ff)
+    assert not np.allclose(joint_targets(plan, t, sagged, 0.5), q_ff)
 
 
 def test_a_flat_trot_with_body_feedback_does_not_fall():
-    from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, run_experiment
-
     r = run_experiment(TrotConfig(terrain="flat", n_steps=12, body_feedback_gain=0.5))
     assert r.outcome == "survived", r.reason
     assert r.metrics["max_tilt_rad"] < 0.05

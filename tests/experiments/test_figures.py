@@ -15,7 +15,8 @@ from PIL import Image
 from optobal.controllers import biped_force_distribution_stand as stand
 from optobal.controllers.quadruped_decoupling import figures as trot_figures
 from optobal.controllers.quadruped_zmp3d.command import plot_run
-from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, run_experiment
+from optobal.controllers.quadruped_zmp3d.experiment import run_experiment
+from optobal.controllers.quadruped_zmp3d.scenario import TrotConfig
 from optobal.experiments.compare import pair_runs, plot_comparison, write_comparison
 from optobal.experiments.report import (
     max_survivable_drop_height,

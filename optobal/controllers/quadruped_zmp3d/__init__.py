@@ -5,20 +5,13 @@ splines, tumbling moments, leg IK) plus a feed-forward MuJoCo trot.
 See docs/controllers/quadruped_zmp3d.md.
 """
 
-from .gait import (
-    CogPlan,
+from .cog import CogPlan, plan_cog, plan_cog_ground
+from .footholds import (
     FootstepPlan,
-    SwitchingPoint,
-    Timeline,
-    ZmpReference,
-    diagonal_switching_point,
     max_step_length_m,
-    plan_cog,
     plan_trot_footholds,
     stance_pair,
-    switching_point,
     validate_footstep_plan,
-    zmp_reference,
 )
 from .kinematics import leg_forward_kinematics, leg_inverse_kinematics, whole_body_ik
 from .params import GaitParams, RobotGeometry
@@ -32,6 +25,14 @@ from .zmp import (
     omega_from_state,
     optimal_zmp_tracking,
     zmp_from_cog,
+)
+from .zmp_reference import (
+    SwitchingPoint,
+    Timeline,
+    ZmpReference,
+    diagonal_switching_point,
+    switching_point,
+    zmp_reference,
 )
 
 __all__ = [
@@ -58,6 +59,7 @@ __all__ = [
     "omega_from_state",
     "optimal_zmp_tracking",
     "plan_cog",
+    "plan_cog_ground",
     "plan_swing",
     "plan_trot",
     "plan_trot_footholds",

@@ -1,70 +1,103 @@
-"""``run_experiment trot --robot quadruped_zmp3d``: arguments and the command.
+"""``run_experiment trot --robot quadruped_zmp3d``: this robot's part of the shared
+``trot`` command (`optobal.runs.commands.shared_command`), registered by its job.
 
-Registered inside the shared ``trot`` subcommand (quadruped_decoupling/command.py calls
-``add_arguments`` and dispatches here for this robot). Writes result.json and
-trot.png (base path, height over terrain, tumbling moments) to --out.
+The shared options (``--controller --seed --disturbance --azimuth --onset --drop-height
+--ball-mass --push-impulse --push-force --push-duration --out --force --json``) come from
+`optobal.runs.commands`; this robot adds ``--terrain --steps --reduction
+--body-feedback`` (defaults: `TrotConfig`'s). Writes result.json and trot.png (base path,
+height over terrain, tumbling moments) to ``--out``.
 """
 
 from __future__ import annotations
 
 import argparse
+import time
 from pathlib import Path
 
 import numpy as np
 
+from optobal.errors import ConfigError
+from optobal.runs.commands import (
+    COMMON_OPTIONS,
+    add_robot_handler,
+    common_fields,
+    shared_command,
+    summary_block,
+    write_run,
+)
+from optobal.runs.output import json_text
 from optobal.viz.style import legend_outside, multi_panel_size, plt, save
 
-from .experiment import CONTROLLERS, REDUCTIONS, ROBOT, TERRAIN_NAMES, TrotConfig, TrotResult
+from .experiment import TrotResult, run_experiment
 from .moments import multibody_moments, point_mass_moments
+from .scenario import REDUCTIONS, ROBOT, TERRAIN_NAMES, TrotConfig, make_plan
+
+TROT_HELP = "a quadruped trot (--robot quadruped_zmp3d: paper 002's 3D ZMP over uneven terrain)"
+#: The metric the summary block shows first (the job's headline metric).
+HEADLINE_METRIC = "peak_tumbling_moment_nm"
+_DEFAULTS = TrotConfig.defaults()
 
 
-def add_arguments(p: argparse.ArgumentParser) -> None:
-    """The options only this robot reads (ignored by the others)."""
+def add_trot_options(p: argparse.ArgumentParser) -> None:
+    """The options only this robot reads (the other robots ignore them); their defaults
+    are `TrotConfig`'s."""
     g = p.add_argument_group(f"--robot {ROBOT} (paper 002)")
-    g.add_argument("--terrain", choices=list(TERRAIN_NAMES), default="step")
-    g.add_argument("--method", choices=list(CONTROLLERS), default="zmp3d")
-    g.add_argument("--steps", type=int, default=16, help="trot steps (default 16)")
-    g.add_argument("--reduction", choices=list(REDUCTIONS), default="none",
-                   help="Table 2 tumbling-moment reduction")  # fmt: skip
-    g.add_argument("--body-feedback", type=float, default=0.0, metavar="GAIN",
-                   help="beyond the paper: body-position feedback gain in [0, 1]")  # fmt: skip
+    g.add_argument("--terrain", choices=list(TERRAIN_NAMES), default=_DEFAULTS["terrain"],
+                   help="terrain (default %(default)s)")  # fmt: skip
+    g.add_argument("--steps", type=int, default=_DEFAULTS["n_steps"], metavar="N",
+                   help="trot steps (default %(default)s)")  # fmt: skip
+    g.add_argument("--reduction", choices=list(REDUCTIONS), default=_DEFAULTS["reduction"],
+                   help="Table 2 tumbling-moment reduction (default %(default)s)")  # fmt: skip
+    g.add_argument("--body-feedback", type=float, default=_DEFAULTS["body_feedback_gain"],
+                   metavar="GAIN", help="beyond the paper: body-height feedback gain in "
+                   "[0, 1] (default %(default)s)")  # fmt: skip
+
+
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Register this robot's ``trot`` (the job's ``add_commands``)."""
+    p = shared_command(sub, "trot", TROT_HELP)
+    if p.get_default("_handlers") is None:
+        return  # quadruped_decoupling's pre-issue-15 parser: `add_arguments` served it
+    add_trot_options(p)
+    add_robot_handler(p, ROBOT, cmd_trot)
+
+
+def trot_config(args: argparse.Namespace) -> TrotConfig:
+    """The scenario of a ``trot`` command line (ConfigError naming a bad option)."""
+    given = common_fields(args)
+    if hasattr(args, "disturbance_time") and given.get("duration_s") == _LEGACY_DURATION_S:
+        given.pop("duration_s")  # the old parser's own --duration default (`add_arguments`)
+    if "duration_s" in given:
+        raise ConfigError(
+            f"--duration {given['duration_s']:g}: {ROBOT}'s run lasts its plan (set by "
+            "--steps) plus 0.5 s; give --steps instead"
+        )
+    given.update(terrain=args.terrain, n_steps=args.steps, reduction=args.reduction,
+                 body_feedback_gain=args.body_feedback)  # fmt: skip
+    return TrotConfig.from_dict(given)  # typed by argparse already
 
 
 def cmd_trot(args: argparse.Namespace) -> int:
-    from optobal.runs.output import prepare_out_dir, write_json_atomic
+    """Run one trot, write result.json and trot.png into --out, print its summary."""
+    config = trot_config(args)
+    out = Path(args.out or f"runs/trot-{ROBOT}-{config.controller}-seed{config.seed}")
 
-    disturbance = "none" if args.disturbance == "none" else args.disturbance
-    config = TrotConfig(
-        terrain=args.terrain,
-        method=args.method,
-        n_steps=args.steps,
-        reduction=args.reduction,
-        body_feedback_gain=args.body_feedback,
-        disturbance=disturbance,
-        disturbance_magnitude=args.magnitude,
-        disturbance_time_s=args.disturbance_time if args.disturbance != "none" else 3.0,
-        seed=args.seed,
-    )
-    out = (
-        args.out or Path("runs") / f"trot-{ROBOT}-{config.terrain}-{config.method}-{config.hash()}"
-    )
-    out = prepare_out_dir(Path(out), args.force)
-    from .experiment import run_experiment
+    def run() -> TrotResult:
+        wall0 = time.perf_counter()
+        try:
+            plan = make_plan(config)
+        except ValueError as exc:  # the planner's: no feasible plan for this scenario
+            raise ConfigError(f"terrain={config.terrain!r}: no feasible trot plan: {exc}") from exc
+        return run_experiment(config, plan, wall0)
 
-    result = run_experiment(config)
-    plot_run(result, out / "trot.png")
-    summary = result.summary()
-    summary["files"] = {"trot": "trot.png"}
-    write_json_atomic(out / "result.json", summary)
-    m = result.metrics
-    print(
-        f"{ROBOT} {config.method} on {config.terrain}: {result.outcome} [{result.reason}] | "
-        f"travelled {m.get('travelled_x_m', float('nan')):.3f} of "
-        f"{m.get('planned_x_m', float('nan')):.3f} m, point-mass |M| max "
-        f"{max(m['pm_m13_max_abs_nm'], m['pm_m24_max_abs_nm']):.3f} N m, multibody "
-        f"{max(m['mb_m13_max_abs_nm'], m['mb_m24_max_abs_nm']):.3f} N m | wall "
-        f"{result.wall_time_s:.1f} s for {result.sim_time_s:.1f} s simulated -> {out}"
+    summary = write_run(
+        out,
+        args.force,
+        run,
+        lambda result: {**result.summary(), "files": {"trot": "trot.png"}},
+        lambda result, folder: plot_run(result, folder / "trot.png"),
     )
+    print(json_text(summary) if args.json else summary_block(summary, HEADLINE_METRIC, out))
     return 0
 
 
@@ -85,3 +118,21 @@ def plot_run(result: TrotResult, path: Path) -> None:
         a.set(xlabel="t [s]", ylabel=key.replace("_nm", "").upper() + " tumbling moment [N m]")
         legend_outside(a)
     save(fig, path)
+
+
+# --- until quadruped_decoupling's `trot` is made by `shared_command` (issue 15, its own
+# branch): its old parser calls `add_arguments` and dispatches this robot to `cmd_trot`.
+# Delete once that branch has landed.
+
+#: Options the old parser adds itself after calling `add_arguments`; its --duration default.
+_LEGACY_OWN = ("--seed", "--duration", "--disturbance")
+_LEGACY_DURATION_S = 20.0
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """This robot's options and the shared ones the old ``trot`` parser lacks."""
+    add_trot_options(p)
+    for flag, (_, kind, text) in COMMON_OPTIONS.items():
+        if flag not in _LEGACY_OWN:
+            p.add_argument(flag, type=kind, default=None, help=f"{text} (default: the robot's)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")

@@ -1,32 +1,26 @@
-"""The ZMP quadruped's job (paper 002): registered under the ``optobal.jobs`` entry point."""
+"""The ZMP quadruped's job (paper 002): registered under the ``optobal.jobs`` entry point
+``quadruped_zmp3d`` (pyproject.toml)."""
 
 from __future__ import annotations
 
-from optobal.controllers.quadruped_zmp3d import experiment
 from optobal.runs.job import Job
 
-
-def complete(partial: dict) -> dict:
-    d = {k: v for k, v in partial.items() if k != "robot"}
-    if "controller" in d:
-        d["method"] = d.pop("controller")
-    full = experiment.scenario_from_dict(d)
-    return {**full, "robot": "quadruped_zmp3d", "controller": full["method"]}
+from .command import HEADLINE_METRIC, add_commands
+from .experiment import run_experiment
+from .scenario import CONTROLLERS, ROBOT, TrotConfig
 
 
 def run(scenario: dict) -> dict:
-    d = {k: v for k, v in scenario.items() if k not in ("robot", "controller")}
-    summary = experiment.run_job(d)
-    summary["controller"] = d["method"]
-    return summary
+    """The full flat scenario -> `optobal.runs.row.run_summary` of its trot."""
+    return run_experiment(TrotConfig.from_dict(scenario)).summary()
 
 
 JOB = Job(
-    robot="quadruped_zmp3d",
-    config=experiment.TrotConfig,
+    robot=ROBOT,
+    config=TrotConfig,
     run=run,
-    controllers=experiment.CONTROLLERS,
-    headline_metric="peak_tumbling_moment_n_m",
-    complete=complete,
+    controllers=CONTROLLERS,
+    headline_metric=HEADLINE_METRIC,
+    add_commands=add_commands,
     about="18-DoF quadruped, paper 002's 3D ZMP trot over uneven terrain",
 )

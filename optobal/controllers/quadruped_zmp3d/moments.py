@@ -21,9 +21,10 @@ import mujoco
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .params import BASE_BODY, DIAGONAL_13, ROOT_JOINT
-from .scene import load_model
-from .simulate import actuator_and_qpos_indices
+from optobal.robots.quadruped_zmp3d import BASE_BODY, ROOT_JOINT
+
+from .params import DIAGONAL_13
+from .scene import actuator_and_qpos_indices, load_model
 from .stability import diagonal_axis, point_mass_tumbling_moment
 from .trot import TrotPlan, plan_trot
 

@@ -1,7 +1,7 @@
-"""Parameters and names of the paper-002 quadruped (Khorram & Moosavian 2015, Table 1).
+"""The planner's parameters for the paper-002 quadruped (Khorram & Moosavian 2015).
 
-One place for the robot's facts: geometry, masses, gait and optimiser settings, and
-the MJCF element names the controller reads or drives.
+`RobotGeometry` is the planner's model of the robot (its defaults are the robot's facts,
+`optobal.robots.quadruped_zmp3d`, Table 1); `GaitParams` the trot and optimiser settings.
 """
 
 from __future__ import annotations
@@ -11,44 +11,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Standard gravity [m/s^2].
-GRAVITY_M_S2 = 9.81
+from optobal.robots import quadruped_zmp3d as facts
+from optobal.runs.units import GRAVITY_M_S2
 
-# Paper leg numbering 1..4 (Fig. 6 colours: left front, left hind, right hind, right
-# front), so that the trot diagonals are legs 1-3 (LF-RH) and 2-4 (LH-RF). Index i here
-# is paper leg i + 1.
-LEG_NAMES: tuple[str, str, str, str] = ("lf", "lh", "rh", "rf")
+# Trot diagonals in leg indices (`optobal.robots.quadruped_zmp3d.LEG_NAMES` order: paper
+# legs 1..4 = LF, LH, RH, RF): legs 1-3 (LF-RH) and 2-4 (LH-RF).
 DIAGONAL_13: tuple[int, int] = (0, 2)
 DIAGONAL_24: tuple[int, int] = (1, 3)
 DIAGONALS: tuple[tuple[int, int], tuple[int, int]] = (DIAGONAL_13, DIAGONAL_24)
-
-# MJCF names (the robot file uses exactly these; tests check that they exist).
-BASE_BODY = "base"
-ROOT_JOINT = "root"
-HOME_KEY = "home"
-TERRAIN_HFIELD = "terrain"
-JOINT_ROLES: tuple[str, str, str] = ("hip_pitch", "hip_roll", "knee")
-
-
-def joint_name(leg: int, role: str) -> str:
-    """MJCF name of one leg joint (and of its actuator), e.g. ``lf_hip_pitch``."""
-    return f"{LEG_NAMES[leg]}_{role}"
-
-
-def foot_site_name(leg: int) -> str:
-    """MJCF name of the site at the centre of the foot sphere of ``leg``."""
-    return f"{LEG_NAMES[leg]}_foot"
-
-
-def thigh_body_name(leg: int) -> str:
-    return f"{LEG_NAMES[leg]}_thigh"
-
-
-def shank_body_name(leg: int) -> str:
-    return f"{LEG_NAMES[leg]}_shank"
-
-
-JOINT_NAMES: tuple[str, ...] = tuple(joint_name(leg, r) for leg in range(4) for r in JOINT_ROLES)
 
 
 SWING_PROFILES: tuple[str, str] = ("spline", "constant_velocity")
@@ -68,19 +38,19 @@ class RobotGeometry:
     the height of the hip axes inside the body is not given: mid-height is our choice).
     """
 
-    body_mass_kg: float = 10.0
-    body_length_m: float = 0.8
-    body_width_m: float = 0.3
-    body_height_m: float = 0.15
-    thigh_length_m: float = 0.4
-    thigh_mass_kg: float = 0.1
-    thigh_com_m: float = 0.2
-    shank_length_m: float = 0.6
-    shank_mass_kg: float = 0.1
-    shank_com_m: float = 0.3
+    body_mass_kg: float = facts.BODY_MASS_KG
+    body_length_m: float = facts.BODY_LENGTH_M
+    body_width_m: float = facts.BODY_WIDTH_M
+    body_height_m: float = facts.BODY_HEIGHT_M
+    thigh_length_m: float = facts.THIGH_LENGTH_M
+    thigh_mass_kg: float = facts.THIGH_MASS_KG
+    thigh_com_m: float = facts.THIGH_COM_M
+    shank_length_m: float = facts.SHANK_LENGTH_M
+    shank_mass_kg: float = facts.SHANK_MASS_KG
+    shank_com_m: float = facts.SHANK_COM_M
     # Not in the paper: a 2 cm foot sphere, small beside the 1 m leg; the shank length
     # runs from the knee axis to the sphere's centre.
-    foot_radius_m: float = 0.02
+    foot_radius_m: float = facts.FOOT_RADIUS_M
 
     def __post_init__(self) -> None:
         for name in (
@@ -143,7 +113,7 @@ class GaitParams:
     sample_time_s: float = 0.01
     q_weight: float = 1.0
     r_weight: float = 1e-6
-    cog_height_m: float = 0.7
+    cog_height_m: float = facts.STANCE_HEIGHT_M
     min_clearance_m: float = 0.02
     gravity_m_s2: float = GRAVITY_M_S2
     # Options beyond the paper's regular plan (all off by default = the paper's scheme):

@@ -9,18 +9,17 @@ size and bounds in place).
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 
-from .params import TERRAIN_HFIELD
-from .terrain import Terrain, make_terrain
+from optobal.robots.quadruped_zmp3d import (
+    JOINT_NAMES,
+    SCENE_FLAT_XML,
+    SCENE_TERRAIN_XML,
+    TERRAIN_HFIELD,
+)
 
-SCENE_DIR = Path(__file__).resolve().parents[3] / "scenes" / "quadruped_zmp3d"
-ROBOT_XML = SCENE_DIR / "robot.xml"
-SCENE_FLAT_XML = SCENE_DIR / "scene_flat.xml"
-SCENE_TERRAIN_XML = SCENE_DIR / "scene_terrain.xml"
+from .terrain import Terrain, make_terrain
 
 # Height-field base thickness below the lowest terrain point [m]: the solid under the
 # surface, thick enough that a foot cannot tunnel through it.
@@ -60,6 +59,13 @@ def load_model(terrain: Terrain | str = "flat") -> mujoco.MjModel:
     if isinstance(terrain, str) and terrain == "flat":
         return mujoco.MjModel.from_xml_path(str(SCENE_FLAT_XML))
     return build_terrain_spec(terrain).compile()
+
+
+def actuator_and_qpos_indices(model: mujoco.MjModel) -> tuple[np.ndarray, np.ndarray]:
+    """Actuator ids and qpos addresses of the 12 leg joints in paper order, by name."""
+    act = np.array([model.actuator(n).id for n in JOINT_NAMES])
+    qadr = np.array([model.joint(n).qposadr[0] for n in JOINT_NAMES])
+    return act, qadr
 
 
 def ray_height(model: mujoco.MjModel, data: mujoco.MjData, x: float, y: float) -> float:

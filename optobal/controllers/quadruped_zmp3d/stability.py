@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .params import GRAVITY_M_S2
+from optobal.runs.units import GRAVITY_M_S2
 
 
 def diagonal_axis(foot_a_m: np.ndarray, foot_b_m: np.ndarray) -> np.ndarray:

@@ -14,19 +14,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .gait import (
-    CogPlan,
-    FootstepPlan,
-    Timeline,
-    _smoothstep5,
-    plan_cog,
-    plan_cog_ground,
-    plan_trot_footholds,
-)
+from .cog import CogPlan, _smoothstep5, plan_cog, plan_cog_ground
+from .footholds import FootstepPlan, plan_trot_footholds
 from .kinematics import rpy_to_matrix, whole_body_ik
 from .params import GaitParams, RobotGeometry
 from .swing import SwingPath, plan_swing
 from .terrain import Terrain
+from .zmp_reference import Timeline
 
 #: CoG planning methods: the paper's 3D ZMP (eq. 12-28), or the ZMP on the ground plane
 #: z = 0 with a prescribed CoG height (Kalakrishnan et al., the paper's ref. 13).

@@ -11,7 +11,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .params import GRAVITY_M_S2
+from optobal.runs.units import GRAVITY_M_S2
 
 
 def omega_from_state(

@@ -1,0 +1,200 @@
+"""One paper-002 trot as a scenario: terrain, controller (the CoG method), gait options,
+the disturbance (`optobal.runs.disturbance` vocabulary), and the plan it makes.
+
+A controller is one scenario axis: ``zmp3d`` (the paper's 3D ZMP) or ``zmp-ground`` (the
+ZMP on z = 0, the method the paper compares with). A Table 2 reduction (``reduction``) is
+a variant of the paper's plan, not another controller: it stays a field.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import ClassVar
+
+from optobal.errors import invalid
+from optobal.robots import quadruped_zmp3d as facts
+from optobal.runs.disturbance import Disturbance
+from optobal.runs.identity import ScenarioIdentity
+
+from .footholds import FootstepPlan, plan_trot_footholds
+from .moments import plan_with_roll_adjustment
+from .params import GaitParams, RobotGeometry
+from .terrain import make_terrain
+from .trot import TrotPlan, plan_trot
+
+ROBOT = facts.ROBOT
+#: Controller names (= CoG methods, `trot.METHODS`) of this robot's job.
+CONTROLLERS: dict[str, str] = {
+    "zmp3d": "3D ZMP on the supporting diagonal (paper 002, eq. 12-28)",
+    "zmp-ground": "ZMP on the ground plane z = 0, prescribed CoG height (Kalakrishnan et al.)",
+}
+#: Scenario terrain names -> terrain module names ("profile" = eq. 35, Fig. 6(a)).
+TERRAIN_NAMES: dict[str, str] = {
+    "profile": "eq35",
+    "rough": "rough",
+    "step": "step",
+    "flat": "flat",
+}
+#: Table 2's tumbling-moment reductions ("none": the main method).
+REDUCTIONS = ("none", "double_step_time", "constant_velocity_swing", "roll_adjustment")
+MAX_STEPS = 40
+#: Foothold rule per terrain (ours; the paper's footholds for eq. 35 were chosen "by an
+#: expert user"): edge margin [m], steepest admissible ground within it [deg], how far
+#: a foothold may be moved [m], start of the body centre [m]. Default: 6 cm off edges
+#: (more than the ~3.5 mm/step open-loop lag accumulates over the step scenario), no
+#: slope rule. Profile (eq. 35): its flat-ish patches between the cosine ripples'
+#: 40-86 degree flanks are only 5-9 cm long, so the margin is the 2 cm foot radius;
+#: 25 degrees keeps the planned vertical load well inside the 1.2 friction cone
+#: (50 degrees) on ground sloping along x; they lie up to 0.3 m apart; and the front
+#: feet start at x = 0.3 m, off the sqrt cusp at x = 0.4 m where the slope is vertical.
+FOOTHOLD_RULES: dict[str, tuple[float, float, float, float]] = {
+    "default": (0.06, 90.0, 0.12, 0.0),
+    "profile": (0.02, 25.0, 0.30, -0.1),
+}
+
+
+@dataclass(frozen=True)
+class TrotConfig(Disturbance, ScenarioIdentity):
+    """One paper-002 trot (SI units). Frozen and validated; ``hash()`` is stable.
+
+    controller: "zmp3d" or "zmp-ground" (``CONTROLLERS``).
+    terrain: "profile" (eq. 35), "rough", "step" or "flat".
+    n_steps: trot steps, [2, 40]. step_time_s: (0.1, 2] s (paper 0.4).
+    reduction: Table 2 method ("none", "double_step_time", "constant_velocity_swing",
+        "roll_adjustment").
+    edge_margin_m: footholds kept this far off edges, [0, 0.2] m (ours; None: the
+        terrain's ``FOOTHOLD_RULES`` value).
+    max_foothold_slope_deg: footholds kept off ground steeper than this within the edge
+        margin, (0, 90] deg (90: no slope rule; None: ``FOOTHOLD_RULES``).
+    vertical_landing: last swing waypoint above the foothold (ours).
+    sag_compensation: servo pre-deflection by the planned load (ours; default off: it
+        removes the early touch-downs that also steady the diagonal stance, see docs).
+    body_feedback_gain: beyond the paper, [0, 1]; 0 = the paper's feed-forward.
+    seed: kept for the sweeps' repeats; the trot itself draws nothing at random.
+
+    Disturbances (`optobal.runs.disturbance.Disturbance`): "none" (default), "push" (a
+    constant force on the base for push_duration_s, pushing away from azimuth_deg; an
+    impulse push_impulse_n_s or a force push_force_n, default `DEFAULT_PUSH_IMPULSE_N_S`
+    when neither is given) or "ball" (the scaled pendulum ball from azimuth_deg, placed at
+    the bottom of its swing beside the base at onset_s, `disturbances.BallDisturbance`).
+    The old kinds: "lateral" = push from azimuth -90 (toward +y), "ball_lateral" = ball
+    from 90 (+y), "ball_frontal" = ball from 0 (+x, head-on). onset_s: >= 0 and, with a
+    disturbance, before the end of the plan (dwells + n_steps x step time).
+    """
+
+    DISTURBANCES: ClassVar[tuple[str, ...]] = ("none", "push", "ball")
+
+    controller: str = "zmp3d"
+    robot: str = ROBOT
+    terrain: str = "step"
+    n_steps: int = 16
+    step_time_s: float = 0.4
+    reduction: str = "none"
+    edge_margin_m: float | None = None
+    max_foothold_slope_deg: float | None = None
+    vertical_landing: bool = True
+    sag_compensation: bool = False
+    body_feedback_gain: float = 0.0
+    seed: int = 0
+    disturbance: str = field(default="none", kw_only=True)
+    onset_s: float = field(default=3.0, kw_only=True)
+    drop_height_m: float = field(default=facts.DEFAULT_DROP_HEIGHT_M, kw_only=True)
+    ball_mass_kg: float = field(default=facts.BALL_MASS_KG, kw_only=True)
+
+    def __post_init__(self) -> None:
+        unsized = self.push_impulse_n_s is None and self.push_force_n is None
+        if self.disturbance == "push" and unsized:  # the robot's default push
+            object.__setattr__(self, "push_impulse_n_s", facts.DEFAULT_PUSH_IMPULSE_N_S)
+        self.validate_disturbance()
+        if self.robot != ROBOT:
+            raise invalid("robot", self.robot, f"this scenario is robot {ROBOT!r}'s")
+        if self.controller not in CONTROLLERS:
+            allowed = f"allowed values are {', '.join(CONTROLLERS)}"
+            raise invalid("controller", self.controller, allowed)
+        if self.terrain not in TERRAIN_NAMES:
+            allowed = f"allowed values are {', '.join(TERRAIN_NAMES)}"
+            raise invalid("terrain", self.terrain, allowed)
+        if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int):
+            raise invalid("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
+        if not 2 <= self.n_steps <= MAX_STEPS:
+            raise invalid("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
+        if not (math.isfinite(self.step_time_s) and 0.1 < self.step_time_s <= 2.0):
+            raise invalid("step_time_s", self.step_time_s, "allowed range (0.1, 2] s")
+        if self.reduction not in REDUCTIONS:
+            raise invalid(
+                "reduction", self.reduction, f"allowed values are {', '.join(REDUCTIONS)}"
+            )
+        self._resolve_foothold_rule()
+        for name in ("vertical_landing", "sag_compensation"):
+            if not isinstance(getattr(self, name), bool):
+                raise invalid(name, getattr(self, name), "must be True or False")
+        g = self.body_feedback_gain
+        if not (math.isfinite(g) and 0.0 <= g <= 1.0):
+            raise invalid("body_feedback_gain", g, "allowed range [0, 1]")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise invalid("seed", self.seed, "must be an integer >= 0")
+        self._check_disturbance()
+
+    def _resolve_foothold_rule(self) -> None:
+        rule = FOOTHOLD_RULES.get(self.terrain, FOOTHOLD_RULES["default"])
+        if self.edge_margin_m is None:
+            object.__setattr__(self, "edge_margin_m", rule[0])
+        if self.max_foothold_slope_deg is None:
+            object.__setattr__(self, "max_foothold_slope_deg", rule[1])
+        slope = self.max_foothold_slope_deg
+        if not (math.isfinite(slope) and 0.0 < slope <= 90.0):
+            raise invalid("max_foothold_slope_deg", slope, "allowed range (0, 90] deg")
+        if not (math.isfinite(self.edge_margin_m) and 0.0 <= self.edge_margin_m <= 0.2):
+            raise invalid("edge_margin_m", self.edge_margin_m, "allowed range [0, 0.2] m")
+
+    def _check_disturbance(self) -> None:
+        """This robot's own limits on the disturbance (after `validate_disturbance`)."""
+        if self.release_jitter:
+            raise invalid(
+                "release_jitter",
+                self.release_jitter,
+                "must be false: this robot's ball is placed at the bottom of its swing, "
+                "not released by hand",
+            )
+        if self.disturbance != "none":
+            gait = self.gait()
+            end = 2.0 * gait.dwell_s + self.n_steps * gait.step_time_s
+            if self.onset_s >= end:
+                raise invalid("onset_s", self.onset_s, f"must be before the plan ends ({end:g} s)")
+
+    def gait(self) -> GaitParams:
+        step = self.step_time_s * (2.0 if self.reduction == "double_step_time" else 1.0)
+        return GaitParams(
+            step_time_s=step,
+            n_steps=self.n_steps,
+            edge_margin_m=self.edge_margin_m,
+            max_foothold_slope_deg=self.max_foothold_slope_deg,
+            foothold_search_m=FOOTHOLD_RULES.get(self.terrain, FOOTHOLD_RULES["default"])[2],
+            vertical_landing=self.vertical_landing,
+            swing_profile=(
+                "constant_velocity" if self.reduction == "constant_velocity_swing" else "spline"
+            ),
+        )
+
+
+def hand_footholds(config: TrotConfig, gait: GaitParams) -> FootstepPlan | None:
+    """Footholds for terrains whose start differs from the regular plan's (None: the
+    regular plan from x = 0): the profile starts at ``FOOTHOLD_RULES``' x."""
+    start_x = FOOTHOLD_RULES.get(config.terrain, FOOTHOLD_RULES["default"])[3]
+    if start_x == 0.0:
+        return None
+    terrain = make_terrain(TERRAIN_NAMES[config.terrain])
+    return plan_trot_footholds(terrain, RobotGeometry(), gait, start_xy_m=(start_x, 0.0))
+
+
+def make_plan(config: TrotConfig) -> TrotPlan:
+    """The trot plan of ``config`` (raises ValueError if infeasible)."""
+    terrain = make_terrain(TERRAIN_NAMES[config.terrain])
+    gait = config.gait()
+    plan = plan_trot(
+        terrain, gait=gait, footsteps=hand_footholds(config, gait), method=config.controller
+    )
+    if config.reduction == "roll_adjustment":
+        plan = plan_with_roll_adjustment(plan)
+    return plan
