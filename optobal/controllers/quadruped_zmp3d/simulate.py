@@ -34,7 +34,7 @@ from .trot import TrotPlan
 EXTRA_TIME_S = 0.5
 #: The loop stops at the fall (no `optobal.runs.outcome.AFTER_FALL_S`): as the robot's
 #: runner always did, so that every trace and metric of a fallen run stays what it was.
-AFTER_FALL_S = 0.0
+AFTER_VERDICT_S = 0.0
 
 
 @dataclass(frozen=True)
@@ -258,6 +258,6 @@ def run_trot(
         disturbance=runner.act_disturbance,
         record=runner.record,
         verdict=runner.verdict,
-        after_fall_s=AFTER_FALL_S,
+        after_fall_s=AFTER_VERDICT_S,
     )
     return runner.finish(end.steps)
