@@ -33,12 +33,7 @@ import mujoco  # noqa: E402
 import numpy as np  # noqa: E402
 
 from optobal.controllers.quadruped_zmp3d.experiment import (  # noqa: E402
-    BALL_MASS_KG,
-    FOOTHOLD_RULES,
-    TrotConfig,
     TrotResult,
-    hand_footholds,
-    make_plan,
     run_experiment,
 )
 from optobal.controllers.quadruped_zmp3d.moments import (  # noqa: E402
@@ -46,7 +41,14 @@ from optobal.controllers.quadruped_zmp3d.moments import (  # noqa: E402
     point_mass_moments,
 )
 from optobal.controllers.quadruped_zmp3d.params import RobotGeometry  # noqa: E402
+from optobal.controllers.quadruped_zmp3d.scenario import (  # noqa: E402
+    FOOTHOLD_RULES,
+    TrotConfig,
+    hand_footholds,
+    make_plan,
+)
 from optobal.controllers.quadruped_zmp3d.terrain import make_terrain  # noqa: E402
+from optobal.robots.quadruped_zmp3d import BALL_MASS_KG  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "results_paper002.md"
@@ -60,6 +62,14 @@ FEEDBACK_GAIN = 0.5
 DISTURBANCE_TIME_S = 3.2
 IMPULSES_N_S = (0.25, 0.5, 1.0, 3.0)
 DROP_HEIGHTS_M = (0.002, 0.01, 0.05, 0.13)
+#: The document's disturbance names -> the scenario's (`TrotConfig`): a push from the
+#: right (toward +y; its size the impulse), the ball from the left or from ahead (its
+#: size the drop height).
+DISTURBANCES = {
+    "lateral": {"disturbance": "push", "azimuth_deg": -90.0},
+    "ball_lateral": {"disturbance": "ball", "azimuth_deg": 90.0},
+    "ball_frontal": {"disturbance": "ball", "azimuth_deg": 0.0},
+}
 #: Paper Table 2 (terrain 6-a, planned multibody moments) [N m].
 PAPER_TABLE2 = {
     "none": (0.2897, 0.2801, 0.0809, 0.0197, 3.1206, 1.6440),
@@ -121,7 +131,9 @@ def run_methods(n: int) -> dict[str, TrotResult]:
     for method in ("zmp3d", "zmp-ground"):
         for gain in (0.0, FEEDBACK_GAIN):
             key = f"{method}{'+fb' if gain else ''}"
-            out[key] = _run(key, terrain="step", n_steps=n, method=method, body_feedback_gain=gain)
+            out[key] = _run(
+                key, terrain="step", n_steps=n, controller=method, body_feedback_gain=gain
+            )
     return out
 
 
@@ -144,14 +156,15 @@ def run_disturbances(quick: bool) -> list[tuple[str, float, float, TrotResult]]:
     cases = [("lateral", m) for m in impulses]
     cases += [(k, h) for k in ("ball_lateral", "ball_frontal") for h in drops]
     for kind, mag in cases:
+        size = {"push_impulse_n_s": mag} if kind == "lateral" else {"drop_height_m": mag}
         for gain in (0.0, FEEDBACK_GAIN):
             r = _run(
                 f"{kind} {mag:g} fb {gain:g}",
                 terrain="flat",
                 n_steps=N_STEPS,
-                disturbance=kind,
-                disturbance_magnitude=mag,
-                disturbance_time_s=DISTURBANCE_TIME_S,
+                **DISTURBANCES[kind],
+                **size,
+                onset_s=DISTURBANCE_TIME_S,
                 body_feedback_gain=gain,
             )
             rows.append((kind, mag, gain, r))
