@@ -18,7 +18,6 @@ import numpy as np
 
 from optobal.errors import ConfigError
 from optobal.runs.commands import (
-    COMMON_OPTIONS,
     add_robot_handler,
     common_fields,
     shared_command,
@@ -56,8 +55,6 @@ def add_trot_options(p: argparse.ArgumentParser) -> None:
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Register this robot's ``trot`` (the job's ``add_commands``)."""
     p = shared_command(sub, "trot", TROT_HELP)
-    if p.get_default("_handlers") is None:
-        return  # quadruped_decoupling's pre-issue-15 parser: `add_arguments` served it
     add_trot_options(p)
     add_robot_handler(p, ROBOT, cmd_trot)
 
@@ -65,8 +62,6 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 def trot_config(args: argparse.Namespace) -> TrotConfig:
     """The scenario of a ``trot`` command line (ConfigError naming a bad option)."""
     given = common_fields(args)
-    if hasattr(args, "disturbance_time") and given.get("duration_s") == _LEGACY_DURATION_S:
-        given.pop("duration_s")  # the old parser's own --duration default (`add_arguments`)
     if "duration_s" in given:
         raise ConfigError(
             f"--duration {given['duration_s']:g}: {ROBOT}'s run lasts its plan (set by "
@@ -118,21 +113,3 @@ def plot_run(result: TrotResult, path: Path) -> None:
         a.set(xlabel="t [s]", ylabel=key.replace("_nm", "").upper() + " tumbling moment [N m]")
         legend_outside(a)
     save(fig, path)
-
-
-# --- until quadruped_decoupling's `trot` is made by `shared_command` (issue 15, its own
-# branch): its old parser calls `add_arguments` and dispatches this robot to `cmd_trot`.
-# Delete once that branch has landed.
-
-#: Options the old parser adds itself after calling `add_arguments`; its --duration default.
-_LEGACY_OWN = ("--seed", "--duration", "--disturbance")
-_LEGACY_DURATION_S = 20.0
-
-
-def add_arguments(p: argparse.ArgumentParser) -> None:
-    """This robot's options and the shared ones the old ``trot`` parser lacks."""
-    add_trot_options(p)
-    for flag, (_, kind, text) in COMMON_OPTIONS.items():
-        if flag not in _LEGACY_OWN:
-            p.add_argument(flag, type=kind, default=None, help=f"{text} (default: the robot's)")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON")
