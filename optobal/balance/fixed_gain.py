@@ -53,7 +53,7 @@ class FixedGainController(BalanceController):
         )
         return tau_hold
 
-    def reference(self, state: RobotState) -> JointReference:
+    def step(self, state: RobotState) -> JointReference:
         assert self._ref is not None, "reset() first"
         return self._ref
 

@@ -54,7 +54,7 @@ from optobal.balance.supervisor import (
     SupervisorConfig,
     Threat,
 )
-from optobal.control.base import BalanceController
+from optobal.control.base import BalanceController, ImpactGeometry, ObjectModel
 from optobal.control.sea import JointReference, spring_equilibrium_theta
 from optobal.errors import ConfigError
 from optobal.model import RobotModel
@@ -136,23 +136,6 @@ class SchemeConfig:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ConfigError(f"SchemeConfig.{name}={value!r}: must be finite and > 0")
-
-
-@dataclass(frozen=True)
-class ObjectModel:
-    """What the robot assumes about the incoming object (paper 003: m_o is known)."""
-
-    mass_kg: float
-    radius_m: float
-
-
-@dataclass(frozen=True)
-class ImpactGeometry:
-    """The approach seen from the robot: unit direction toward the ball (horizontal) and the
-    plane its centre crosses at contact (point on it, normal = direction)."""
-
-    direction: NDArray[np.float64]  # (3,)
-    contact_plane_point: NDArray[np.float64]  # (3,)
 
 
 TresLookup = Callable[[NDArray[np.float64]], float]
@@ -345,6 +328,11 @@ class OpticalImpedanceController(BalanceController):
         self._forced_lean: NDArray[np.float64] | None = None
 
     # --- setup ------------------------------------------------------------------------
+    @property
+    def uses_ball_estimates(self) -> bool:
+        """`BallAwareController`: vision and oracle take estimates, blind does not."""
+        return self.vision
+
     def configure(self, geometry: ImpactGeometry, obj: ObjectModel) -> None:
         self.geometry, self.object = geometry, obj
 
@@ -554,7 +542,7 @@ class OpticalImpedanceController(BalanceController):
             state.support_polygon if len(state.support_polygon) else (np.zeros((1, 2)))
         )
 
-    def reference(self, state: RobotState) -> JointReference:
+    def step(self, state: RobotState) -> JointReference:
         c = self.config
         self._see(state)
         t = state.time_s

@@ -219,7 +219,7 @@ def test_the_scheme_tracks_a_ball_coming_at_it_but_not_one_passing_beside_it():
         )
         state = world.state()
         ctl.reset(state, robot_model())
-        ctl.reference(state)
+        ctl.step(state)
         return ctl
 
     z = g.rest_ball_center_world[2]
