@@ -461,29 +461,6 @@ def rate_limited_stiffness(
         raise ValueError(f"dissipation_fraction must lie in [0, 1], got {dissipation_fraction}")
     if not (math.isfinite(allowance_j) and allowance_j >= 0.0):
         raise ValueError(f"allowance_j must be finite and >= 0 [J], got {allowance_j}")
-    return rate_limited_stiffness_unchecked(
-        kp0, kp1, e, v, damp, dt_s, rise_allowed, dissipation_fraction, allowance_j
-    )
-
-
-def rate_limited_stiffness_unchecked(
-    k_p_now: FloatArray,
-    k_p_target: FloatArray,
-    motor_position_error: FloatArray,
-    motor_velocity: FloatArray,
-    motor_damping: FloatArray,
-    dt_s: float,
-    rise_allowed: bool = True,
-    dissipation_fraction: float = 1.0,
-    allowance_j: float = 0.0,
-) -> StiffnessStep:
-    """:func:`rate_limited_stiffness` without its argument checks (they cost twice the
-    step), for a caller whose arguments pass them by construction: (n,) float arrays, all
-    finite, gains and damping >= 0, dt_s > 0, the fraction in [0, 1], allowance_j >= 0 (the
-    scheme's tick on a finite state). Anything else: :func:`rate_limited_stiffness`."""
-    kp0, kp1, e, v = k_p_now, k_p_target, motor_position_error, motor_velocity
-    damp = motor_damping
-    n = kp0.shape[0]
     delta = kp1 - kp0  # (n,)
     rise = np.maximum(delta, 0.0) if rise_allowed else np.zeros(n)  # (n,)
     fall = np.minimum(delta, 0.0)  # (n,)

@@ -36,7 +36,6 @@ from optobal.balance.impedance import (
     k_p_max_from_saturation,
     k_p_min_from_eigenvalue_bound,
     rate_limited_stiffness,
-    rate_limited_stiffness_unchecked,
     stiffness_may_rise,
     stiffness_weights,
 )
@@ -554,7 +553,7 @@ class OpticalImpedanceController(BalanceController):
     def _reference(self) -> JointReference:
         """The reference of the present q_d, K_P and hold torques (K_D follows K_P): the same
         object while they are the same arrays (the SEA law computes its feed-forward once per
-        object), built without re-validating the scheme's own (12,) arrays (gains >= 0)."""
+        object)."""
         ref = self._ref_now
         if (
             ref is None
@@ -562,7 +561,7 @@ class OpticalImpedanceController(BalanceController):
             or ref.k_p is not self._k_p
             or ref.tau_hold is not self._tau_hold
         ):
-            ref = JointReference.trusted(self._q_d, self._k_p, self._damping(), self._tau_hold)
+            ref = JointReference(self._q_d, self._k_p, self._damping(), self._tau_hold)
             self._ref_now = ref
         return ref
 
@@ -652,49 +651,30 @@ class OpticalImpedanceController(BalanceController):
             idx = DRIVE_INDEX
             theta_d, theta, dtheta = self._theta_d[idx], state.theta[idx], state.dtheta[idx]
             e = theta - theta_d  # -q_E: the same norm
-            # the norms of eq. 20-22 as np.linalg.norm computes them (sqrt of the dot)
-            e_sq, w_sq = float(e.dot(e)), float(dtheta.dot(dtheta))
-            u = self._hold_drive()[1]
             gains = self._gain_terms()
-            k_now, drive_damping = gains.drive_k_p, gains.drive_damping
             allowed = stiffness_may_rise(self._last_e_sgn, e, c.rise_tolerance_rad)
-            if math.isfinite(e_sq) and math.isfinite(w_sq) and math.isfinite(u):
-                # A finite state (and the scheme's own gains, >= 0) passes every check of
-                # the impedance functions: their arithmetic without the checks (half the
-                # tick's cost). The same numbers as the checked path below.
-                target = k_p_max_from_norms(
-                    math.sqrt(e_sq),
-                    math.sqrt(w_sq),
-                    u,
-                    self._tau_max_norm,
-                    self._rotor_inertia_norm,
-                    c.xi_d,
-                    self.k_scalar_min,
-                    self.k_scalar_ceiling,
-                ).k_p_max
-                step = rate_limited_stiffness_unchecked(
-                    k_now,
-                    target * self.w_k,
-                    e,
-                    dtheta,
-                    drive_damping,
-                    c.tick_s,
-                    allowed,
-                    1.0,
-                    self.rise_allowance_j,
-                )
-            else:  # checked: a non-finite state raises there as it always did
-                target = self._k_rise_target(state)
-                step = rate_limited_stiffness(
-                    k_now,
-                    target * self.w_k,
-                    e,
-                    dtheta,
-                    drive_damping,
-                    c.tick_s,
-                    rise_allowed=allowed,
-                    allowance_j=self.rise_allowance_j,
-                )
+            # the norms of eq. 20-22 as np.linalg.norm computes them (sqrt of the dot); a
+            # non-finite state raises in `stiffness_may_rise` or `rate_limited_stiffness`
+            target = k_p_max_from_norms(
+                math.sqrt(float(e.dot(e))),
+                math.sqrt(float(dtheta.dot(dtheta))),
+                self._hold_drive()[1],
+                self._tau_max_norm,
+                self._rotor_inertia_norm,
+                c.xi_d,
+                self.k_scalar_min,
+                self.k_scalar_ceiling,
+            ).k_p_max
+            step = rate_limited_stiffness(
+                gains.drive_k_p,
+                target * self.w_k,
+                e,
+                dtheta,
+                gains.drive_damping,
+                c.tick_s,
+                rise_allowed=allowed,
+                allowance_j=self.rise_allowance_j,
+            )
             self.k_scalar = float((step.k_p / self.w_k).max())
         if self.k_scalar != self._k_p_scalar:  # the same scalar keeps the same gains array
             self._k_p = self._gains(self.k_scalar)

@@ -47,22 +47,6 @@ class JointReference:
         if (np.asarray(self.k_p) < 0).any() or (np.asarray(self.k_d) < 0).any():
             raise ConfigError("JointReference.k_p and k_d must be >= 0 (positive semi-definite)")
 
-    @classmethod
-    def trusted(
-        cls,
-        q_d: NDArray[np.float64],
-        k_p: NDArray[np.float64],
-        k_d: NDArray[np.float64],
-        tau_hold: NDArray[np.float64],
-    ) -> JointReference:
-        """A reference from arrays the caller guarantees valid ((n,) each, gains >= 0), built
-        without `__post_init__`'s checks: for a controller that builds references every tick
-        from its own validated arrays. Anything else goes through `JointReference(...)`."""
-        ref = object.__new__(cls)
-        for name, value in (("q_d", q_d), ("k_p", k_p), ("k_d", k_d), ("tau_hold", tau_hold)):
-            object.__setattr__(ref, name, value)  # a frozen dataclass's own __init__ does this
-        return ref
-
 
 def gravity_feedforward(
     tau_hold: NDArray[np.float64], k_p: NDArray[np.float64], k_spring: NDArray[np.float64]

@@ -250,10 +250,10 @@ def test_random_states_keep_gains_in_band_positive_definite_and_eq10_true():
                 assert np.all(step.k_p <= k_now)
 
 
-def test_the_unchecked_saturation_bound_and_rate_limit_equal_the_checked_functions():
-    """The scheme's tick calls the arithmetic without the checks on a finite state: the
-    same numbers, to the last bit."""
-    from optobal.balance.impedance import k_p_max_from_norms, rate_limited_stiffness_unchecked
+def test_k_p_max_from_the_norms_equals_k_p_max_from_the_arrays_to_the_last_bit():
+    """The scheme's tick holds ||u_gc||, ||tau_m|| and ||J|| and passes the norms: the same
+    numbers as the array form."""
+    from optobal.balance.impedance import k_p_max_from_norms
 
     rng = np.random.default_rng(7)
     for _ in range(50):
@@ -267,12 +267,3 @@ def test_the_unchecked_saturation_bound_and_rate_limit_equal_the_checked_functio
             checked.k_p_max, checked.discriminant, checked.status)
         assert fast.sqrt_k_p_max == checked.sqrt_k_p_max or (
             math.isnan(fast.sqrt_k_p_max) and math.isnan(checked.sqrt_k_p_max))
-        now, target = rng.uniform(50, 500, 6), rng.uniform(50, 900, 6)
-        damp = rng.uniform(1, 30, 6)
-        allowed = bool(rng.integers(2))
-        a = rate_limited_stiffness(now, target, q_e, dth, damp, 5e-3, rise_allowed=allowed,
-                                   allowance_j=0.01)
-        b = rate_limited_stiffness_unchecked(now, target, q_e, dth, damp, 5e-3, allowed, 1.0,
-                                             0.01)
-        np.testing.assert_array_equal(a.k_p, b.k_p)
-        assert (a.injected_j, a.budget_j, a.scale) == (b.injected_j, b.budget_j, b.scale)
