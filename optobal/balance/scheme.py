@@ -24,6 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
@@ -140,42 +141,6 @@ class SchemeConfig:
 TresLookup = Callable[[NDArray[np.float64]], float]
 
 
-#: gravity_hessians results by (model, home posture, ranges): a pure function of them that
-#: costs ~9 ms of Pinocchio per run, the same for every run of a sweep worker.
-_HESSIANS: dict[tuple, list[NDArray[np.float64]]] = {}
-_HESSIANS_MAX = 8
-
-
-def gravity_hessians(ds: DoubleSupport, config: SchemeConfig) -> list[NDArray[np.float64]]:
-    """d^2 U / dq_r^2 (3, 3) at postures sampled over the operating range (leans, knees).
-
-    Memoised per process (the key holds the model object itself, so it cannot be reused
-    by another model); callers get fresh copies."""
-    key = (
-        ds.model,
-        ds.home.q_pin.tobytes(),
-        tuple(config.alpha_lean_range_rad),
-        tuple(config.alpha_knee_range_rad),
-    )
-    cached = _HESSIANS.get(key)
-    if cached is None:
-        cached = _gravity_hessians(ds, config)
-        if len(_HESSIANS) >= _HESSIANS_MAX:
-            _HESSIANS.pop(next(iter(_HESSIANS)))
-        _HESSIANS[key] = cached
-    return [h.copy() for h in cached]
-
-
-def _gravity_hessians(ds: DoubleSupport, config: SchemeConfig) -> list[NDArray[np.float64]]:
-    home = ds.home_reduced()
-    out = []
-    for d in np.linspace(*config.alpha_lean_range_rad, 5):
-        for dk in np.linspace(*config.alpha_knee_range_rad, 3):
-            q_r = home + np.array([-d - dk / 2, dk, d - dk / 2])  # keeps the torso upright
-            out.append(ds.gravity_stiffness(q_r))
-    return out
-
-
 def k_p_min_static(
     hessians: list[NDArray[np.float64]],
     s_m: NDArray[np.float64],
@@ -211,13 +176,6 @@ def k_p_min_static(
     return hi
 
 
-#: (`k_p_min_from_eigenvalue_bound`, `k_p_min_static`) results of `reset` by their inputs
-#: (as bytes): pure functions of them that cost ~7 ms of bisection per run, the same for
-#: every run of a sweep worker.
-_K_P_MIN: dict[tuple, tuple[float, float]] = {}
-_K_P_MIN_MAX = 8
-
-
 def _k_p_min_bounds(
     hessians: list[NDArray[np.float64]],
     alpha: float,
@@ -227,23 +185,34 @@ def _k_p_min_bounds(
     margin_fraction: float,
 ) -> tuple[float, float]:
     """(k_P,min of the norm bound alpha (eq. 24-25), k_P,min of the Hessians with the margin
-    `margin_fraction` alpha (`k_p_min_static`)), memoised per process."""
-    arrays = [*hessians, s_m, k_drive, w_k]
-    key = (
-        tuple((a.dtype.str, a.shape, a.tobytes()) for a in map(np.asarray, arrays)),
-        float(alpha).hex(),
-        float(margin_fraction).hex(),
+    `margin_fraction` alpha (`k_p_min_static`)), memoised per process on the values: ~7 ms
+    of bisection, the same for every run of a sweep worker."""
+    return _k_p_min_bounds_of(
+        tuple(_frozen(h) for h in hessians),
+        float(alpha),
+        _frozen(s_m),
+        _frozen(k_drive),
+        _frozen(w_k),
+        float(margin_fraction),
     )
-    cached = _K_P_MIN.get(key)
-    if cached is None:
-        cached = (
-            k_p_min_from_eigenvalue_bound(alpha, s_m, k_drive, w_k).k_p_min,
-            k_p_min_static(hessians, s_m, k_drive, w_k, margin_fraction * alpha),
-        )
-        if len(_K_P_MIN) >= _K_P_MIN_MAX:
-            _K_P_MIN.pop(next(iter(_K_P_MIN)))
-        _K_P_MIN[key] = cached
-    return cached
+
+
+def _frozen(a: NDArray[np.float64]) -> tuple:
+    """An array as nested tuples of its floats: hashable, and exact back through np.array."""
+    a = np.asarray(a, dtype=np.float64)
+    return tuple(_frozen(row) for row in a) if a.ndim > 1 else tuple(a.tolist())
+
+
+@lru_cache(maxsize=8)
+def _k_p_min_bounds_of(
+    hessians: tuple, alpha: float, s_m: tuple, k_drive: tuple, w_k: tuple, margin_fraction: float
+) -> tuple[float, float]:
+    h = [np.array(x) for x in hessians]
+    s, k, w = np.array(s_m), np.array(k_drive), np.array(w_k)
+    return (
+        k_p_min_from_eigenvalue_bound(alpha, s, k, w).k_p_min,
+        k_p_min_static(h, s, k, w, margin_fraction * alpha),
+    )
 
 
 def lipm_lean_fraction(t_s: float, distance_m: float, omega: float, push_m: float) -> float:
@@ -341,7 +310,9 @@ class OpticalImpedanceController(BalanceController):
         self.ds = DoubleSupport(model, state.q, state.base_position, state.base_quat_wxyz)
         self.k_spring = np.array([coman.spring_stiffness(j) for j in coman.SEA_JOINTS])
         self.s_m = double_support_selection()
-        hessians = gravity_hessians(self.ds, c)
+        hessians = list(
+            self.ds.sampled_gravity_stiffness(c.alpha_lean_range_rad, c.alpha_knee_range_rad)
+        )
         self.alpha = gravity_stiffness_bound(hessians)  # eq. 4 over the operating range
         tau_r = self.ds.reduced_gravity(self.ds.home_reduced())
         self.w_k = stiffness_weights(tau_r, self.s_m)  # (6,) unit norm, drive order

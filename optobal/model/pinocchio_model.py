@@ -24,7 +24,10 @@ CONTACT_MOMENT_LENGTH_M = 0.10
 
 
 class RobotModel:
-    """Gravity, CoM, frame kinematics and gravity derivatives of the link tree."""
+    """Gravity, CoM, frame kinematics and gravity derivatives of the link tree.
+
+    A model is a function of its robot file alone: models of one file are equal and hash
+    alike (the key of the quantities `optobal.model.reduction` caches per process)."""
 
     def __init__(self, robot_xml: Path = coman.ROBOT_XML) -> None:
         path = Path(robot_xml)
@@ -46,6 +49,13 @@ class RobotModel:
         self.link_v_index = np.array([j.idx_v for j in joints])  # (25,)
         self.sole_frames = {s: self.model.getFrameId(coman.SOLE_SITE[s]) for s in coman.SIDES}
         self.total_mass = float(sum(i.mass for i in self.model.inertias))
+        self.robot_xml = path.resolve()
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, RobotModel) and other.robot_xml == self.robot_xml
+
+    def __hash__(self) -> int:
+        return hash(self.robot_xml)
 
     # --- configurations ------------------------------------------------------------
     def configuration(

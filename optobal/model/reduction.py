@@ -17,6 +17,7 @@ central differences.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import pinocchio as pin
@@ -70,7 +71,9 @@ class DoubleSupport:
     ) -> None:
         self.model = model
         self.q_home_links = np.array(q_home_links, dtype=np.float64)
-        q = model.configuration(base_position, base_quat_wxyz, self.q_home_links)
+        self.base_position = np.array(base_position, dtype=np.float64)
+        self.base_quat_wxyz = np.array(base_quat_wxyz, dtype=np.float64)
+        q = model.configuration(self.base_position, self.base_quat_wxyz, self.q_home_links)
         self.sole_home = model.frame_placement(q, coman.SOLE_SITE["r"])
         self._sole_frame = model.model.getFrameId(coman.SOLE_SITE["r"])
         self.mass = model.total_mass
@@ -161,6 +164,29 @@ class DoubleSupport:
             ]
         )
 
+    def sampled_gravity_stiffness(
+        self,
+        lean_range_rad: tuple[float, float],
+        knee_range_rad: tuple[float, float],
+        leans: int = 5,
+        knees: int = 3,
+    ) -> tuple[NDArray[np.float64], ...]:
+        """`gravity_stiffness` (3, 3) at `leans` x `knees` postures over an operating range
+        (eq. 4): sagittal leans d (ankle -d, hip +d) and knee offsets dk, the torso kept
+        upright (ankle and hip -dk / 2 each). Read-only arrays, memoised per process on
+        (robot file, home posture, range): ~9 ms of Pinocchio, the same for every run of a
+        sweep worker."""
+        return _sampled_gravity_stiffness(
+            self.model,
+            tuple(self.q_home_links.tolist()),
+            tuple(self.base_position.tolist()),
+            tuple(self.base_quat_wxyz.tolist()),
+            (float(lean_range_rad[0]), float(lean_range_rad[1])),
+            (float(knee_range_rad[0]), float(knee_range_rad[1])),
+            leans,
+            knees,
+        )
+
     def reduced_of_links(self, q_links: NDArray[np.float64]) -> NDArray[np.float64]:
         """[ankle, knee, hip] pitch averaged over both legs (3,)."""
         return np.array(
@@ -169,3 +195,28 @@ class DoubleSupport:
                 for j in ("ankle_pitch", "knee", "hip_pitch")
             ]
         )
+
+
+@lru_cache(maxsize=8)
+def _sampled_gravity_stiffness(
+    model: RobotModel,
+    q_home_links: tuple[float, ...],
+    base_position: tuple[float, ...],
+    base_quat_wxyz: tuple[float, ...],
+    lean_range_rad: tuple[float, float],
+    knee_range_rad: tuple[float, float],
+    leans: int,
+    knees: int,
+) -> tuple[NDArray[np.float64], ...]:
+    """`DoubleSupport.sampled_gravity_stiffness` of the double support these values define."""
+    ds = DoubleSupport(
+        model, np.array(q_home_links), np.array(base_position), np.array(base_quat_wxyz)
+    )
+    home = ds.home_reduced()
+    out = []
+    for d in np.linspace(*lean_range_rad, leans):
+        for dk in np.linspace(*knee_range_rad, knees):
+            hessian = ds.gravity_stiffness(home + np.array([-d - dk / 2, dk, d - dk / 2]))
+            hessian.flags.writeable = False
+            out.append(hessian)
+    return tuple(out)
