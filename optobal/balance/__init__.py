@@ -1,9 +1,14 @@
-"""Optical impedance balancing of paper 003 as small pure functions.
+"""Optical impedance balancing of paper 003 as small pure functions, and the scheme.
 
-Modules: :mod:`~optobal.balance.lyapunov` (eq. 4, 6-9, 18, 26-27),
+Equations: :mod:`~optobal.balance.lyapunov` (eq. 4, 6-9, 18, 26-27),
 :mod:`~optobal.balance.impact` (eq. 12-14), :mod:`~optobal.balance.trigger`
 (eq. 15-17), :mod:`~optobal.balance.impedance` (eq. 10, 19-25, 28-29).
-Readings of the ambiguous equations are in ``docs/balance.md``.
+The scheme (:mod:`~optobal.balance.scheme`) composes the supervisor (sec. III-IV), the
+energy monitor (:mod:`~optobal.balance.energy_monitor`, eq. 8, 18), the stiffness schedule
+(:mod:`~optobal.balance.stiffness_schedule`, eq. 7, 10, 19-25) and the lean planner
+(:mod:`~optobal.balance.lean_planner`, eq. 12-14); its parameters are
+:class:`~optobal.balance.config.SchemeConfig`. Readings of the ambiguous equations are in
+``docs/balance.md``.
 """
 
 from optobal.balance.impact import (

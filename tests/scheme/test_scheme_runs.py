@@ -11,6 +11,7 @@ import pytest
 
 from optobal.balance.scheme import OpticalImpedanceController
 from optobal.balance.supervisor import Stiffness
+from optobal.control.sea import spring_equilibrium_theta
 from optobal.experiments.calibration import CalibrationError, TresTable, cache_dir
 from optobal.experiments.outcome import Outcome
 from optobal.experiments.runner import robot_model, run_impact
@@ -119,7 +120,8 @@ def test_blind_lowers_its_stiffness_at_the_impact_and_restores_it_afterwards():
     assert modes[0] == "idle" and "absorbing" in modes and "settled" in modes
     k = {m: k for _, m, k in log}
     assert k["absorbing"] < 0.6 * k["idle"]
-    assert result.controller.k_scalar == pytest.approx(result.controller.k_scalar_nominal)
+    schedule = result.controller.schedule
+    assert schedule.k_scalar == pytest.approx(schedule.k_scalar_nominal)
 
 
 @pytest.fixture(scope="module")
@@ -134,38 +136,38 @@ def test_gains_stay_positive_within_the_band_and_no_rise_breaks_eq_10(scheme):
     ctl, state = scheme
     rng = np.random.default_rng(11)
     idx = DRIVE_INDEX
-    w = ctl.w_k
+    schedule = ctl.schedule
+    w = schedule.w_k
+    q_sea = state.q[: len(coman.SEA_JOINTS)]
+    tau_hold = ctl.planner.home_hold
+    theta_d = spring_equilibrium_theta(q_sea, tau_hold, schedule.k_spring)
     damping = coman.ROTOR_DAMPING
     for _ in range(400):
-        ctl.supervisor.stiffness = rng.choice(list(Stiffness))
-        ctl._last_e_sgn = int(rng.choice([-1, 1]))
-        theta = ctl._theta_d + rng.normal(0, rng.choice([0.001, 0.01, 0.05]), 12)
+        stiffness = rng.choice(list(Stiffness))
+        last_e_sgn = int(rng.choice([-1, 1]))
+        theta = theta_d + rng.normal(0, rng.choice([0.001, 0.01, 0.05]), 12)
         dtheta = rng.normal(0, rng.choice([0.0, 0.1, 2.0]), 12)
         s = dataclasses.replace(state, theta=theta, dtheta=dtheta)
-        k_before = ctl._k_p.copy()
-        k_d = ctl._damping()
-        ctl._schedule_stiffness(s, 0)
-        k = ctl._k_p
+        k_before = schedule.gains.k_p.copy()
+        k_d = schedule.gains.k_d
+        schedule.update(stiffness, False, s, theta_d, tau_hold, last_e_sgn)
+        k = schedule.gains.k_p
         assert np.all(k > 0) and np.all(np.isfinite(k))
         sag = k[idx]
-        assert np.all(sag >= ctl.k_scalar_min * w * (1 - 1e-9))
-        assert np.all(sag <= ctl.k_scalar_ceiling * w * (1 + 1e-9))
+        assert np.all(sag >= schedule.k_scalar_min * w * (1 - 1e-9))
+        assert np.all(sag <= schedule.k_scalar_ceiling * w * (1 + 1e-9))
         rise = np.maximum(sag - k_before[idx], 0.0)
-        e = theta[idx] - ctl._theta_d[idx]
+        e = theta[idx] - theta_d[idx]
         injected = 0.5 * float(rise @ (e * e))
         budget = ctl.config.tick_s * float(dtheta[idx] @ ((damping + k_d[idx]) * dtheta[idx]))
-        assert injected <= budget + ctl.rise_allowance_j + 1e-12
+        assert injected <= budget + schedule.rise_allowance_j + 1e-12
 
 
 def test_an_unattainable_saturation_bound_clamps_k_p_max_without_crashing(scheme):
-    ctl, state = scheme
-    saved = ctl._tau_hold.copy()
-    try:
-        ctl._tau_hold = np.full(12, 500.0)  # gravity compensation beyond the motor limits
-        s = dataclasses.replace(state, theta=ctl._theta_d + 0.05, dtheta=np.zeros(12))
-        assert ctl._k_rise_target(s) == pytest.approx(ctl.k_scalar_min)
-    finally:
-        ctl._tau_hold = saved
+    ctl, _ = scheme
+    hold = np.full(6, 500.0)  # gravity compensation beyond the motor limits
+    target = ctl.schedule.rise_target(np.full(6, -0.05), np.zeros(6), float(np.linalg.norm(hold)))
+    assert target == pytest.approx(ctl.schedule.k_scalar_min)
 
 
 def test_a_missing_calibration_is_reported_with_the_command_that_makes_it(tmp_path, monkeypatch):
