@@ -12,7 +12,6 @@ energy monitor (:mod:`~optobal.balance.energy_monitor`, eq. 8, 18), the stiffnes
 """
 
 from optobal.balance.impact import (
-    STANDARD_GRAVITY,
     CoMTarget,
     ImpactPrediction,
     com_acceleration,
@@ -70,7 +69,6 @@ from optobal.balance.trigger import (
 
 __all__ = [
     "DEFAULT_MIN_WEIGHT",
-    "STANDARD_GRAVITY",
     "CoMTarget",
     "ImpactPrediction",
     "ImpedanceGains",

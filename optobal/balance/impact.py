@@ -25,11 +25,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from optobal.balance.trigger import first_arrival_time
+from optobal.model.reduction import GRAVITY
 
 FloatArray = NDArray[np.float64]
-
-#: Standard gravity [m/s^2] (ISO 80000-3), the ``g`` of eq. (14).
-STANDARD_GRAVITY = 9.80665
 
 
 def _positive(name: str, value: float) -> None:
@@ -158,7 +156,7 @@ def com_target(
     com_acceleration_mps2: float,
     polygon_extent_m: tuple[float, float],
     margin_m: float,
-    gravity_mps2: float = STANDARD_GRAVITY,
+    gravity_mps2: float = GRAVITY,
 ) -> CoMTarget:
     """CoM target of eq. (14), ``x_CoM = x_CoP + z_CoM a_CoM / g``, clamped to the polygon.
 
@@ -174,7 +172,7 @@ def com_target(
         polygon_extent_m: ``(back, front)`` support-polygon limits along the axis [m],
             same origin as ``x_cop_m``; ``front - back > 2 margin``.
         margin_m: distance to keep from the polygon edges, >= 0 [m].
-        gravity_mps2: ``g`` > 0 [m/s^2].
+        gravity_mps2: ``g`` > 0 [m/s^2] (default: the simulation's, MuJoCo's 9.81).
     """
     if not math.isfinite(x_cop_m):
         raise ValueError(f"x_cop_m must be finite, got {x_cop_m}")
@@ -214,7 +212,7 @@ def predict_impact(
     z_com_m: float,
     polygon_extent_m: tuple[float, float],
     margin_m: float,
-    gravity_mps2: float = STANDARD_GRAVITY,
+    gravity_mps2: float = GRAVITY,
 ) -> ImpactPrediction:
     """Eq. (12) -> (13) -> elastic CoM velocity -> (14): the CoM target for a predicted impact.
 

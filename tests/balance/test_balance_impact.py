@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from optobal.balance import (
-    STANDARD_GRAVITY,
     com_acceleration,
     com_target,
     com_velocity_after_impact,
@@ -19,6 +18,7 @@ from optobal.balance import (
     link_side_stiffness,
     predict_impact,
 )
+from optobal.model.reduction import GRAVITY
 
 POLYGON = (-0.07, 0.13)  # heel and toe from the ankle along +x [m] (DESIGN.md)
 
@@ -57,7 +57,7 @@ def test_com_acceleration_is_velocity_over_contact_time_and_zero_without_impact(
 
 def test_com_target_follows_eq14_toward_the_ball_when_inside_the_polygon():
     target = com_target(0.0, 0.54, 1.0, POLYGON, 0.02)
-    assert target.x_com == pytest.approx(0.54 * 1.0 / STANDARD_GRAVITY)
+    assert target.x_com == pytest.approx(0.54 * 1.0 / GRAVITY)
     assert not target.clamped
 
 
@@ -67,7 +67,7 @@ def test_com_target_is_clamped_inside_the_polygon_with_the_margin():
     for x_cop, a in zip(rng.uniform(*POLYGON, 100), rng.uniform(0.0, 50.0, 100), strict=True):
         target = com_target(x_cop, 0.54, a, POLYGON, margin)
         assert POLYGON[0] + margin <= target.x_com <= POLYGON[1] - margin
-        assert target.x_com_unclamped == pytest.approx(x_cop + 0.54 * a / STANDARD_GRAVITY)
+        assert target.x_com_unclamped == pytest.approx(x_cop + 0.54 * a / GRAVITY)
         assert target.clamped == (target.x_com != target.x_com_unclamped)
     assert com_target(0.0, 0.54, 50.0, POLYGON, margin).x_com == pytest.approx(0.11)
 
