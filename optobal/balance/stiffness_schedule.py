@@ -6,7 +6,7 @@ nominal gain. The band [k_P,min, k_P,max]:
 - k_P,min: eq. 7 in matrix form on the gravity Hessians (`k_p_min_static`, reading in
   docs/balance.md); eq. 24-25 as printed, with the norm bound alpha of eq. 4
   (`k_p_min_from_eigenvalue_bound`), is kept for the record (`k_scalar_min_norm_bound`);
-- k_P,max: actuator saturation (eq. 20-22, `k_p_max_from_norms`), clamped to the
+- k_P,max: actuator saturation (eq. 20-22, `k_p_max_from_saturation`), clamped to the
   standing gain.
 The supervisor's `Stiffness` picks the step: LOW drops to k_P,min at once (lowering never
 injects energy, eq. 10); NOMINAL is the standing gain; RISING moves toward k_P,max only
@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from optobal.balance.config import SchemeConfig
 from optobal.balance.fixed_gain import DAMPING_RATIO, rotor_damping
 from optobal.balance.impedance import (
-    k_p_max_from_norms,
+    k_p_max_from_saturation,
     k_p_min_from_eigenvalue_bound,
     rate_limited_stiffness,
     stiffness_may_rise,
@@ -167,10 +167,9 @@ class StiffnessSchedule:
         # 1/2 e^T dK e. Accept per tick a tenth of the energy monitor's deadband: an
         # injection E_SGN cannot see, and mJ against the joules of an impact.
         self.rise_allowance_j = 0.1 * energy_deadband_j
-        # constant norms of eq. 20-22: ||tau_m|| of the drives' limits, ||J|| (J diagonal)
-        tau_max = np.array([coman.torque_limit(coman.SEA_JOINTS[i]) for i in DRIVE_INDEX])
-        self._tau_max_norm = float(np.linalg.norm(tau_max))
-        self._rotor_inertia_norm = float(coman.ROTOR_INERTIA)
+        # constant inputs of eq. 20-22: the drives' torque limits and rotor inertias
+        self._tau_max = np.array([coman.torque_limit(coman.SEA_JOINTS[i]) for i in DRIVE_INDEX])
+        self._rotor_inertia = np.full(len(DRIVE_INDEX), coman.ROTOR_INERTIA)
         self.k_scalar = self.k_scalar_nominal
         self.gains = self._gains(self.k_scalar)
         #: when the stiffness first dropped to k_P,min (eq. 24-25) [s]; NaN: never
@@ -207,25 +206,28 @@ class StiffnessSchedule:
         return True
 
     def rise_target(
-        self, position_error: NDArray[np.float64], dtheta: NDArray[np.float64], hold_norm: float
+        self,
+        position_error: NDArray[np.float64],
+        dtheta: NDArray[np.float64],
+        hold: NDArray[np.float64],
     ) -> float:
         """k_P,max from actuator saturation (eq. 20-22), clamped to [k_P,min, ceiling].
 
         With motor-side gravity compensation eq. 5 is tau_m = K_P (theta_d - theta) +
         tau_hold - K_D dtheta exactly (theta_d = q_d + K^-1 tau_hold), so eq. 21 is taken
         with q_E = theta_d - theta (`position_error` (6,), either sign: only its norm counts)
-        and u_gc = tau_hold (`hold_norm`: its norm on the drives): then u_gc does not depend
-        on K_P and the quadratic of eq. 22 is exact. Norms as np.linalg.norm computes them.
+        and u_gc = tau_hold (`hold` (6,) on the drives): then u_gc does not depend on K_P
+        and the quadratic of eq. 22 is exact.
         """
-        return k_p_max_from_norms(
-            math.sqrt(float(position_error.dot(position_error))),
-            math.sqrt(float(dtheta.dot(dtheta))),
-            hold_norm,
-            self._tau_max_norm,
-            self._rotor_inertia_norm,
+        return k_p_max_from_saturation(
+            position_error,
+            dtheta,
+            hold,
+            self._tau_max,
+            self._rotor_inertia,
             self.config.xi_d,
-            self.k_scalar_min,
-            self.k_scalar_ceiling,
+            k_p_floor=self.k_scalar_min,
+            k_p_ceiling=self.k_scalar_ceiling,
         ).k_p_max
 
     def _rise(
@@ -242,8 +244,7 @@ class StiffnessSchedule:
         e = state.theta[idx] - theta_d[idx]  # -q_E: the same norm
         dtheta = state.dtheta[idx]
         allowed = stiffness_may_rise(last_e_sgn, e, c.rise_tolerance_rad)
-        hold = tau_hold[idx]
-        target = self.rise_target(e, dtheta, math.sqrt(float(hold.dot(hold))))
+        target = self.rise_target(e, dtheta, tau_hold[idx])
         step = rate_limited_stiffness(
             self.gains.drive_k_p,
             target * self.w_k,

@@ -47,7 +47,6 @@ class RobotModel:
         joints = [self.model.joints[self.model.getJointId(n)] for n in coman.LINK_JOINTS]
         self.link_q_index = np.array([j.idx_q for j in joints])  # (25,)
         self.link_v_index = np.array([j.idx_v for j in joints])  # (25,)
-        self.sole_frames = {s: self.model.getFrameId(coman.SOLE_SITE[s]) for s in coman.SIDES}
         self.total_mass = float(sum(i.mass for i in self.model.inertias))
         self.robot_xml = path.resolve()
 
@@ -83,10 +82,6 @@ class RobotModel:
 
     def com(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return pin.centerOfMass(self.model, self.data, q).copy()
-
-    def com_jacobian(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
-        """(3, nv) Jacobian of the CoM."""
-        return pin.jacobianCenterOfMass(self.model, self.data, q).copy()
 
     def frame_placement(self, q: NDArray[np.float64], frame: str) -> pin.SE3:
         fid = self.model.getFrameId(frame)

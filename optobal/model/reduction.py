@@ -52,7 +52,6 @@ class Posture:
     q_links: NDArray[np.float64]  # (25,) LINK_JOINTS order [rad]
     q_pin: NDArray[np.float64]  # (nq,) Pinocchio configuration (base from the soles)
     com: NDArray[np.float64]  # (3,) world [m]
-    lean: tuple[float, float]  # (d, e): sagittal and lateral shift parameters [rad]
 
     @property
     def q_sea(self) -> NDArray[np.float64]:
@@ -75,7 +74,6 @@ class DoubleSupport:
         self.base_quat_wxyz = np.array(base_quat_wxyz, dtype=np.float64)
         q = model.configuration(self.base_position, self.base_quat_wxyz, self.q_home_links)
         self.sole_home = model.frame_placement(q, coman.SOLE_SITE["r"])
-        self._sole_frame = model.model.getFrameId(coman.SOLE_SITE["r"])
         self.mass = model.total_mass
         self.home = self.posture(0.0, 0.0)
 
@@ -102,7 +100,7 @@ class DoubleSupport:
     def posture(self, d: float, e: float) -> Posture:
         q_links = self.shifted_links(d, e)
         q = self.configuration(q_links)
-        return Posture(q_links=q_links, q_pin=q, com=self.model.com(q), lean=(d, e))
+        return Posture(q_links=q_links, q_pin=q, com=self.model.com(q))
 
     def lean_posture(self, com_target_xy: NDArray[np.float64], tol_m: float = 1e-5) -> Posture:
         """The posture whose CoM projects on `com_target_xy` (world, [m])."""
@@ -185,15 +183,6 @@ class DoubleSupport:
             (float(knee_range_rad[0]), float(knee_range_rad[1])),
             leans,
             knees,
-        )
-
-    def reduced_of_links(self, q_links: NDArray[np.float64]) -> NDArray[np.float64]:
-        """[ankle, knee, hip] pitch averaged over both legs (3,)."""
-        return np.array(
-            [
-                np.mean([q_links[_sea(f"{s}_{j}")] for s in coman.SIDES])
-                for j in ("ankle_pitch", "knee", "hip_pitch")
-            ]
         )
 
 

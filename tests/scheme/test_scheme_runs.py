@@ -166,7 +166,7 @@ def test_gains_stay_positive_within_the_band_and_no_rise_breaks_eq_10(scheme):
 def test_an_unattainable_saturation_bound_clamps_k_p_max_without_crashing(scheme):
     ctl, _ = scheme
     hold = np.full(6, 500.0)  # gravity compensation beyond the motor limits
-    target = ctl.schedule.rise_target(np.full(6, -0.05), np.zeros(6), float(np.linalg.norm(hold)))
+    target = ctl.schedule.rise_target(np.full(6, -0.05), np.zeros(6), hold)
     assert target == pytest.approx(ctl.schedule.k_scalar_min)
 
 
