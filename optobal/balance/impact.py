@@ -51,6 +51,10 @@ def impact_point_stiffness(
     (the ``(J K^-1 J^T)^-1`` form, taken along ``u``). Gravity's destabilising stiffness
     may be included by passing ``K_q - dtau_g/dq`` (it must stay positive definite).
 
+    Reference implementation (not called by the scheme's loop, which takes K_s as a constant
+    from the contact duration, ``SchemeConfig.impact_stiffness_n_per_m``, and eq. 14's
+    target as telemetry only): no loop arithmetic coincides with it.
+
     Args:
         contact_jacobian: translational Jacobian of the impact point w.r.t. the
             reduced link coordinates, (m, j) [m/rad] (m = 2 sagittal or 3).

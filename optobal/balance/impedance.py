@@ -304,6 +304,11 @@ def damping_weights(motor_inertia: ArrayLike, k_p: ArrayLike) -> FloatArray:
     the operator norm (eq. 4's), so the largest weight is 1 and drive ``i`` gets a share
     proportional to its critical damping ``sqrt(J_i k_P,i)``.
 
+    Reference implementation (not called by the scheme's loop, which damps like the
+    fixed-gain baselines, ``K_D = 2 zeta sqrt(J (K_P + K))``, ``fixed_gain.rotor_damping``):
+    ``tests/balance`` checks that the two coincide without springs for a distribution whose
+    largest weight is 1.
+
     Args:
         motor_inertia: ``J``, (n,) or diagonal (n, n) [kg m^2].
         k_p: ``K_P``, (n,) or diagonal (n, n), not all zero [N m/rad].
@@ -320,7 +325,10 @@ def damping_weights(motor_inertia: ArrayLike, k_p: ArrayLike) -> FloatArray:
 
 
 def k_d_max(k_p_max: float, motor_inertia: ArrayLike, xi_d: float = 1.0) -> float:
-    """Saturation damping ``k_D,max = 2 xi_d sqrt(||J|| k_P,max)`` of eq. (20) [N m s/rad]."""
+    """Saturation damping ``k_D,max = 2 xi_d sqrt(||J|| k_P,max)`` of eq. (20) [N m s/rad].
+
+    Reference implementation (not called by the scheme's loop): see :func:`damping_weights`.
+    """
     _check_xi(xi_d)
     if not (math.isfinite(k_p_max) and k_p_max >= 0.0):
         raise ValueError(f"k_p_max must be finite and >= 0 [N m/rad], got {k_p_max}")
@@ -328,7 +336,10 @@ def k_d_max(k_p_max: float, motor_inertia: ArrayLike, xi_d: float = 1.0) -> floa
 
 
 def k_d_min(k_p_min: float, motor_inertia: ArrayLike, xi_d: float = 1.0) -> float:
-    """Damping ``k_D,min = 2 xi_d sqrt(lambda_min(J k_P,min))`` (eq. 29) [N m s/rad]."""
+    """Damping ``k_D,min = 2 xi_d sqrt(lambda_min(J k_P,min))`` (eq. 29) [N m s/rad].
+
+    Reference implementation (not called by the scheme's loop): see :func:`damping_weights`.
+    """
     _check_xi(xi_d)
     if not (math.isfinite(k_p_min) and k_p_min >= 0.0):
         raise ValueError(f"k_p_min must be finite and >= 0 [N m/rad], got {k_p_min}")
@@ -345,7 +356,10 @@ class ImpedanceGains(NamedTuple):
 def convergent_gains(
     k_p_max: float, w_k: ArrayLike, motor_inertia: ArrayLike, xi_d: float = 1.0
 ) -> ImpedanceGains:
-    """Convergent-case gains: ``K_P = k_P,max W_K`` (eq. 23), ``K_D = k_D,max W_D`` (eq. 20, 28)."""
+    """Convergent-case gains: ``K_P = k_P,max W_K`` (eq. 23), ``K_D = k_D,max W_D`` (eq. 20, 28).
+
+    Reference implementation (not called by the scheme's loop): see :func:`damping_weights`.
+    """
     jm = _inertia_diag(motor_inertia)
     w = _diag_vector("w_k", w_k, jm.shape[0])
     kp = k_p_max * w  # (n,)
@@ -355,7 +369,10 @@ def convergent_gains(
 def divergent_gains(
     k_p_min: float, w_k: ArrayLike, motor_inertia: ArrayLike, xi_d: float = 1.0
 ) -> ImpedanceGains:
-    """Divergent-case gains: ``K_P = k_P,min W_K`` (eq. 23, 25), ``K_D = k_D,min W_D`` (28, 29)."""
+    """Divergent-case gains: ``K_P = k_P,min W_K`` (eq. 23, 25), ``K_D = k_D,min W_D`` (28, 29).
+
+    Reference implementation (not called by the scheme's loop): see :func:`damping_weights`.
+    """
     jm = _inertia_diag(motor_inertia)
     w = _diag_vector("w_k", w_k, jm.shape[0])
     kp = k_p_min * w  # (n,)
@@ -374,7 +391,12 @@ class StiffnessBand(NamedTuple):
 
 
 def stiffness_band(k_p_min: float, k_p_max: float) -> StiffnessBand:
-    """``[k_P,min, k_P,max]``; when ``k_P,max < k_P,min`` stability (eq. 7) wins over saturation."""
+    """``[k_P,min, k_P,max]``; when ``k_P,max < k_P,min`` stability (eq. 7) wins over saturation.
+
+    Reference implementation (not called by the scheme's loop, which clamps k_P,max at
+    k_P,min in :func:`k_p_max_from_saturation`'s ``k_p_floor``): ``tests/balance`` checks
+    that the two give the same k_P,max.
+    """
     if not (k_p_min >= 0.0 and k_p_max >= 0.0):
         raise ValueError(f"k_p_min and k_p_max must be >= 0, got {k_p_min}, {k_p_max}")
     if k_p_max < k_p_min:

@@ -80,6 +80,11 @@ def k_t_matrix(s_m: ArrayLike, spring_stiffness: ArrayLike) -> FloatArray:
     semidefinite and singular (null vectors ``[q; S_m q]``: moving link and motors
     together stretches no spring), so ``lambda_m(K_T) = 0`` for every ``K``.
 
+    Reference implementation (not called by the scheme's loop, which works on the Schur
+    complement :func:`link_side_stiffness`): ``tests/balance`` checks that the closed loop's
+    stiffness built from it turns positive definite where the loop's ``k_p_min_static`` puts
+    k_P,min.
+
     Args:
         s_m: selection matrix, (n, j).
         spring_stiffness: ``K``, (n,) or (n, n) [N m/rad].
@@ -91,7 +96,13 @@ def k_t_matrix(s_m: ArrayLike, spring_stiffness: ArrayLike) -> FloatArray:
 
 
 def h_matrix(k_p: ArrayLike, n_dof: int) -> FloatArray:
-    """``H(K_P) = [[0, 0], [0, K_P]]`` of eq. (27), (j + n) x (j + n) [N m/rad]."""
+    """``H(K_P) = [[0, 0], [0, K_P]]`` of eq. (27), (j + n) x (j + n) [N m/rad].
+
+    Reference implementation (not called by the scheme's loop, which works on the Schur
+    complement :func:`link_side_stiffness`): ``tests/balance`` checks that the closed loop's
+    stiffness built from it turns positive definite where the loop's ``k_p_min_static`` puts
+    k_P,min.
+    """
     if n_dof < 1:
         raise ValueError(f"n_dof must be >= 1, got {n_dof}")
     kp_arr = np.asarray(k_p, dtype=float)
@@ -108,6 +119,11 @@ def t_d_matrix(s_m: ArrayLike, spring_stiffness: ArrayLike, k_p: ArrayLike) -> F
     ``T_D = [[S_m^T K S_m, -S_m^T K], [-K S_m, K_P + K]] = K_T + H(K_P)``
     (eq. 26-27): the Hessian of spring plus motor-P-controller energy in
     ``q_F = [q; theta]``; gravity is not included (see :func:`closed_loop_stiffness`).
+
+    Reference implementation (not called by the scheme's loop, which works on the Schur
+    complement :func:`link_side_stiffness`): ``tests/balance`` checks that the closed loop's
+    stiffness built from it turns positive definite where the loop's ``k_p_min_static`` puts
+    k_P,min.
 
     Args:
         s_m: selection matrix, (n, j).
@@ -127,6 +143,11 @@ def closed_loop_stiffness(t_d: ArrayLike, gravity_jacobian: ArrayLike) -> FloatA
     equilibrium is unique and ``V_T >= 0`` when this is positive definite for every
     configuration; eq. (7) is the sufficient condition for it. The gravity block is
     symmetrised (a Hessian is symmetric; a numerical Jacobian may not be exactly).
+
+    Reference implementation (not called by the scheme's loop, which works on the Schur
+    complement :func:`link_side_stiffness`): ``tests/balance`` checks that the closed loop's
+    stiffness built from it turns positive definite where the loop's ``k_p_min_static`` puts
+    k_P,min.
 
     Args:
         t_d: ``T_D`` of eq. (6), (j+n, j+n) [N m/rad].
@@ -210,6 +231,11 @@ def gravity_stiffness_bound_from_fn(
 ) -> float:
     """``alpha`` of eq. (4), (7) from a callable ``q -> dtau_g/dq`` and sample configurations.
 
+    Reference implementation (not called by the scheme's loop, which takes
+    :func:`gravity_stiffness_bound` of the model's memoised Hessians,
+    ``DoubleSupport.sampled_gravity_stiffness``): ``tests/scheme`` checks that it gives the
+    loop's alpha over the loop's postures.
+
     Args:
         jacobian_fn: maps a (j,) configuration [rad] to the (j, j) Jacobian [N m/rad]
             (e.g. Pinocchio's gravity derivatives reduced to double support).
@@ -228,6 +254,11 @@ def operating_range_samples(
     """Grid of configurations over a box ``[lower, upper]`` [rad], corners included.
 
     Returns ``(points_per_axis ** j, j)``; deterministic, so ``alpha`` is reproducible.
+
+    Reference implementation (not called by the scheme's loop, which samples leans and knee
+    offsets, ``DoubleSupport.sampled_gravity_stiffness``): ``tests/scheme`` checks that
+    alpha over this grid of the same box (3 per axis, a subset of the loop's postures) stays
+    within the loop's.
     """
     lo = np.atleast_1d(np.asarray(lower, dtype=float))
     hi = np.atleast_1d(np.asarray(upper, dtype=float))
@@ -247,6 +278,10 @@ def gravity_jacobian_fd(
     tau_g_fn: Callable[[FloatArray], ArrayLike], q: ArrayLike, step_rad: float = FD_STEP_RAD
 ) -> FloatArray:
     """Central-difference ``dtau_g/dq`` (j, j) [N m/rad] for eq. (4) when only ``tau_g`` is known.
+
+    Reference implementation (not called by the scheme's loop, whose Hessians are
+    ``DoubleSupport.gravity_stiffness``: the same central differences, of the holding
+    torques): ``tests/scheme`` checks the two agree to the last bit.
 
     Args:
         tau_g_fn: maps (j,) configuration [rad] to (j,) gravity torques [N m].
@@ -268,6 +303,10 @@ def gravity_jacobian_fd(
 
 def block_inertia(link_inertia: ArrayLike, motor_inertia: ArrayLike) -> FloatArray:
     """``M = blockdiag(M_j(q), J)`` of eq. (8), (j + n) x (j + n) [kg m^2].
+
+    Reference implementation (not called by the scheme's loop, whose V_T is the whole
+    robot's closed-loop energy, ``energy_monitor.closed_loop_energy``): ``tests/balance``
+    checks that energy differs from :func:`lyapunov_energy` by a constant.
 
     Args:
         link_inertia: ``M_j(q)``, (j, j) [kg m^2].
@@ -310,6 +349,10 @@ def lyapunov_energy(
     (``tau_g = -dU_g/dq``), so ``V_T >= 0`` whenever eq. (7) holds and ``V_T = 0`` only at
     the equilibrium. ``theta_d`` is the motor position of the equilibrium (for the
     gravity-compensated law of eq. 5, ``S_m^T K (theta_d - S_m q_d) = -tau_g(q_d)``).
+
+    Reference implementation (not called by the scheme's loop, whose V_T is the whole
+    robot's closed-loop energy, ``energy_monitor.closed_loop_energy``): ``tests/balance``
+    checks that energy differs from :func:`lyapunov_energy` by a constant.
 
     Args:
         q_e: ``q_E = [q - q_d; theta - theta_d]``, (j+n,) [rad].

@@ -58,6 +58,10 @@ def time_to_impact(distance_m: float, speed_mps: float, acceleration_mps2: float
     estimates an acceleration, so the constant-acceleration arrival time of
     :func:`first_arrival_time` is used; it equals eq. (15) when the acceleration is 0.
 
+    Reference implementation (not called by the scheme's loop, which takes t_B from the
+    estimator's own motion model, ``perception.prediction.time_to_plane_model``):
+    ``tests/balance`` checks that the two agree for a constant-acceleration estimate.
+
     Args:
         distance_m: ``|x_p - x_B|``, the ball's distance to the impact point along the
             approach axis, >= 0 [m].
@@ -72,6 +76,10 @@ def time_to_impact_from_trajectory(times_s: ArrayLike, distances_m: ArrayLike) -
 
     Linear interpolation between the samples that bracket the first crossing; ``inf``
     when the predicted distance never reaches 0 over the horizon.
+
+    Reference implementation (not called by the scheme's loop, which takes t_B from the
+    estimator's own motion model, ``perception.prediction.time_to_plane_model``):
+    ``tests/balance`` checks that the two agree for a constant-acceleration estimate.
 
     Args:
         times_s: (k,) strictly increasing prediction times, relative to now [s].
@@ -106,7 +114,11 @@ def validate_gamma_m(gamma_m: float) -> float:
 
 
 def reaches_in_time(t_res_s: float, t_b_s: float) -> bool:
-    """Eq. (16) with ``t_init`` = now: the lean posture is reached before impact."""
+    """Eq. (16) with ``t_init`` = now: the lean posture is reached before impact.
+
+    Reference implementation (not called by the scheme's loop: the supervisor triggers on
+    :func:`trigger_condition`): ``tests/scheme`` checks that eq. (16) holds at its trigger.
+    """
     return t_res_s <= t_b_s
 
 

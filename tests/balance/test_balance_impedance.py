@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from balance_models import PlanarChain
 
 from optobal.balance import (
     closed_loop_stiffness,
@@ -18,12 +19,16 @@ from optobal.balance import (
     k_p_max_from_saturation,
     k_p_min_from_eigenvalue_bound,
     min_eigenvalue,
+    operating_range_samples,
     rate_limited_stiffness,
     stiffness_band,
     stiffness_may_rise,
     stiffness_weights,
     t_d_matrix,
 )
+from optobal.balance.fixed_gain import rotor_damping
+from optobal.balance.stiffness_schedule import k_p_min_static
+from optobal.robots import coman
 
 S_M = double_support_selection()
 SPRINGS = np.full(6, 395.0)  # COMAN sagittal SEA springs [N m/rad]
@@ -267,3 +272,53 @@ def test_k_p_max_from_the_norms_equals_k_p_max_from_the_arrays_to_the_last_bit()
             checked.k_p_max, checked.discriminant, checked.status)
         assert fast.sqrt_k_p_max == checked.sqrt_k_p_max or (
             math.isnan(fast.sqrt_k_p_max) and math.isnan(checked.sqrt_k_p_max))
+
+
+def test_the_loops_k_p_min_is_where_the_closed_loop_stiffness_of_eq_6_turns_positive_definite():
+    """`k_p_min_static` (the loop: Schur complement plus the gravity Hessians) against eq. 6's
+    T_D and eq. 7's closed-loop stiffness (reference implementations), on a planar chain."""
+    chain = PlanarChain()
+    samples = operating_range_samples([-0.1, 0.0, -0.2], [0.1, 0.3, 0.1], 3)
+    jacobians = [chain.tau_g_jacobian(q) for q in samples]  # dtau_g/dq = -d^2 U/dq^2
+    w_k = stiffness_weights(TAU_G, S_M)
+    k = k_p_min_static([-g for g in jacobians], S_M, SPRINGS, w_k, 0.0)
+    assert 0.0 < k < math.inf
+
+    def worst(scale: float) -> float:
+        t_d = t_d_matrix(S_M, SPRINGS, scale * w_k)
+        return min(min_eigenvalue(closed_loop_stiffness(t_d, g)) for g in jacobians)
+
+    assert worst(k * (1 + 1e-4)) > 0.0 > worst(k * (1 - 1e-4))
+
+
+def test_the_loops_floor_on_k_p_max_is_the_stiffness_band_of_eq_7_and_22():
+    """The loop clamps k_P,max at k_P,min inside `k_p_max_from_saturation`; `stiffness_band`
+    (reference implementation) gives the same gain, in every status."""
+    rng = np.random.default_rng(9)
+    statuses = set()
+    for _ in range(300):
+        q_e, dth = rng.normal(0, 0.05, 6) * rng.integers(2), rng.normal(0, 0.5, 6)
+        u_gc, tau = rng.normal(0, 30, 6), np.full(6, rng.uniform(10, 80))
+        floor = rng.uniform(0, 600)
+        ceiling = floor + rng.uniform(0, 2000) if rng.random() < 0.8 else math.inf
+        raw = k_p_max_from_saturation(q_e, dth, u_gc, tau, ROTOR, 1.0, 0.0, ceiling)
+        loop = k_p_max_from_saturation(q_e, dth, u_gc, tau, ROTOR, 1.0, floor, ceiling)
+        assert loop.k_p_max == stiffness_band(floor, raw.k_p_max).high
+        statuses.add(loop.status)
+    assert {"ok", "clamped_to_floor", "gravity_compensation_saturates"} <= statuses
+
+
+def test_the_loops_damping_is_eq_20_28_29_with_the_springs_added_under_the_root():
+    """The loop's K_D = 2 zeta sqrt(J (K_P + K)) (`rotor_damping`, the fixed-gain baselines')
+    against eq. 20, 28-29 (reference implementations): equal without springs for a
+    distribution whose largest weight is 1, larger with them."""
+    inertia = np.full(6, coman.ROTOR_INERTIA)
+    w = stiffness_weights(TAU_G, S_M)
+    w = w / w.max()
+    for k, xi in ((900.0, 0.7), (150.0, 1.0)):
+        loop = rotor_damping(k * w, np.zeros(6), xi)
+        np.testing.assert_allclose(convergent_gains(k, w, inertia, xi).k_d, loop, rtol=1e-12)
+        np.testing.assert_allclose(divergent_gains(k, w, inertia, xi).k_d, loop, rtol=1e-12)
+        np.testing.assert_allclose(damping_weights(inertia, k * w) * k_d_max(k, inertia, xi), loop)
+        assert k_d_min(k, inertia, xi) == pytest.approx(k_d_max(k, inertia, xi))  # one J
+        assert np.all(rotor_damping(k * w, SPRINGS, xi) > loop)

@@ -23,6 +23,7 @@ from optobal.balance import (
     operating_range_samples,
     t_d_matrix,
 )
+from optobal.balance.energy_monitor import closed_loop_energy
 
 SPRINGS = np.full(6, 395.0)  # COMAN sagittal SEA springs [N m/rad] (DESIGN.md)
 CHAIN = PlanarChain()
@@ -228,3 +229,22 @@ def test_e_sgn_is_zero_inside_the_deadband_and_rejects_a_negative_deadband():
     assert energy_sign(0.9, 1.0) == -1
     with pytest.raises(ValueError, match="deadband_j"):
         energy_sign(1.0, 1.0, deadband_j=-1.0)
+
+
+def test_the_loops_energy_is_v_t_of_eq_8_up_to_a_constant():
+    """The scheme's V_T (`closed_loop_energy`: kinetic + gravity + springs + motor loops - the
+    hold torques' work) against eq. 8's reference implementation, on the SEA pendulum."""
+    model = _model_at_k_p_min()
+    tau_hold = model.spring * (model.theta_d - model.q_d)  # what each spring carries at q_d
+    rng = np.random.default_rng(5)
+    offsets = []
+    for _ in range(200):
+        q, dq = model.q_d + rng.normal(0, 0.1), rng.normal(0, 1.0)
+        theta, dtheta = model.theta_d + rng.normal(0, 0.1, 2), rng.normal(0, 1.0, 2)
+        kinetic = 0.5 * model.link_inertia * dq**2 + 0.5 * float(model.motor_inertia @ dtheta**2)
+        springs = 0.5 * float(model.spring @ (theta - q) ** 2)
+        h = closed_loop_energy(
+            kinetic, model.potential(q), springs, theta, model.theta_d, model.k_p, tau_hold
+        )
+        offsets.append(h - _pendulum_energy(model, q, dq, theta, dtheta))
+    np.testing.assert_allclose(offsets, offsets[0], atol=1e-9)

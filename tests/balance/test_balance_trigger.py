@@ -15,6 +15,8 @@ from optobal.balance import (
     trigger_condition,
     validate_gamma_m,
 )
+from perception.prediction import time_to_plane
+from perception.tracker import BallEstimate
 
 
 @pytest.mark.parametrize(("distance", "speed"), [(1.5, 2.0), (0.3, 0.99), (2.0, 0.1)])
@@ -98,3 +100,27 @@ def test_gamma_m_outside_the_open_unit_interval_is_rejected_naming_it(gamma_m):
         validate_gamma_m(gamma_m)
     with pytest.raises(ValueError, match="gamma_M"):
         trigger_condition(0.5, 1.0, gamma_m)
+
+
+def test_the_arrival_time_agrees_with_the_loops_constant_acceleration_plane_crossing():
+    """The loop's t_B (`perception.prediction.time_to_plane`, the constant-acceleration model)
+    against eq. 15's reference implementations, analytic and from a sampled path."""
+    rng = np.random.default_rng(8)
+    times = np.linspace(0.0, 5.0, 5001)
+    arrived = 0
+    for _ in range(100):
+        d, v, a = rng.uniform(0.2, 2.0), rng.uniform(0.1, 3.0), rng.uniform(-1.0, 3.0)
+        estimate = BallEstimate(
+            np.array([d, 0.3, 0.7]), np.array([-v, 0.1, 0.0]), np.array([-a, 0.0, -9.81]),
+            np.eye(9) * 1e-6, 0.0, 5,
+        )
+        crossing = time_to_plane(estimate, [0.0, 0.0, 0.0], [1.0, 0.0, 0.0])
+        t_b = time_to_impact(d, v, a)
+        if crossing is None:
+            assert t_b == math.inf or t_b > 5.0
+            continue
+        arrived += 1
+        assert crossing.time_s == pytest.approx(t_b, rel=1e-9)
+        path = d - v * times - 0.5 * a * times**2
+        assert time_to_impact_from_trajectory(times, path) == pytest.approx(t_b, abs=1e-5)
+    assert 50 < arrived < 100  # some balls stop short

@@ -14,6 +14,7 @@ from optobal.balance.supervisor import (
     SupervisorConfig,
     Threat,
 )
+from optobal.balance.trigger import reaches_in_time, time_to_impact
 from optobal.errors import ConfigError
 
 QUIET = dict(lean_error_m=math.inf, com_speed_mps=0.0, stiffness_restored=True)
@@ -115,3 +116,19 @@ def test_blind_balancing_ignores_ball_estimates_and_reacts_to_energy_only():
     assert sup.mode is Mode.IDLE
     sup.on_tick(0.01, +1, **QUIET)
     assert sup.mode is Mode.ABSORBING and sup.posture is Posture.BALANCED
+
+
+@pytest.mark.parametrize(("gamma", "t_res"), [(0.8, 0.4), (0.5, 0.45), (0.9, 0.9)])
+def test_eq_16_holds_when_the_supervisor_triggers(gamma, t_res):
+    """The supervisor triggers on eq. 17; eq. 16 (`reaches_in_time`, reference
+    implementation) then holds, the lean reached before the impact, wherever successive
+    estimates' t_B are closer than the margin (1 / gamma_M - 1) t_res (here 0.08 s apart)."""
+    sup = Supervisor(SupervisorConfig(gamma_m=gamma))
+    t_b = math.inf
+    for k in range(100):
+        t = 0.04 * k
+        t_b = time_to_impact(max(3.0 - 2.0 * t, 0.0), 2.0)
+        sup.on_threat(t, _coming(t_b, t_res))
+        if sup.mode is Mode.LEANING:
+            break
+    assert sup.mode is Mode.LEANING and reaches_in_time(t_res, t_b)
