@@ -137,31 +137,6 @@ def k_p_max_from_saturation(
     u = _vector_norm("gravity_compensation", gravity_compensation)
     t = _vector_norm("torque_limit", torque_limit)
     j_norm = float(_inertia_diag(motor_inertia).max())
-    return k_p_max_from_norms(e, w, u, t, j_norm, xi_d, k_p_floor, k_p_ceiling)
-
-
-def _check_k_p_clamps(xi_d: float, k_p_floor: float, k_p_ceiling: float) -> None:
-    _check_xi(xi_d)
-    if not (math.isfinite(k_p_floor) and k_p_floor >= 0.0):
-        raise ValueError(f"k_p_floor must be finite and >= 0 [N m/rad], got {k_p_floor}")
-    if math.isnan(k_p_ceiling) or k_p_ceiling < k_p_floor:
-        raise ValueError(f"k_p_ceiling must be >= k_p_floor = {k_p_floor}, got {k_p_ceiling}")
-
-
-def k_p_max_from_norms(
-    e: float,
-    w: float,
-    u: float,
-    t: float,
-    j_norm: float,
-    xi_d: float = 1.0,
-    k_p_floor: float = 0.0,
-    k_p_ceiling: float = math.inf,
-) -> KpMax:
-    """:func:`k_p_max_from_saturation` from the norms it takes of its arrays: ``||q_E||``,
-    ``||dtheta||``, ``||u_gc||``, ``||tau_m||`` (>= 0, as ``np.linalg.norm`` gives them) and
-    ``||J||`` (> 0), for a caller that holds them (the scheme's tick, whose ``||u_gc||``,
-    ``||tau_m||`` and ``||J||`` change only with its reference). The same arithmetic."""
     _check_k_p_clamps(xi_d, k_p_floor, k_p_ceiling)
     b = 2.0 * xi_d * math.sqrt(j_norm) * w
     c = u - t
@@ -180,6 +155,14 @@ def k_p_max_from_norms(
     if k < k_p_floor:
         return KpMax(k_p_floor, root, disc, "clamped_to_floor")
     return KpMax(k, root, disc, "ok")
+
+
+def _check_k_p_clamps(xi_d: float, k_p_floor: float, k_p_ceiling: float) -> None:
+    _check_xi(xi_d)
+    if not (math.isfinite(k_p_floor) and k_p_floor >= 0.0):
+        raise ValueError(f"k_p_floor must be finite and >= 0 [N m/rad], got {k_p_floor}")
+    if math.isnan(k_p_ceiling) or k_p_ceiling < k_p_floor:
+        raise ValueError(f"k_p_ceiling must be >= k_p_floor = {k_p_floor}, got {k_p_ceiling}")
 
 
 KpMinStatus = Literal["ok", "springs_too_soft"]

@@ -255,25 +255,6 @@ def test_random_states_keep_gains_in_band_positive_definite_and_eq10_true():
                 assert np.all(step.k_p <= k_now)
 
 
-def test_k_p_max_from_the_norms_equals_k_p_max_from_the_arrays_to_the_last_bit():
-    """The scheme's tick holds ||u_gc||, ||tau_m|| and ||J|| and passes the norms: the same
-    numbers as the array form."""
-    from optobal.balance.impedance import k_p_max_from_norms
-
-    rng = np.random.default_rng(7)
-    for _ in range(50):
-        q_e, dth = rng.normal(0, 0.05, 6), rng.normal(0, 0.5, 6)
-        u_gc, tau = rng.normal(0, 20, 6), np.full(6, rng.uniform(30, 80))
-        xi, floor = rng.uniform(0.5, 1.5), rng.uniform(0, 100)
-        checked = k_p_max_from_saturation(q_e, dth, u_gc, tau, ROTOR, xi, floor, floor + 2000)
-        norms = [float(np.linalg.norm(x)) for x in (q_e, dth, u_gc, tau)]
-        fast = k_p_max_from_norms(*norms, float(ROTOR.max()), xi, floor, floor + 2000)
-        assert (fast.k_p_max, fast.discriminant, fast.status) == (
-            checked.k_p_max, checked.discriminant, checked.status)
-        assert fast.sqrt_k_p_max == checked.sqrt_k_p_max or (
-            math.isnan(fast.sqrt_k_p_max) and math.isnan(checked.sqrt_k_p_max))
-
-
 def test_the_loops_k_p_min_is_where_the_closed_loop_stiffness_of_eq_6_turns_positive_definite():
     """`k_p_min_static` (the loop: Schur complement plus the gravity Hessians) against eq. 6's
     T_D and eq. 7's closed-loop stiffness (reference implementations), on a planar chain."""
