@@ -137,31 +137,6 @@ def k_p_max_from_saturation(
     u = _vector_norm("gravity_compensation", gravity_compensation)
     t = _vector_norm("torque_limit", torque_limit)
     j_norm = float(_inertia_diag(motor_inertia).max())
-    return k_p_max_from_norms(e, w, u, t, j_norm, xi_d, k_p_floor, k_p_ceiling)
-
-
-def _check_k_p_clamps(xi_d: float, k_p_floor: float, k_p_ceiling: float) -> None:
-    _check_xi(xi_d)
-    if not (math.isfinite(k_p_floor) and k_p_floor >= 0.0):
-        raise ValueError(f"k_p_floor must be finite and >= 0 [N m/rad], got {k_p_floor}")
-    if math.isnan(k_p_ceiling) or k_p_ceiling < k_p_floor:
-        raise ValueError(f"k_p_ceiling must be >= k_p_floor = {k_p_floor}, got {k_p_ceiling}")
-
-
-def k_p_max_from_norms(
-    e: float,
-    w: float,
-    u: float,
-    t: float,
-    j_norm: float,
-    xi_d: float = 1.0,
-    k_p_floor: float = 0.0,
-    k_p_ceiling: float = math.inf,
-) -> KpMax:
-    """:func:`k_p_max_from_saturation` from the norms it takes of its arrays: ``||q_E||``,
-    ``||dtheta||``, ``||u_gc||``, ``||tau_m||`` (>= 0, as ``np.linalg.norm`` gives them) and
-    ``||J||`` (> 0), for a caller that holds them (the scheme's tick, whose ``||u_gc||``,
-    ``||tau_m||`` and ``||J||`` change only with its reference). The same arithmetic."""
     _check_k_p_clamps(xi_d, k_p_floor, k_p_ceiling)
     b = 2.0 * xi_d * math.sqrt(j_norm) * w
     c = u - t
@@ -180,6 +155,14 @@ def k_p_max_from_norms(
     if k < k_p_floor:
         return KpMax(k_p_floor, root, disc, "clamped_to_floor")
     return KpMax(k, root, disc, "ok")
+
+
+def _check_k_p_clamps(xi_d: float, k_p_floor: float, k_p_ceiling: float) -> None:
+    _check_xi(xi_d)
+    if not (math.isfinite(k_p_floor) and k_p_floor >= 0.0):
+        raise ValueError(f"k_p_floor must be finite and >= 0 [N m/rad], got {k_p_floor}")
+    if math.isnan(k_p_ceiling) or k_p_ceiling < k_p_floor:
+        raise ValueError(f"k_p_ceiling must be >= k_p_floor = {k_p_floor}, got {k_p_ceiling}")
 
 
 KpMinStatus = Literal["ok", "springs_too_soft"]
@@ -304,6 +287,11 @@ def damping_weights(motor_inertia: ArrayLike, k_p: ArrayLike) -> FloatArray:
     the operator norm (eq. 4's), so the largest weight is 1 and drive ``i`` gets a share
     proportional to its critical damping ``sqrt(J_i k_P,i)``.
 
+    Reference implementation (not called by the scheme's loop, which damps like the
+    fixed-gain baselines, ``K_D = 2 zeta sqrt(J (K_P + K))``, ``fixed_gain.rotor_damping``):
+    ``tests/balance`` checks that the two coincide without springs for a distribution whose
+    largest weight is 1.
+
     Args:
         motor_inertia: ``J``, (n,) or diagonal (n, n) [kg m^2].
         k_p: ``K_P``, (n,) or diagonal (n, n), not all zero [N m/rad].
@@ -320,7 +308,10 @@ def damping_weights(motor_inertia: ArrayLike, k_p: ArrayLike) -> FloatArray:
 
 
 def k_d_max(k_p_max: float, motor_inertia: ArrayLike, xi_d: float = 1.0) -> float:
-    """Saturation damping ``k_D,max = 2 xi_d sqrt(||J|| k_P,max)`` of eq. (20) [N m s/rad]."""
+    """Saturation damping ``k_D,max = 2 xi_d sqrt(||J|| k_P,max)`` of eq. (20) [N m s/rad].
+
+    Reference implementation (not called by the scheme's loop): see :func:`damping_weights`.
+    """
     _check_xi(xi_d)
     if not (math.isfinite(k_p_max) and k_p_max >= 0.0):
         raise ValueError(f"k_p_max must be finite and >= 0 [N m/rad], got {k_p_max}")
@@ -328,7 +319,10 @@ def k_d_max(k_p_max: float, motor_inertia: ArrayLike, xi_d: float = 1.0) -> floa
 
 
 def k_d_min(k_p_min: float, motor_inertia: ArrayLike, xi_d: float = 1.0) -> float:
-    """Damping ``k_D,min = 2 xi_d sqrt(lambda_min(J k_P,min))`` (eq. 29) [N m s/rad]."""
+    """Damping ``k_D,min = 2 xi_d sqrt(lambda_min(J k_P,min))`` (eq. 29) [N m s/rad].
+
+    Reference implementation (not called by the scheme's loop): see :func:`damping_weights`.
+    """
     _check_xi(xi_d)
     if not (math.isfinite(k_p_min) and k_p_min >= 0.0):
         raise ValueError(f"k_p_min must be finite and >= 0 [N m/rad], got {k_p_min}")
@@ -345,7 +339,10 @@ class ImpedanceGains(NamedTuple):
 def convergent_gains(
     k_p_max: float, w_k: ArrayLike, motor_inertia: ArrayLike, xi_d: float = 1.0
 ) -> ImpedanceGains:
-    """Convergent-case gains: ``K_P = k_P,max W_K`` (eq. 23), ``K_D = k_D,max W_D`` (eq. 20, 28)."""
+    """Convergent-case gains: ``K_P = k_P,max W_K`` (eq. 23), ``K_D = k_D,max W_D`` (eq. 20, 28).
+
+    Reference implementation (not called by the scheme's loop): see :func:`damping_weights`.
+    """
     jm = _inertia_diag(motor_inertia)
     w = _diag_vector("w_k", w_k, jm.shape[0])
     kp = k_p_max * w  # (n,)
@@ -355,7 +352,10 @@ def convergent_gains(
 def divergent_gains(
     k_p_min: float, w_k: ArrayLike, motor_inertia: ArrayLike, xi_d: float = 1.0
 ) -> ImpedanceGains:
-    """Divergent-case gains: ``K_P = k_P,min W_K`` (eq. 23, 25), ``K_D = k_D,min W_D`` (28, 29)."""
+    """Divergent-case gains: ``K_P = k_P,min W_K`` (eq. 23, 25), ``K_D = k_D,min W_D`` (28, 29).
+
+    Reference implementation (not called by the scheme's loop): see :func:`damping_weights`.
+    """
     jm = _inertia_diag(motor_inertia)
     w = _diag_vector("w_k", w_k, jm.shape[0])
     kp = k_p_min * w  # (n,)
@@ -374,7 +374,12 @@ class StiffnessBand(NamedTuple):
 
 
 def stiffness_band(k_p_min: float, k_p_max: float) -> StiffnessBand:
-    """``[k_P,min, k_P,max]``; when ``k_P,max < k_P,min`` stability (eq. 7) wins over saturation."""
+    """``[k_P,min, k_P,max]``; when ``k_P,max < k_P,min`` stability (eq. 7) wins over saturation.
+
+    Reference implementation (not called by the scheme's loop, which clamps k_P,max at
+    k_P,min in :func:`k_p_max_from_saturation`'s ``k_p_floor``): ``tests/balance`` checks
+    that the two give the same k_P,max.
+    """
     if not (k_p_min >= 0.0 and k_p_max >= 0.0):
         raise ValueError(f"k_p_min and k_p_max must be >= 0, got {k_p_min}, {k_p_max}")
     if k_p_max < k_p_min:
@@ -461,29 +466,6 @@ def rate_limited_stiffness(
         raise ValueError(f"dissipation_fraction must lie in [0, 1], got {dissipation_fraction}")
     if not (math.isfinite(allowance_j) and allowance_j >= 0.0):
         raise ValueError(f"allowance_j must be finite and >= 0 [J], got {allowance_j}")
-    return rate_limited_stiffness_unchecked(
-        kp0, kp1, e, v, damp, dt_s, rise_allowed, dissipation_fraction, allowance_j
-    )
-
-
-def rate_limited_stiffness_unchecked(
-    k_p_now: FloatArray,
-    k_p_target: FloatArray,
-    motor_position_error: FloatArray,
-    motor_velocity: FloatArray,
-    motor_damping: FloatArray,
-    dt_s: float,
-    rise_allowed: bool = True,
-    dissipation_fraction: float = 1.0,
-    allowance_j: float = 0.0,
-) -> StiffnessStep:
-    """:func:`rate_limited_stiffness` without its argument checks (they cost twice the
-    step), for a caller whose arguments pass them by construction: (n,) float arrays, all
-    finite, gains and damping >= 0, dt_s > 0, the fraction in [0, 1], allowance_j >= 0 (the
-    scheme's tick on a finite state). Anything else: :func:`rate_limited_stiffness`."""
-    kp0, kp1, e, v = k_p_now, k_p_target, motor_position_error, motor_velocity
-    damp = motor_damping
-    n = kp0.shape[0]
     delta = kp1 - kp0  # (n,)
     rise = np.maximum(delta, 0.0) if rise_allowed else np.zeros(n)  # (n,)
     fall = np.minimum(delta, 0.0)  # (n,)

@@ -24,7 +24,10 @@ CONTACT_MOMENT_LENGTH_M = 0.10
 
 
 class RobotModel:
-    """Gravity, CoM, frame kinematics and gravity derivatives of the link tree."""
+    """Gravity, CoM, frame kinematics and gravity derivatives of the link tree.
+
+    A model is a function of its robot file alone: models of one file are equal and hash
+    alike (the key of the quantities `optobal.model.reduction` caches per process)."""
 
     def __init__(self, robot_xml: Path = coman.ROBOT_XML) -> None:
         path = Path(robot_xml)
@@ -44,8 +47,14 @@ class RobotModel:
         joints = [self.model.joints[self.model.getJointId(n)] for n in coman.LINK_JOINTS]
         self.link_q_index = np.array([j.idx_q for j in joints])  # (25,)
         self.link_v_index = np.array([j.idx_v for j in joints])  # (25,)
-        self.sole_frames = {s: self.model.getFrameId(coman.SOLE_SITE[s]) for s in coman.SIDES}
         self.total_mass = float(sum(i.mass for i in self.model.inertias))
+        self.robot_xml = path.resolve()
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, RobotModel) and other.robot_xml == self.robot_xml
+
+    def __hash__(self) -> int:
+        return hash(self.robot_xml)
 
     # --- configurations ------------------------------------------------------------
     def configuration(
@@ -73,10 +82,6 @@ class RobotModel:
 
     def com(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
         return pin.centerOfMass(self.model, self.data, q).copy()
-
-    def com_jacobian(self, q: NDArray[np.float64]) -> NDArray[np.float64]:
-        """(3, nv) Jacobian of the CoM."""
-        return pin.jacobianCenterOfMass(self.model, self.data, q).copy()
 
     def frame_placement(self, q: NDArray[np.float64], frame: str) -> pin.SE3:
         fid = self.model.getFrameId(frame)
