@@ -45,7 +45,7 @@ def main() -> None:
     for i in range(args.steps):
         t0 = time.perf_counter()
         if i % TICK_STEPS == 0:
-            ref = ctl.reference(world.state())
+            ref = ctl.step(world.state())
         t1 = time.perf_counter()
         theta, dtheta = world.motor_state()
         tau = sea.command(ref, theta, dtheta)

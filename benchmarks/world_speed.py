@@ -47,7 +47,7 @@ def main() -> None:
         t0 = time.perf_counter()
         state = world.state()
         t1 = time.perf_counter()
-        tau = sea.command(controller.reference(state), state.theta, state.dtheta)
+        tau = sea.command(controller.step(state), state.theta, state.dtheta)
         t2 = time.perf_counter()
         q = model.configuration(state.base_position, state.base_quat_wxyz, state.q)
         model.contact_consistent_gravity(q)

@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from optobal.balance.trigger import first_arrival_time
-from optobal.model.reduction import GRAVITY
+from optobal.runs.units import GRAVITY_M_S2
 
 FloatArray = NDArray[np.float64]
 
@@ -160,7 +160,7 @@ def com_target(
     com_acceleration_mps2: float,
     polygon_extent_m: tuple[float, float],
     margin_m: float,
-    gravity_mps2: float = GRAVITY,
+    gravity_mps2: float = GRAVITY_M_S2,
 ) -> CoMTarget:
     """CoM target of eq. (14), ``x_CoM = x_CoP + z_CoM a_CoM / g``, clamped to the polygon.
 
@@ -216,7 +216,7 @@ def predict_impact(
     z_com_m: float,
     polygon_extent_m: tuple[float, float],
     margin_m: float,
-    gravity_mps2: float = GRAVITY,
+    gravity_mps2: float = GRAVITY_M_S2,
 ) -> ImpactPrediction:
     """Eq. (12) -> (13) -> elastic CoM velocity -> (14): the CoM target for a predicted impact.
 

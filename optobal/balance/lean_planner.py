@@ -26,8 +26,9 @@ from numpy.typing import NDArray
 from optobal.balance.config import SchemeConfig
 from optobal.balance.impact import predict_impact
 from optobal.control.base import ImpactGeometry, ObjectModel
-from optobal.model.reduction import GRAVITY, DoubleSupport, Posture
+from optobal.model.reduction import DoubleSupport, Posture
 from optobal.robots import coman
+from optobal.runs.units import GRAVITY_M_S2
 from optobal.sim.state import RobotState
 from perception.prediction import PlaneCrossing
 from perception.tracker import BallEstimate
@@ -63,7 +64,7 @@ def lipm_lean_fraction(t_s: float, distance_m: float, omega: float, push_m: floa
 def lean_error(state: RobotState, target_xy: NDArray[np.float64]) -> float:
     """max(|CoM - target|, |capture point - target|) on the ground [m]; the capture point
     x + v / omega, omega = sqrt(g / z_CoM) (LIPM), says where the CoM would come to rest."""
-    omega = math.sqrt(GRAVITY / max(float(state.com[2]), 1e-3))
+    omega = math.sqrt(GRAVITY_M_S2 / max(float(state.com[2]), 1e-3))
     com = state.com[:2]
     cp = com + state.com_velocity[:2] / omega
     return float(max(np.linalg.norm(com - target_xy), np.linalg.norm(cp - target_xy)))
@@ -75,7 +76,7 @@ class LeanPlanner:
     def __init__(self, config: SchemeConfig, ds: DoubleSupport) -> None:
         self.config = config
         self.ds = ds
-        self._omega = math.sqrt(GRAVITY / float(ds.home.com[2]))  # LIPM of the balanced CoM
+        self._omega = math.sqrt(GRAVITY_M_S2 / float(ds.home.com[2]))  # LIPM of the balanced CoM
         self.home_hold = self.hold(ds.home)
         self.home_hold.flags.writeable = False  # shared by every balanced reference
         self.target_xy: NDArray[np.float64] | None = None  # CoM target on the ground [m]

@@ -98,7 +98,7 @@ def measure_t_res(
         if started is None and state.time_s >= SETTLE_S:
             controller.force_lean(target, state)
             started = state.time_s
-        ref = controller.reference(state)
+        ref = controller.step(state)
         if started is not None and lean_error(state, target) <= supervisor.lean_reached_m:
             return state.time_s - started
         world.step(sea.command(ref, state.theta, state.dtheta))

@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from optobal.balance.scheme import OpticalImpedanceController
 from optobal.balance.supervisor import Mode
+from optobal.control.base import BallAwareController
 from optobal.experiments.calibration import TresTable
 from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES
 from optobal.experiments.metrics import COP_EDGE_FRACTION
@@ -39,7 +39,7 @@ EDGE_WORDS = {"away": "the heel", "toward": "the toes"}
 def scheme_summary(result: RunResult) -> dict | None:
     """Trigger, lean and gain schedule of a paper-003 scheme run (None for fixed gains)."""
     ctl = result.controller
-    if not isinstance(ctl, OpticalImpedanceController):
+    if not isinstance(ctl, BallAwareController):
         return None
     sup = ctl.supervisor
     impact = result.metrics.impact_time_s

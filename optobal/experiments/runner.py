@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from optobal.balance.scheme import ImpactGeometry, ObjectModel, OpticalImpedanceController
+from optobal.control.base import BallAwareController, ImpactGeometry, ObjectModel
 from optobal.control.episode import run_episode
 from optobal.control.sea import SEAController
 from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES, make_controller
@@ -125,7 +125,7 @@ class _ImpactEpisode:
         self.controller = make_controller(
             scenario.controller, scenario.scene_path, scenario.robot_stance
         )
-        self.ball_aware = isinstance(self.controller, OpticalImpedanceController)
+        self.ball_aware = isinstance(self.controller, BallAwareController)
         if self.ball_aware:
             g = world.pendulum
             self.controller.configure(
@@ -180,7 +180,7 @@ class _ImpactEpisode:
         if self.perception is not None and self.ball_aware:
             for estimate in self.perception.due(state.time_s):
                 self.controller.observe(state.time_s, estimate, state)
-        self.ref = self.controller.reference(state)
+        self.ref = self.controller.step(state)
 
     def record(self, i: int) -> None:
         state, rows, ball = self.state, self.rows, self.world.ball()

@@ -43,7 +43,7 @@ def standing_world(
 def control_step(world: World, controller: BalanceController, sea: SEAController) -> RobotState:
     """One 1 ms physics step under the controller; returns the state it acted on."""
     state = world.state()
-    world.step(sea.command(controller.reference(state), state.theta, state.dtheta))
+    world.step(sea.command(controller.step(state), state.theta, state.dtheta))
     return state
 
 

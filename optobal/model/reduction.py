@@ -26,8 +26,8 @@ from numpy.typing import NDArray
 from optobal.errors import ConfigError
 from optobal.model.pinocchio_model import RobotModel
 from optobal.robots import coman
+from optobal.runs.units import GRAVITY_M_S2
 
-GRAVITY = 9.81  # [m/s^2]
 #: Drives of the reduction in `double_support_selection` order, as SEA_JOINTS names.
 REDUCED_DRIVES = (
     "l_ankle_pitch",
@@ -136,7 +136,7 @@ class DoubleSupport:
         """U_g(q_r) = M g z_CoM with both feet fixed [J]."""
         return (
             self.mass
-            * GRAVITY
+            * GRAVITY_M_S2
             * float(self.model.com(self.configuration(self.reduced_links(q_r)))[2])
         )
 

@@ -18,7 +18,7 @@ from optobal.balance import (
     link_side_stiffness,
     predict_impact,
 )
-from optobal.model.reduction import GRAVITY
+from optobal.runs.units import GRAVITY_M_S2 as GRAVITY
 
 POLYGON = (-0.07, 0.13)  # heel and toe from the ankle along +x [m] (DESIGN.md)
 

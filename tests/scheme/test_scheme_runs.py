@@ -92,7 +92,9 @@ def test_vision_tracks_with_the_pendulum_filter_of_the_scenario_rod_by_default()
 
     scenario = Scenario.at_level("vision", "moderate", rod_length_m=0.8)
     world = World.pendulum_impact(scenario.pendulum, scenario.scene_path)
-    front = PerceptionFrontEnd(scenario, world, np.random.default_rng(0), camera=True)
+    front = PerceptionFrontEnd(
+        scenario, world, np.random.default_rng(0), np.random.default_rng(1), camera=True
+    )
     try:
         assert front.pipeline.config.estimator == "pendulum"
         assert front.pipeline.config.pendulum.rod_length_m == 0.8
