@@ -26,7 +26,7 @@ from pathlib import Path
 
 import mujoco
 
-from optobal.controllers.biped_force_distribution_stand import (
+from optobal.controllers.biped_force_distribution.stand import (
     BALL_MASS_KG,
     PAPER_ANGLE_BOUND_RAD,
     PAPER_COM_BOUND_M,

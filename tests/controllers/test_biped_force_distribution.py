@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from optobal.controllers import biped_force_distribution as bfd
+from optobal.controllers.biped_force_distribution import controller as bfd
 
 SCENE_DIR = Path(__file__).resolve().parents[2] / "scenes" / "biped_force_distribution"
 SCENE = SCENE_DIR / "scene.xml"

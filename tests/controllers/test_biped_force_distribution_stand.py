@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from optobal.cli import build_parser
-from optobal.controllers import biped_force_distribution as bfd
-from optobal.controllers import biped_force_distribution_stand as stand
+from optobal.controllers.biped_force_distribution import controller as bfd
+from optobal.controllers.biped_force_distribution import stand
 from optobal.errors import ConfigError
 from optobal.runs.identity import scenario_hash
 

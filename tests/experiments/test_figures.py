@@ -12,7 +12,7 @@ import pytest
 from figure_rows import tiny_rows, tiny_store
 from PIL import Image
 
-from optobal.controllers import biped_force_distribution_stand as stand
+from optobal.controllers.biped_force_distribution import stand
 from optobal.controllers.quadruped_decoupling import figures as trot_figures
 from optobal.controllers.quadruped_zmp3d.command import plot_run
 from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, run_experiment

@@ -59,7 +59,7 @@ from optobal.sim.scene import (
 )
 from optobal.viz.style import legend_outside, multi_panel_size, plt, save
 
-from . import biped_force_distribution as bfd
+from . import controller as bfd
 
 ROBOT = "biped_force_distribution"
 ROBOTS = (ROBOT,)

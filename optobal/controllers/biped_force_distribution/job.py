@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from optobal.controllers import biped_force_distribution_stand as stand
 from optobal.runs.job import Job
+
+from . import stand
 
 
 def complete(partial: dict) -> dict:
