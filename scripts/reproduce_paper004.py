@@ -26,16 +26,18 @@ from pathlib import Path
 
 import mujoco
 
-from optobal.controllers.biped_force_distribution.stand import (
-    BALL_MASS_KG,
+from optobal.controllers.biped_force_distribution.figures import plot_stand
+from optobal.controllers.biped_force_distribution.metrics import (
     PAPER_ANGLE_BOUND_RAD,
     PAPER_COM_BOUND_M,
     SETTLE_BAND_M,
-    StandConfig,
-    StandResult,
-    plot_stand,
-    run_stand,
 )
+from optobal.controllers.biped_force_distribution.scenario import StandConfig
+from optobal.controllers.biped_force_distribution.stand import StandResult, run_stand
+from optobal.robots import biped_force_distribution as facts
+from optobal.runs.units import GRAVITY_M_S2
+
+BALL_MASS_KG = facts.DEFAULT_BALL_MASS_KG
 
 REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "results_paper004.md"
@@ -43,6 +45,10 @@ FIG_DIR = REPO / "docs" / "figures" / "paper004"
 
 #: Paper sec. 4, Fig. 7: the front disturbance came at 5.0 s, the back one at 4.0 s, 8 s shown.
 PAPER_TIMES_S = {"front": 5.0, "back": 4.0, "side": 4.0}
+#: Where the paper's disturbances came from, as azimuths [deg]: front +x, back -x, side +y.
+AZIMUTH_DEG = {"front": 0.0, "back": 180.0, "side": 90.0}
+#: The bisection's two kinds: the scenario's disturbance and the field it varies.
+KIND_FIELDS = {"ball": ("ball", "drop_height_m"), "impulse": ("push", "push_impulse_n_s")}
 RUN_S = 8.0
 #: Bisection: onset and watch time of each trial [s]; a fall shows within ~1 s of the hit.
 TRIAL_ONSET_S = 0.5
@@ -67,23 +73,19 @@ def run_cases(duration_s: float) -> list[tuple[str, str, StandResult]]:
     def at(d: str) -> float:
         return min(PAPER_TIMES_S[d], duration_s / 2)
 
+    def case(kind: str, d: str, **more) -> StandConfig:
+        return StandConfig(disturbance=kind, azimuth_deg=AZIMUTH_DEG[d], onset_s=at(d),
+                           duration_s=duration_s, **more)  # fmt: skip
+
     cases = [
         ("quiet standing", "quiet.png", StandConfig(duration_s=duration_s)),
-        ("front impulse", "front_impulse.png",
-         StandConfig(disturbance="front", disturbance_time_s=at("front"), duration_s=duration_s)),
-        ("back impulse", "back_impulse.png",
-         StandConfig(disturbance="back", disturbance_time_s=at("back"), duration_s=duration_s)),
-        ("front ball", "front_ball.png",
-         StandConfig(disturbance="front", kind="ball", disturbance_time_s=at("front"),
-                     duration_s=duration_s)),
-        ("back ball", "back_ball.png",
-         StandConfig(disturbance="back", kind="ball", disturbance_time_s=at("back"),
-                     duration_s=duration_s)),
-        ("side impulse", "side_impulse.png",
-         StandConfig(disturbance="side", disturbance_time_s=at("side"), duration_s=duration_s)),
+        ("front impulse", "front_impulse.png", case("push", "front")),
+        ("back impulse", "back_impulse.png", case("push", "back")),
+        ("front ball", "front_ball.png", case("ball", "front")),
+        ("back ball", "back_ball.png", case("ball", "back")),
+        ("side impulse", "side_impulse.png", case("push", "side")),
         ("front impulse, no foot force control", "",
-         StandConfig(controller="force-distribution-no-admittance", disturbance="front",
-                     disturbance_time_s=at("front"), duration_s=duration_s)),
+         case("push", "front", controller="force-distribution-no-admittance")),
     ]  # fmt: skip
     out = []
     for name, fig, config in cases:
@@ -173,10 +175,12 @@ def _limit(
 ) -> tuple[float, float, int]:
     """One bisection: the largest ``kind`` magnitude from ``direction`` that passes."""
 
+    disturbance, field = KIND_FIELDS[kind]
+
     def make(value: float, seed: int) -> StandConfig:
         return StandConfig(
-            disturbance=direction, kind=kind, magnitude=value, seed=seed,
-            disturbance_time_s=TRIAL_ONSET_S, duration_s=TRIAL_S,
+            disturbance=disturbance, azimuth_deg=AZIMUTH_DEG[direction], seed=seed,
+            onset_s=TRIAL_ONSET_S, duration_s=TRIAL_S, **{field: value},
         )  # fmt: skip
 
     t0 = time.perf_counter()
@@ -219,12 +223,12 @@ def write_doc(
         "",
         "Fujimoto and Kawamura, AMC 1998 (`shared/seeds/004_*.txt`). Robot "
         "`scenes/biped_force_distribution/`, controller "
-        "`optobal/controllers/biped_force_distribution.py` (notes: "
+        "`optobal/controllers/biped_force_distribution/controller.py` (notes: "
         "`docs/controllers/biped_force_distribution.md`), scenario "
-        "`optobal/controllers/biped_force_distribution_stand.py`. Written by "
+        "`optobal/controllers/biped_force_distribution/scenario.py`. Written by "
         "`python scripts/reproduce_paper004.py` (MuJoCo "
         f"{mujoco.__version__}, Python {platform.python_version()}); each run also "
-        "`run_experiment.py stand --robot biped_force_distribution --disturbance ...`.",
+        "`run_experiment.py stand --disturbance push|ball --azimuth DEG ...`.",
         "",
         f"All runs: {duration:g} s from the `home` keyframe with seeded joint noise "
         "(seed 0, 2 mrad std on the leg joints), 1 kHz control. Impulses: "
@@ -282,11 +286,11 @@ def write_doc(
     ]
     for (criterion, direction, kind), (lo, hi, steps) in limits.items():
         if kind == "ball":
-            speed = math.sqrt(2 * 9.81 * lo)
+            speed = math.sqrt(2 * GRAVITY_M_S2 * lo)
             extra = f"{speed:.2f} m/s, ball momentum {BALL_MASS_KG * speed:.2f} N s"
             unit = "m drop"
         else:
-            extra = f"{lo / 21.446:.3f} m/s CoM speed change"
+            extra = f"{lo / facts.TOTAL_MASS_KG:.3f} m/s CoM speed change"
             unit = "N s"
         hi_txt = "none up to the bracket" if math.isinf(hi) else f"{hi:.3f} {unit}"
         lines.append(

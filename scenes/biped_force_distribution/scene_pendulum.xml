@@ -1,11 +1,12 @@
 <!-- The biped of paper 004 on a flat floor with the humanoid scene's pendulum ball
      (1.0 m rod, 0.1 m ball; DESIGN.md "The pendulum"). The pivot is a mocap body parked
-     far away. The experiment (optobal/controllers/biped_force_distribution_stand.py)
-     scales the ball's mass to the robot (6 kg x 21.446 / 31.2 = 4.12 kg), sets the swing
-     plane, and at the disturbance time moves the pivot so that the ball hangs at the
-     bottom of its swing at the robot's CoM height, just touching the robot (found by a ray
-     cast against its collision geoms, as optobal/sim/scene.py does for the humanoid),
-     moving toward it at sqrt(2 g dh). -->
+     far away. No mass here: the ball's mass is always the scenario's (ball_mass_kg,
+     default the humanoid's 6 kg scaled to this robot, 6 x 21.446 / 31.2 = 4.124 kg);
+     the run (optobal/controllers/biped_force_distribution/world.py) writes it, the
+     ball's radius, the rod length and the swing plane into the spec, and at the onset
+     moves the pivot so that the ball hangs at the bottom of its swing at the robot's CoM
+     height, just touching the robot (found by a ray cast against its collision geoms,
+     as optobal/sim/scene.py does for the humanoid), moving toward it at sqrt(2 g dh). -->
 <mujoco model="biped_force_distribution_pendulum">
   <include file="robot.xml"/>
 
@@ -23,7 +24,7 @@
              geoms (contype 1) and nothing else. -->
         <geom name="pendulum_rod" type="capsule" fromto="0 0 0 0 0 -0.9" size="0.005"
               contype="0" conaffinity="0" mass="0.001" rgba="0.3 0.3 0.3 1"/>
-        <geom name="ball" type="sphere" pos="0 0 -1.0" size="0.1" mass="4.124"
+        <geom name="ball" type="sphere" pos="0 0 -1.0" size="0.1"
               contype="0" conaffinity="1" condim="3" friction="0.5 0.005 0.0001"
               solref="0.005 1" rgba="0.9 0.35 0.08 1"/>
         <site name="ball_center" pos="0 0 -1.0" size="0.01"/>

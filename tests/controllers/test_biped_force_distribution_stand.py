@@ -2,17 +2,26 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import mujoco
 import numpy as np
 import pytest
 
-from optobal.cli import build_parser
-from optobal.controllers.biped_force_distribution import controller as bfd
-from optobal.controllers.biped_force_distribution import stand
+from optobal.cli import build_parser, main
+from optobal.controllers.biped_force_distribution import command, metrics, params, world
+from optobal.controllers.biped_force_distribution.controller import CONTROLLERS
+from optobal.controllers.biped_force_distribution.scenario import (
+    DEFAULT_DROP_HEIGHT_M,
+    DEFAULT_IMPULSE_N_S,
+    StandConfig,
+)
+from optobal.controllers.biped_force_distribution.stand import StandResult, run_job, run_stand
 from optobal.errors import ConfigError
+from optobal.robots import biped_force_distribution as facts
 from optobal.runs.identity import scenario_hash
+from optobal.sim.scene import ball_mass_scaled_to
 
 SUMMARY_KEYS = {
     "robot", "controller", "scenario", "scenario_hash", "outcome", "reason", "metrics",
@@ -21,15 +30,14 @@ SUMMARY_KEYS = {
 
 
 @pytest.fixture(scope="module")
-def front_push() -> stand.StandResult:
-    """The default front impulse (2.5 N s) at 0.5 s, watched for 2 s."""
-    config = stand.StandConfig(disturbance="front", disturbance_time_s=0.5, duration_s=2.0)
-    return stand.run_stand(config)
+def front_push() -> StandResult:
+    """The default push (2.5 N s) from the front at 0.5 s, watched for 2 s."""
+    return run_stand(StandConfig(disturbance="push", onset_s=0.5, duration_s=2.0))
 
 
-def _short(seed: int) -> stand.StandResult:
-    return stand.run_stand(
-        stand.StandConfig(disturbance="back", disturbance_time_s=0.1, duration_s=0.4, seed=seed)
+def _short(seed: int) -> StandResult:
+    return run_stand(
+        StandConfig(disturbance="push", azimuth_deg=180.0, onset_s=0.1, duration_s=0.4, seed=seed)
     )
 
 
@@ -37,81 +45,100 @@ def _short(seed: int) -> stand.StandResult:
 
 
 def test_an_unknown_disturbance_is_rejected_with_the_allowed_names():
-    with pytest.raises(ConfigError, match=r"disturbance='left'.*none, front, back, side"):
-        stand.StandConfig(disturbance="left")
+    with pytest.raises(ConfigError, match=r"disturbance='front'.*none, push, ball"):
+        StandConfig(disturbance="front")
 
 
-def test_an_unknown_kind_is_rejected_with_the_allowed_names():
-    with pytest.raises(ValueError, match=r"kind='hammer'.*impulse, ball"):
-        stand.StandConfig(disturbance="front", kind="hammer")
+def test_a_push_takes_an_impulse_or_a_force_but_not_both():
+    with pytest.raises(ConfigError, match=r"push_impulse_n_s.*exactly one"):
+        StandConfig(disturbance="push", push_impulse_n_s=1.0, push_force_n=10.0)
+    assert StandConfig(disturbance="push", push_force_n=10.0).push_force_profile_n == 10.0
+
+
+def test_the_ball_is_not_released_so_it_cannot_jitter():
+    with pytest.raises(ConfigError, match="release_jitter"):
+        StandConfig(disturbance="ball", release_jitter=True)
 
 
 @pytest.mark.parametrize(
     ("field", "value"),
     [
-        ("magnitude", -1.0),
+        ("push_impulse_n_s", -1.0),
         ("duration_s", 0.0),
         ("push_duration_s", 0.0),
+        ("push_duration_s", 2.0),
         ("seed", -1),
         ("joint_noise_rad", 0.1),
         ("ball_mass_kg", 0.0),
+        ("drop_height_m", -0.1),
+        ("azimuth_deg", math.inf),
         ("controller", "mpc"),
+        ("robot", "coman"),
     ],
 )
 def test_out_of_range_values_are_rejected_with_their_name(field, value):
     with pytest.raises(ConfigError, match=field):
-        stand.StandConfig(disturbance="front", **{field: value})
+        StandConfig(disturbance="push", **{field: value})
 
 
 def test_a_ball_dropped_from_above_its_pivot_is_rejected():
-    with pytest.raises(ConfigError, match=r"magnitude=1.5.*rod length"):
-        stand.StandConfig(disturbance="front", kind="ball", magnitude=1.5)
+    with pytest.raises(ConfigError, match=r"drop_height_m=1.5.*rod length"):
+        StandConfig(disturbance="ball", drop_height_m=1.5)
 
 
 def test_a_disturbance_after_the_end_of_the_run_is_rejected():
-    with pytest.raises(ConfigError, match="disturbance_time_s"):
-        stand.StandConfig(disturbance="back", disturbance_time_s=9.0, duration_s=8.0)
+    with pytest.raises(ConfigError, match="onset_s"):
+        StandConfig(disturbance="push", onset_s=9.0, duration_s=8.0)
+    StandConfig(onset_s=9.0, duration_s=8.0)  # quiet standing: no onset to come
 
 
 def test_non_positive_distribution_weights_are_rejected_by_name():
-    weights = list(bfd.TABLE1_WEIGHTS)
+    weights = list(params.TABLE1_WEIGHTS)
     weights[4] = 0.0
-    with pytest.raises(ValueError, match="w5"):
-        bfd.ForceDistributionParams(weights=tuple(weights))
+    with pytest.raises(ConfigError, match="w5"):
+        params.ForceDistributionParams(weights=tuple(weights))
 
 
 def test_defaults_resolve_per_kind_and_the_hash_is_the_jobs_hash():
-    impulse = stand.StandConfig(disturbance="front")
-    ball = stand.StandConfig(disturbance="front", kind="ball")
-    assert impulse.magnitude == stand.DEFAULT_IMPULSE_N_S
-    assert ball.magnitude == stand.DEFAULT_DROP_HEIGHT_M
-    assert stand.StandConfig().magnitude == 0.0
-    assert impulse.hash() == scenario_hash(impulse.to_dict())
-    assert impulse.hash() != ball.hash()
-    assert stand.StandConfig(disturbance="front").hash() == impulse.hash()
+    push = StandConfig(disturbance="push")
+    ball = StandConfig(disturbance="ball")
+    assert push.push_impulse_n_s == DEFAULT_IMPULSE_N_S and push.push_force_n is None
+    assert ball.drop_height_m == DEFAULT_DROP_HEIGHT_M and ball.push_impulse_n_s is None
+    assert StandConfig().disturbance == "none"
+    assert push.hash() == scenario_hash(push.to_dict())
+    assert push.hash() != ball.hash()
+    assert StandConfig(disturbance="push", push_impulse_n_s=2.5).hash() == push.hash()
+    assert StandConfig(duration_s=2).to_dict()["duration_s"] == 2.0  # a float, same hash
 
 
 def test_ball_mass_is_the_humanoids_six_kilograms_scaled_to_body_mass():
-    assert stand.BALL_MASS_KG == pytest.approx(6.0 * 21.446 / 31.2)
+    assert StandConfig().ball_mass_kg == ball_mass_scaled_to(facts.TOTAL_MASS_KG)
+    assert StandConfig().ball_mass_kg == pytest.approx(6.0 * 21.446 / 31.2)
 
 
-def test_scenario_from_dict_completes_a_partial_dict_and_refuses_unknown_keys():
-    full = stand.scenario_from_dict({"disturbance": "side", "seed": "3", "magnitude": "1.5"})
-    assert full["seed"] == 3 and full["magnitude"] == 1.5
-    assert set(full) == set(stand.PARAMETERS)
-    assert stand.scenario_from_dict(full) == full
+def test_azimuths_name_the_papers_front_back_and_side_exactly():
+    for azimuth, direction in ((0.0, [1, 0, 0]), (180.0, [-1, 0, 0]), (90.0, [0, 1, 0])):
+        assert StandConfig(azimuth_deg=azimuth).source_direction.tolist() == direction
+
+
+def test_from_dict_coerces_text_completes_a_partial_dict_and_refuses_unknown_keys():
+    values = {"disturbance": "push", "seed": "3", "push_impulse_n_s": "1.5", "azimuth_deg": "90"}
+    full = StandConfig.from_dict(values, coerce=True).to_dict()
+    assert full["seed"] == 3 and full["push_impulse_n_s"] == 1.5 and full["azimuth_deg"] == 90.0
+    assert set(full) == set(StandConfig.defaults())
+    assert StandConfig.from_dict(full).to_dict() == full
     with pytest.raises(ConfigError, match="level"):
-        stand.scenario_from_dict({"level": "low"})
+        StandConfig.from_dict({"level": "low"})
 
 
 # ---- pure metrics and geometry ----------------------------------------------------------
 
 
 def test_zmp_samples_off_the_ground_or_outside_count_as_outside():
-    domain = stand.support_rectangle(0.09, 0.05, 0.105)
+    domain = metrics.support_rectangle(0.09, 0.05, 0.105)
     np.testing.assert_allclose(domain, [[-0.09, 0.09], [-0.155, 0.155]])
     zmp = np.array([[0.0, 0.0], [0.045, 0.0], [np.nan, np.nan], [0.1, 0.0]])
-    m = stand.zmp_metrics(zmp, domain)
+    m = metrics.zmp_metrics(zmp, domain)
     assert m["zmp_inside_fraction"] == 0.5
     assert m["zmp_peak_x_m"] == pytest.approx(0.1)
     assert m["zmp_peak_excursion_fraction"] == pytest.approx(0.1 / 0.09)
@@ -120,22 +147,30 @@ def test_zmp_samples_off_the_ground_or_outside_count_as_outside():
 def test_settling_time_is_when_the_error_last_leaves_the_band():
     t = np.arange(10) * 0.1
     err = np.array([0, 0, 0.01, 0.02, 0.01, 0.004, 0.002, 0.001, 0, 0])
-    assert stand.settling_time(t, err, 0.2, 0.003) == pytest.approx(0.4)
-    assert stand.settling_time(t, np.zeros(10), 0.2, 0.003) == 0.0
-    assert math.isnan(stand.settling_time(t, np.full(10, 0.01), 0.2, 0.003))
+    assert metrics.settling_time(t, err, 0.2, 0.003) == pytest.approx(0.4)
+    assert metrics.settling_time(t, np.zeros(10), 0.2, 0.003) == 0.0
+    assert math.isnan(metrics.settling_time(t, np.full(10, 0.01), 0.2, 0.003))
 
 
 def test_the_strike_point_is_on_the_trunk_front_face_at_com_height():
-    model = mujoco.MjModel.from_xml_path(str(stand.SCENE_XML))
+    model = mujoco.MjModel.from_xml_path(str(facts.SCENE_XML))
     data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(bfd.HOME_KEY).id)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(facts.HOME_KEY).id)
     mujoco.mj_forward(model, data)
-    trunk = model.body(bfd.TRUNK_BODY).id
+    trunk = model.body(facts.TRUNK_BODY).id
     com = data.subtree_com[trunk].copy()
-    body, point = stand.strike_point(model, data, com, np.array([1.0, 0.0, 0.0]))
+    body, point = world.strike_point(model, data, com, np.array([1.0, 0.0, 0.0]))
     assert body == trunk
     assert point[0] == pytest.approx(data.xpos[trunk, 0] + 0.075, abs=1e-6)  # box half-depth
     assert point[1:] == pytest.approx(com[1:], abs=1e-9)
+
+
+def test_the_pendulum_model_takes_the_scenarios_ball_and_rod():
+    config = StandConfig(disturbance="ball", ball_mass_kg=3.0, ball_radius_m=0.08, rod_length_m=0.8)
+    model = world.load_model(config)
+    ball = model.geom("ball")
+    assert model.body_mass[ball.bodyid[0]] == pytest.approx(3.0 + 0.001)  # ball + rod
+    assert ball.size[0] == pytest.approx(0.08) and ball.pos[2] == pytest.approx(-0.8)
 
 
 # ---- runs -------------------------------------------------------------------------------
@@ -149,12 +184,12 @@ def test_same_seed_gives_an_identical_run_and_another_seed_a_different_start():
     assert not np.array_equal(a.trace["com_error_m"], c.trace["com_error_m"])
 
 
-def test_a_front_impulse_of_the_default_size_is_survived_within_the_papers_bounds(front_push):
+def test_a_front_push_of_the_default_size_is_survived_within_the_papers_bounds(front_push):
     m = front_push.metrics
     assert front_push.outcome == "survived"
-    assert m["delivered_impulse_n_s"] == pytest.approx(stand.DEFAULT_IMPULSE_N_S)
-    assert 0.003 < m["com_error_max_x_m"] < stand.PAPER_COM_BOUND_M  # felt, and bounded
-    assert m["angle_error_max_rad"] < stand.PAPER_ANGLE_BOUND_RAD
+    assert m["delivered_impulse_n_s"] == pytest.approx(DEFAULT_IMPULSE_N_S)
+    assert 0.003 < m["com_error_max_x_m"] < metrics.PAPER_COM_BOUND_M  # felt, and bounded
+    assert m["angle_error_max_rad"] < metrics.PAPER_ANGLE_BOUND_RAD
     assert m["zmp_inside_fraction"] == 1.0
     # pushed from the front, the CoM goes back (-x) before it comes back
     assert front_push.trace["com_error_m"][:, 0].min() < -0.003
@@ -163,19 +198,26 @@ def test_a_front_impulse_of_the_default_size_is_survived_within_the_papers_bound
 def test_the_summary_has_the_runners_shape(front_push):
     s = front_push.summary()
     assert set(s) == SUMMARY_KEYS
-    assert s["robot"] == stand.ROBOT and s["controller"] in stand.CONTROLLERS
+    assert s["robot"] == facts.ROBOT and s["controller"] in CONTROLLERS
     assert s["outcome"] in ("survived", "fell", "diverged") and isinstance(s["reason"], str)
-    assert all(isinstance(v, (str, int, float, bool)) for v in s["scenario"].values())
+    assert all(isinstance(v, (str, int, float, bool, type(None))) for v in s["scenario"].values())
     assert s["scenario_hash"] == scenario_hash(s["scenario"])
     assert s["metrics"] and all(type(v) is float for v in s["metrics"].values())
     assert s["sim_time_s"] == pytest.approx(2.0) and s["wall_time_s"] > 0.0
 
 
-def test_the_ball_arrives_at_the_pendulum_speed_and_hands_over_about_its_momentum():
-    config = stand.StandConfig(
-        disturbance="front", kind="ball", magnitude=0.05, disturbance_time_s=0.1, duration_s=0.4
+def test_a_hard_push_fells_it_and_the_run_goes_on_a_while_after_the_fall():
+    result = run_stand(
+        StandConfig(disturbance="push", push_impulse_n_s=15.0, onset_s=0.2, duration_s=2.0)
     )
-    result = stand.run_stand(config)
+    assert result.outcome == "fell" and "foot tipped" in result.reason
+    assert result.trace["time_s"][-1] == pytest.approx(result.outcome_time_s + 0.2 - 0.001)
+    assert result.sim_time_s < 2.0
+
+
+def test_the_ball_arrives_at_the_pendulum_speed_and_hands_over_about_its_momentum():
+    config = StandConfig(disturbance="ball", drop_height_m=0.05, onset_s=0.1, duration_s=0.4)
+    result = run_stand(config)
     speed = math.sqrt(2 * 9.81 * 0.05)
     momentum = config.ball_mass_kg * speed
     reduced = config.ball_mass_kg * 21.446 / (config.ball_mass_kg + 21.446)
@@ -188,14 +230,39 @@ def test_the_ball_arrives_at_the_pendulum_speed_and_hands_over_about_its_momentu
 
 
 def test_run_job_returns_the_summary_of_the_completed_scenario():
-    s = stand.run_job({"duration_s": 0.05})
+    s = run_job(StandConfig(duration_s=0.05).to_dict())
     assert set(s) == SUMMARY_KEYS
-    assert s["scenario"] == stand.scenario_from_dict({"duration_s": 0.05})
+    assert s["scenario"] == StandConfig.from_dict({"duration_s": 0.05}).to_dict()
 
 
-def test_the_command_line_offers_stand_for_this_robot_and_refuses_unknown_disturbances():
+# ---- the command ------------------------------------------------------------------------
+
+
+def test_the_command_line_offers_stand_for_this_robot():
     parser = build_parser()
-    args = parser.parse_args(["stand", "--robot", stand.ROBOT, "--disturbance", "back"])
-    assert args.func is stand.cmd_stand and args.disturbance == "back"
+    args = parser.parse_args(["stand", "--robot", facts.ROBOT, "--disturbance", "push"])
+    assert args.func is command.cmd_stand and args.disturbance == "push"
+    assert args.joint_noise is None  # every default is the scenario's
     with pytest.raises(SystemExit):
-        parser.parse_args(["stand", "--disturbance", "left"])
+        parser.parse_args(["stand", "--robot", "coman"])
+
+
+def test_stand_writes_its_result_and_refuses_to_overwrite_it_without_force(tmp_path, capsys):
+    out = tmp_path / "run"
+    argv = ["stand", "--disturbance", "push", "--azimuth", "90", "--onset", "0.05",
+            "--duration", "0.15", "--joint-noise", "0", "--out", str(out), "--json"]  # fmt: skip
+    assert main(argv) == 0
+    printed = json.loads(capsys.readouterr().out)
+    saved = json.loads((out / "result.json").read_text())
+    assert saved == printed and (out / "stand.png").is_file()
+    assert saved["scenario"]["azimuth_deg"] == 90.0 and saved["scenario"]["joint_noise_rad"] == 0.0
+    assert main(argv) == 2  # result.json exists
+    assert "--force" in capsys.readouterr().err
+    assert main([*argv, "--force"]) == 0
+
+
+def test_stand_refuses_an_unknown_disturbance_by_name_and_leaves_no_folder(tmp_path, capsys):
+    out = tmp_path / "never"
+    assert main(["stand", "--disturbance", "left", "--out", str(out)]) == 2
+    assert "disturbance='left'" in capsys.readouterr().err
+    assert not out.exists()

@@ -12,7 +12,7 @@ import pytest
 from figure_rows import tiny_rows, tiny_store
 from PIL import Image
 
-from optobal.controllers.biped_force_distribution import stand
+from optobal.controllers.biped_force_distribution import figures as stand_figures
 from optobal.controllers.quadruped_decoupling import figures as trot_figures
 from optobal.controllers.quadruped_zmp3d.command import plot_run
 from optobal.controllers.quadruped_zmp3d.experiment import TrotConfig, run_experiment
@@ -118,11 +118,11 @@ def test_the_stand_figure_is_readable_without_zooming(tmp_path):
     result = SimpleNamespace(
         trace={"time_s": t, "com_error_m": wave, "angle_error_rad": wave,
                "zmp_measured_m": wave, "zmp_command_m": wave, "com_support_m": wave},
-        config=SimpleNamespace(disturbance="front", disturbance_time_s=1.0),
+        config=SimpleNamespace(disturbed=True, onset_s=1.0),
         support_domain_m=np.array([[-0.05, 0.1], [-0.1, 0.1]]),
         outcome="survived",
     )
-    _check_png(stand.plot_stand(result, tmp_path / "stand.png", title="stand"), 1200)
+    _check_png(stand_figures.plot_stand(result, tmp_path / "stand.png", title="stand"), 1200)
 
 
 def test_labels_carry_units_and_controllers_keep_distinct_markers():

@@ -2,22 +2,20 @@
 
 from __future__ import annotations
 
+from optobal.robots import biped_force_distribution as facts
 from optobal.runs.job import Job
 
-from . import stand
-
-
-def complete(partial: dict) -> dict:
-    return stand.scenario_from_dict(dict(partial))
-
+from .command import HEADLINE_METRIC, add_commands
+from .controller import CONTROLLERS
+from .scenario import StandConfig
+from .stand import run_job
 
 JOB = Job(
-    robot="biped_force_distribution",
-    config=stand.StandConfig,
-    run=stand.run_job,
-    controllers=stand.CONTROLLERS,
-    headline_metric="com_error_max_m",
-    complete=complete,
-    add_commands=stand.add_stand_parser,
+    robot=facts.ROBOT,
+    config=StandConfig,
+    run=run_job,
+    controllers=CONTROLLERS,
+    headline_metric=HEADLINE_METRIC,
+    add_commands=add_commands,
     about="21 kg position-controlled biped, paper 004's optimal force distribution",
 )
