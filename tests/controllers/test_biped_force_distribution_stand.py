@@ -229,6 +229,21 @@ def test_the_ball_arrives_at_the_pendulum_speed_and_hands_over_about_its_momentu
     assert force[:, 0].min() < -100.0 and force[:, 0].max() <= 1e-9  # pushes toward -x only
 
 
+def test_the_balls_force_is_the_solved_contact_force_whatever_ran_before():
+    """Read after mj_step2, the ball's force is this step's solution: it does not depend on
+    what earlier runs left in MuJoCo's memory (read before mj_step2 it did)."""
+    config = StandConfig(disturbance="ball", drop_height_m=0.3, onset_s=0.05, duration_s=0.1)
+    first = run_stand(config)
+    run_stand(
+        StandConfig(disturbance="ball", azimuth_deg=90.0, drop_height_m=0.6, onset_s=0.05,
+                    duration_s=0.1)
+    )  # fmt: skip
+    again = run_stand(config)
+    force = first.trace["disturbance_force_n"]
+    np.testing.assert_array_equal(force, again.trace["disturbance_force_n"])
+    assert np.linalg.norm(force, axis=1).max() < 2000.0  # no stray constraint forces
+
+
 def test_run_job_returns_the_summary_of_the_completed_scenario():
     s = run_job(StandConfig(duration_s=0.05).to_dict())
     assert set(s) == SUMMARY_KEYS

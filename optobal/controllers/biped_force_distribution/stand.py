@@ -13,10 +13,12 @@ controller's step), ``record(i)``, ``verdict(i)``, ``actuate(i)`` (``data.ctrl``
 ``physics()``. MuJoCo's step is split: the controller reads the positions and forces of
 ``mj_step1`` (its force/torque sensors one step old, like a sampled sensor), so
 ``physics()`` finishes the step with ``mj_step2`` and begins the next with ``mj_step1``
-(once before the loop for step 0). The state is judged right after ``mj_step2`` (as this
-robot always did: trunk and sole poses of the step's positions, warnings and finiteness
-after the integration), and ``verdict(i + 1)`` hands that judgment to the loop; after a
-divergence no hook acts any more, so nothing runs on a diverged state.
+(once before the loop for step 0). The disturbance's force of step i joins record(i)'s
+row in ``physics()``: the ball's contact force is only solved in ``mj_step2``. The state
+is judged right after ``mj_step2`` (as this robot always did: trunk and sole poses of
+the step's positions, warnings and finiteness after the integration), and
+``verdict(i + 1)`` hands that judgment to the loop; after a divergence no hook acts any
+more, so nothing runs on a diverged state.
 """
 
 from __future__ import annotations
@@ -144,7 +146,6 @@ class _StandRun:
         rows["zmp_command_m"].append(tl.zmp_command_m)
         rows["zmp_measured_m"].append(tl.zmp_measured_m)
         rows["torque_n_m"].append(self.command.copy())
-        rows["disturbance_force_n"].append(self.disturb.applied)
         rows["trunk_drop_m"].append(self.z0 - float(data.xpos[self.trunk, 2]))
         rows["foot_tilt_rad"].append(max(_tilt(data.site_xmat[s]) for s in self.soles))
 
@@ -159,6 +160,8 @@ class _StandRun:
         if self.halted:
             return
         mujoco.mj_step2(self.model, self.data)
+        self.disturb.measure()  # the disturbance's force during the step (record's row)
+        self.rows["disturbance_force_n"].append(self.disturb.applied)
         if self.judged is None:
             self.judged = self.judge()
         if not self.halted:

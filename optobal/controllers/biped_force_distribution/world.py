@@ -60,8 +60,14 @@ def strike_point(
 
 class StandDisturbance:
     """The scenario's disturbance, one call per physics step (`__call__(i)`), between
-    ``mj_step1`` and the controller; ``applied`` is its force on the robot this step,
-    world frame [N] (zero for none)."""
+    ``mj_step1`` and the controller, and `measure()` after ``mj_step2``; ``applied`` is
+    then its force on the robot during this step, world frame [N] (zero for none).
+
+    A push's force is the one it sets. The ball's is its contact force, which MuJoCo
+    solves in ``mj_step2``: read between ``mj_step1`` and ``mj_step2`` it would be the
+    previous step's solution laid over this step's contacts, and at the first contact
+    step memory no solution has written yet.
+    """
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: StandConfig) -> None:
         self.model, self.data, self.config = model, data, config
@@ -126,5 +132,9 @@ class StandDisturbance:
         elif k >= self.withdraw_steps and not ball.withdrawn:
             ball.withdraw(data)
             mujoco.mj_forward(model, data)
-        if ball.placed and not ball.withdrawn:
-            self.applied = ball.force_on_robot(model, data)
+
+    def measure(self) -> None:
+        """After ``mj_step2``: the ball's contact force on the robot during this step."""
+        ball = self.ball
+        if ball is not None and ball.placed and not ball.withdrawn:
+            self.applied = ball.force_on_robot(self.model, self.data)
