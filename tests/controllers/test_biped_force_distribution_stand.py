@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from optobal.cli import build_parser, main
-from optobal.controllers.biped_force_distribution import command, metrics, params, world
+from optobal.controllers.biped_force_distribution import command, metrics, params, stand, world
 from optobal.controllers.biped_force_distribution.controller import CONTROLLERS
 from optobal.controllers.biped_force_distribution.scenario import (
     DEFAULT_DROP_HEIGHT_M,
@@ -213,6 +213,24 @@ def test_a_hard_push_fells_it_and_the_run_goes_on_a_while_after_the_fall():
     assert result.outcome == "fell" and "foot tipped" in result.reason
     assert result.trace["time_s"][-1] == pytest.approx(result.outcome_time_s + 0.2 - 0.001)
     assert result.sim_time_s < 2.0
+
+
+def test_after_a_diverged_step_no_hook_acts_any_more():
+    run = stand._StandRun(StandConfig(duration_s=0.05))
+    mujoco.mj_step1(run.model, run.data)
+    run.tick(0)
+    run.record(0)
+    run.actuate(0)
+    run.data.qvel[0] = np.nan
+    run.physics()
+    assert run.judged is not None and run.judged.outcome == "diverged" and run.halted
+    assert run.verdict(1) is run.judged
+    time_s, rows = run.data.time, len(run.rows["time_s"])
+    for hook in (run.disturbance, run.tick, run.record, run.actuate):
+        hook(1)
+    run.physics()
+    assert run.data.time == time_s and len(run.rows["time_s"]) == rows == 1
+    assert len(run.rows["disturbance_force_n"]) == rows
 
 
 def test_the_ball_arrives_at_the_pendulum_speed_and_hands_over_about_its_momentum():
