@@ -1,8 +1,11 @@
-<!-- Cross-robot disturbance: a ball pendulum (DESIGN.md "The pendulum") scaled to this
-     robot. Ball 17.2 kg = the COMAN default 6 kg x 89.6 / 31.2 (same ball-to-body mass
-     ratio), radius 0.15 m, rod 1.0 m. At the bottom of its swing the ball centre is at the
-     standing CoM height (0.95 m) and touches the front of the upper body cover (x = 0.15 m).
-     The release angle is set in code from the drop height. -->
+<!-- Cross-robot disturbance: a ball pendulum (DESIGN.md "The pendulum"). The ball's mass
+     is not here: it is a scenario value, set when the scene is loaded, with the ball's
+     radius, the rod's length and the direction the ball comes from
+     (optobal/controllers/biped_efsm/world.py, via MjSpec). The geometry below is the
+     default (ball from the front, radius 0.15 m, rod 1.0 m): at the bottom of its swing
+     the ball centre is at the standing CoM height (0.95 m) and touches the front of the
+     upper body cover (x = 0.15 m). The release angle is set in code from the drop
+     height. The rod's 0.1 kg is part of the scene. -->
 <mujoco model="biped_efsm_pendulum">
   <include file="robot.xml"/>
 
@@ -19,7 +22,7 @@
         <joint name="pendulum_hinge" type="hinge" axis="0 1 0" damping="0"/>
         <geom name="pendulum_rod" type="capsule" fromto="0 0 0 0 0 -0.85" size="0.008" mass="0.1"
               contype="0" conaffinity="0" rgba="0.3 0.3 0.3 1"/>
-        <geom name="ball" type="sphere" pos="0 0 -1.0" size="0.15" mass="17.2" rgba="0.9 0.35 0.08 1"
+        <geom name="ball" type="sphere" pos="0 0 -1.0" size="0.15" rgba="0.9 0.35 0.08 1"
               contype="1" conaffinity="1" condim="3" friction="0.5 0.005 0.0001" solref="0.005 1"/>
         <site name="ball_center" pos="0 0 -1.0" size="0.01"/>
       </body>

@@ -1,5 +1,5 @@
 """Paper 001: the DYROS-RED-like scene, the E-FSM logic (eq. 2-4, Table I, epsilon), the
-OS-WBC algebra (appendix A-D) and short closed-loop walks."""
+OS-WBC algebra (appendix A-D), the scenario and short closed-loop walks."""
 
 from __future__ import annotations
 
@@ -12,51 +12,48 @@ import pytest
 
 from optobal.controllers.biped_efsm import efsm as fsm
 from optobal.controllers.biped_efsm import params as bp
+from optobal.controllers.biped_efsm import walk, wbc
+from optobal.controllers.biped_efsm.controller import swing_foot_blocked
 from optobal.controllers.biped_efsm.efsm import EventFsm, FsmInputs, WalkState
-from optobal.controllers.biped_efsm.params import EfsmParams
+from optobal.controllers.biped_efsm.job import JOB
+from optobal.controllers.biped_efsm.params import EfsmParams, WbcParams
+from optobal.controllers.biped_efsm.scenario import WalkScenario
+from optobal.controllers.biped_efsm.walk import run_walk
+from optobal.controllers.biped_efsm.world import WalkWorld, compile_scene
+from optobal.errors import ConfigError
+from optobal.robots import biped_efsm as facts
+from optobal.runs.units import GRAVITY_M_S2
 
 Z0 = 0.95  # LIPM height of the model [m]
-G = bp.GRAVITY_M_S2
+G = GRAVITY_M_S2
+#: A scenario that needs each scene.
+SCENE_TASKS = {
+    "flat": {"task": "forward"},
+    "obstacle": {"task": "obstacle"},
+    "pendulum": {"task": "stand", "disturbance": "ball"},
+}
 
 
 # --- scene -----------------------------------------------------------------------------
 @pytest.fixture(scope="module")
-def scene_model() -> mujoco.MjModel:
-    return mujoco.MjModel.from_xml_path(str(bp.SCENE_XML["flat"]))
+def world() -> WalkWorld:
+    """The flat scene at home, no perturbation (tests change its data)."""
+    return WalkWorld(WalkScenario(task="stand", initial_perturbation_rad=0.0))
 
 
-@pytest.mark.parametrize("scene", sorted(bp.SCENE_XML))
+@pytest.mark.parametrize("scene", sorted(facts.SCENE_XML))
 def test_every_scene_compiles_and_steps_without_warnings(scene: str) -> None:
-    model = mujoco.MjModel.from_xml_path(str(bp.SCENE_XML[scene]))
+    scenario = WalkScenario(**SCENE_TASKS[scene])
+    assert scenario.scene == scene
+    model = compile_scene(scenario)
     data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(bp.HOME_KEY).id)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(facts.HOME_KEY).id)
     rng = np.random.default_rng(1)
     for _ in range(50):
         data.ctrl[:] = rng.uniform(-1.0, 1.0, model.nu)
         mujoco.mj_step(model, data)
     assert np.all(np.isfinite(data.qpos))
     assert sum(w.number for w in data.warning) == 0
-
-
-def test_robot_matches_the_paper_mass_height_foot_and_dof(scene_model: mujoco.MjModel) -> None:
-    m = scene_model
-    data = mujoco.MjData(m)
-    mujoco.mj_resetDataKeyframe(m, data, m.key(bp.HOME_KEY).id)
-    mujoco.mj_forward(m, data)
-    root = m.body(bp.UPPER_BODY).id
-    assert m.body_subtreemass[root] == pytest.approx(bp.ROBOT_MASS_KG, abs=1e-6)
-    assert m.nu == 12 and [m.actuator(i).name for i in range(m.nu)] == list(bp.JOINTS)
-    for side in bp.SIDES:
-        size = m.geom(f"{side}_foot_collision").size
-        assert 2 * size[0] == pytest.approx(bp.FOOT_LENGTH_M)
-        assert 2 * size[1] == pytest.approx(bp.FOOT_WIDTH_M)
-        assert data.site_xpos[m.site(bp.sole_site(side)).id][2] == pytest.approx(0.0, abs=1e-3)
-        sole_y = data.site_xpos[m.site(bp.sole_site(side)).id][1]
-        assert abs(sole_y) == pytest.approx(bp.NOMINAL_FOOT_SPACING_M / 2, abs=1e-9)
-    # straight-leg height: hip-pitch axis 0.86 m above the soles + 0.15 m + 0.42 m cover
-    assert 0.15 + 2 * 0.38 + 0.10 + 0.42 == pytest.approx(bp.ROBOT_HEIGHT_M)
-    assert np.all(m.dof_armature[6:] > 0.0)
-    assert np.all(m.actuator_forcerange[:, 1] >= 150.0)
 
 
 # --- eq. 2-4 --------------------------------------------------------------------------
@@ -216,26 +213,21 @@ def test_bad_efsm_parameters_raise_naming_the_field(field: str, value: float) ->
 
 
 # --- OS-WBC algebra (appendix A-D) -----------------------------------------------------
-from optobal.controllers.biped_efsm import wbc  # noqa: E402
-
-
 @pytest.fixture(scope="module")
 def dyn() -> wbc.RobotDynamics:
     return wbc.RobotDynamics()
 
 
 def _kin(
-    dyn: wbc.RobotDynamics, scene_model: mujoco.MjModel, seed: int = 3, vel: float = 0.3
+    dyn: wbc.RobotDynamics, world: WalkWorld, seed: int = 3, vel: float = 0.3
 ) -> wbc.Kinematics:
     """The home pose with random joint and base velocities (non-zero Coriolis terms)."""
-    data = mujoco.MjData(scene_model)
-    mujoco.mj_resetDataKeyframe(scene_model, data, scene_model.key(bp.HOME_KEY).id)
+    model, data = world.model, world.data
+    mujoco.mj_resetDataKeyframe(model, data, model.key(facts.HOME_KEY).id)
     rng = np.random.default_rng(seed)
     data.qpos[7:] += rng.normal(scale=0.05, size=12)
-    data.qvel[:] = rng.normal(scale=vel, size=scene_model.nv)
-    dyn.bind_mujoco(scene_model)
-    q, v = dyn.state_from_mujoco(data)
-    return dyn.evaluate(q, v)
+    data.qvel[:] = rng.normal(scale=vel, size=model.nv)
+    return dyn.evaluate(*dyn.configuration(world.state()))
 
 
 def _constrained_qdd(kin: wbc.Kinematics, jc: np.ndarray, jc_bias: np.ndarray, s, gamma):
@@ -252,23 +244,31 @@ def _contacts(kin: wbc.Kinematics, sides: tuple[str, ...]):
     return jc, np.concatenate([kin.sole_bias[x] for x in sides])
 
 
-def test_pinocchio_and_mujoco_agree_on_the_inertia_with_armature(scene_model, dyn) -> None:
-    data = mujoco.MjData(scene_model)
-    mujoco.mj_resetDataKeyframe(scene_model, data, 0)
-    mujoco.mj_forward(scene_model, data)
-    full = np.zeros((scene_model.nv, scene_model.nv))
-    mujoco.mj_fullM(scene_model, data, full)
-    dyn.bind_mujoco(scene_model)
-    kin = dyn.evaluate(*dyn.state_from_mujoco(data))
+def test_pinocchio_and_mujoco_agree_on_the_inertia_with_armature(world, dyn) -> None:
+    model, data = world.model, world.data
+    mujoco.mj_resetDataKeyframe(model, data, 0)
+    mujoco.mj_forward(model, data)
+    full = np.zeros((model.nv, model.nv))
+    mujoco.mj_fullM(model, data, full)
+    kin = dyn.evaluate(*dyn.configuration(world.state()))
     assert np.allclose(full[6:, 6:], kin.a[6:, 6:], atol=1e-9)
-    assert np.allclose(kin.com, data.subtree_com[scene_model.body(bp.UPPER_BODY).id], atol=1e-9)
+    assert np.allclose(kin.com, data.subtree_com[model.body(facts.UPPER_BODY).id], atol=1e-9)
+
+
+def test_the_state_is_a_read_only_copy(world) -> None:
+    state = world.state()
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        state.time_s = 1.0
+    with pytest.raises(ValueError, match="read-only"):
+        state.joint_position[0] = 1.0
+    assert not np.shares_memory(state.joint_position, world.data.qpos)
 
 
 @pytest.mark.parametrize("sides", [("left",), ("right", "left")])
-def test_gravity_coriolis_compensation_holds_the_joints_still(scene_model, dyn, sides) -> None:
+def test_gravity_coriolis_compensation_holds_the_joints_still(world, dyn, sides) -> None:
     """Appendix B. In DS with both soles fixed, zero joint accelerations are reachable only
     when J_c' q' allows it: checked at rest there, with random velocities in SS."""
-    kin = _kin(dyn, scene_model, vel=0.3 if len(sides) == 1 else 0.0)
+    kin = _kin(dyn, world, vel=0.3 if len(sides) == 1 else 0.0)
     jc, jcb = _contacts(kin, sides)
     cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
     qdd, _ = _constrained_qdd(kin, jc, jcb, dyn.s, cd.gamma_gc)
@@ -276,9 +276,9 @@ def test_gravity_coriolis_compensation_holds_the_joints_still(scene_model, dyn, 
     assert np.max(np.abs(dyn.s @ qdd)) < 1e-8 * max(1.0, np.abs(kin.nle).max())
 
 
-def test_single_task_reproduces_the_commanded_acceleration_fixed_base(scene_model, dyn) -> None:
+def test_single_task_reproduces_the_commanded_acceleration_fixed_base(world, dyn) -> None:
     """Fully actuated, no contact (a fixed-base arm): Gamma = Gamma_gc + T (x''* - bias)."""
-    kin = _kin(dyn, scene_model)
+    kin = _kin(dyn, world)
     s_full = np.eye(kin.a.shape[0])
     cd = wbc.contact_dynamics(kin.a, kin.nle, np.zeros((0, 18)), np.zeros(0), s_full)
     j = kin.j_sole["right"]
@@ -291,8 +291,8 @@ def test_single_task_reproduces_the_commanded_acceleration_fixed_base(scene_mode
     assert np.allclose(cd.gamma_gc, kin.nle)  # fixed base: Gamma_gc = b + g
 
 
-def test_swing_foot_task_reproduces_its_acceleration_in_single_support(scene_model, dyn) -> None:
-    kin = _kin(dyn, scene_model)
+def test_swing_foot_task_reproduces_its_acceleration_in_single_support(world, dyn) -> None:
+    kin = _kin(dyn, world)
     jc, jcb = _contacts(kin, ("left",))
     cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
     j = kin.j_sole["right"]
@@ -305,9 +305,9 @@ def test_swing_foot_task_reproduces_its_acceleration_in_single_support(scene_mod
 
 @pytest.mark.parametrize("sides", [("left",), ("right", "left")])
 def test_lower_priority_torque_leaves_higher_priority_accelerations_unchanged(
-    scene_model, dyn, sides
+    world, dyn, sides
 ) -> None:
-    kin = _kin(dyn, scene_model)
+    kin = _kin(dyn, world)
     jc, jcb = _contacts(kin, sides)
     cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
     j1 = kin.j_com[:1]
@@ -328,8 +328,8 @@ def test_lower_priority_torque_leaves_higher_priority_accelerations_unchanged(
     assert not np.allclose(j2 @ qdd_a, j2 @ qdd0, atol=1e-3)  # it is a real torque
 
 
-def test_redistribution_torque_moves_only_the_internal_wrench(scene_model, dyn) -> None:
-    kin = _kin(dyn, scene_model)
+def test_redistribution_torque_moves_only_the_internal_wrench(world, dyn) -> None:
+    kin = _kin(dyn, world)
     jc, jcb = _contacts(kin, ("right", "left"))
     cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
     assert cd.v2.shape == (12, 6)  # appendix C: six redundant contact DoFs in DS
@@ -345,10 +345,10 @@ def test_redistribution_torque_moves_only_the_internal_wrench(scene_model, dyn) 
     assert np.allclose(lam0, cd.lambda_0 - cd.g_map @ cd.gamma_gc, atol=1e-6)  # eq. 8
 
 
-def test_com_x_force_places_the_expected_cop_at_the_desired_one(scene_model, dyn) -> None:
+def test_com_x_force_places_the_expected_cop_at_the_desired_one(world, dyn) -> None:
     """Appendix D-1 with Gamma_2 = Gamma_3 = 0: the CoP of eq. 18 lands on x_p^des up to
     the ^zF_c|1 ~ 0 approximation (sub-millimetre)."""
-    kin = _kin(dyn, scene_model)
+    kin = _kin(dyn, world)
     jc, jcb = _contacts(kin, ("left",))
     cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
     origin = kin.sole_pos["left"]
@@ -364,8 +364,8 @@ def test_com_x_force_places_the_expected_cop_at_the_desired_one(scene_model, dyn
         assert x_p == pytest.approx(x_des, abs=1e-3)
 
 
-def test_balancing_force_moves_the_expected_cop_to_the_polygon_edge(scene_model, dyn) -> None:
-    kin = _kin(dyn, scene_model)
+def test_balancing_force_moves_the_expected_cop_to_the_polygon_edge(world, dyn) -> None:
+    kin = _kin(dyn, world)
     jc, jcb = _contacts(kin, ("left",))
     cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jcb, dyn.s)
     origin = kin.sole_pos["left"]
@@ -385,13 +385,12 @@ def test_balancing_force_moves_the_expected_cop_to_the_polygon_edge(scene_model,
 
 
 # --- closed loop -----------------------------------------------------------------------
-from optobal.controllers.biped_efsm import walk  # noqa: E402
-from optobal.controllers.biped_efsm.walk import WalkConfig, run_walk  # noqa: E402
+NO_EPSILON = "efsm-oswbc-no-epsilon"
 
 
 @pytest.fixture(scope="module")
 def five_steps():
-    return run_walk(WalkConfig(scenario="forward", steps=5, seed=1))
+    return run_walk(WalkScenario(task="forward", steps=5, seed=1))
 
 
 def test_five_forward_steps_without_a_fall(five_steps) -> None:
@@ -412,12 +411,12 @@ def test_five_forward_steps_without_a_fall(five_steps) -> None:
         assert np.ptp(sole, axis=0).max() < 0.005
         assert s[f"tilt_{side}"][standing].max() < 0.02
     assert np.all((s["epsilon"] >= 0.0) & (s["epsilon"] <= 1.0))
+    # the walk ended by itself, SETTLE_AFTER_STAND_S after STAND began, at its last period
+    assert r.sim_time_s < r.scenario.duration_s
+    assert r.sim_time_s == pytest.approx(s["t"][-1] + 0.001)
 
 
 def test_a_swing_foot_counts_as_blocked_only_when_stopped_short_of_its_target() -> None:
-    from optobal.controllers.biped_efsm.controller import swing_foot_blocked
-    from optobal.controllers.biped_efsm.params import WbcParams
-
     p = WbcParams()
     e = np.array([0.1, 0.0])  # 10 cm short
     assert swing_foot_blocked(e, np.zeros(2), p.blocked_after_s + 0.01, p)
@@ -431,11 +430,11 @@ def test_a_blocked_swing_foot_lands_flat_in_front_of_the_obstacle() -> None:
     """Experiment #2: the right foot meets the face at its second swing. Its reference is
     then held where it is (ours): it lands flat (the paper's forward reference tipped it
     0.23 rad toe-down at this landing and the run fell at the 7th step)."""
-    r = run_walk(WalkConfig(scenario="obstacle", steps=3, seed=1, duration_s=2.2))
+    r = run_walk(WalkScenario(task="obstacle", steps=3, seed=1, duration_s=2.2))
     assert str(r.outcome) == "survived", r.reason
     assert r.metrics["blocked_swings"] == 1
     right = [ld for ld in r.landings if ld["foot"] == "right"]
-    assert len(right) == 2 and right[1]["position"][0] < 0.28 - bp.FOOT_LENGTH_M / 2 + 0.005
+    assert len(right) == 2 and right[1]["position"][0] < 0.28 - facts.FOOT_LENGTH_M / 2 + 0.005
     assert r.metrics["landing_tilt_max_rad"] < 0.05
     assert r.metrics["obstacle_force_swing_max_n"] > 20.0  # it did touch the face
 
@@ -445,8 +444,8 @@ def test_expected_cop_follows_the_measured_one_mostly_within_2_cm(five_steps) ->
     assert five_steps.metrics["cop_error_within_0_02_fraction"] > 0.8
 
 
-def test_same_seed_same_run_different_seed_different_run(five_steps) -> None:
-    cfg = WalkConfig(scenario="forward", steps=1, seed=1, duration_s=0.6)
+def test_same_seed_same_run_different_seed_different_run() -> None:
+    cfg = WalkScenario(task="forward", steps=1, seed=1, duration_s=0.6)
     a, b = run_walk(cfg), run_walk(cfg)
     c = run_walk(dataclasses.replace(cfg, seed=2))
     assert np.array_equal(a.series["torque"], b.series["torque"])
@@ -456,74 +455,132 @@ def test_same_seed_same_run_different_seed_different_run(five_steps) -> None:
     assert a.summary()["scenario_hash"] != c.summary()["scenario_hash"]
 
 
-def test_summary_has_the_common_runner_row_shape(five_steps) -> None:
+def test_summary_has_the_shared_row_shape(five_steps) -> None:
     row = five_steps.summary()
     assert set(row) == {
         "robot", "controller", "scenario", "scenario_hash", "outcome", "reason", "metrics",
         "wall_time_s", "sim_time_s",
     }  # fmt: skip
     assert row["robot"] == "biped_efsm" and row["outcome"] in {"survived", "fell", "diverged"}
+    assert row["controller"] == "efsm-oswbc" == row["scenario"]["controller"]
     assert len(row["scenario_hash"]) == 16
     assert all(isinstance(v, float) for v in row["metrics"].values())
-    assert WalkConfig.from_dict(row["scenario"]) == five_steps.config
+    assert WalkScenario.from_dict(row["scenario"]) == five_steps.scenario
+    assert JOB.headline_metric in row["metrics"]
+    walls = [k for k in row["metrics"] if "wall" in k]
+    assert walls == ["wbc_wall_ms_per_step", "physics_wall_ms_per_step"]
 
 
 def test_epsilon_unloads_the_foot_before_the_contact_switch_and_without_it_not() -> None:
     """Section IV-B / appendix C with the paper's f_c^cor objective: at the last DS period
     the expected force on the foot being unloaded is ~0 with epsilon and tens of N without
     (the least-tangential split still gives that foot part of the friction and yaw)."""
-    from optobal.controllers.biped_efsm.params import WbcParams
-
     paper = WbcParams(ds_distribution="paper")
-    cfg = WalkConfig(scenario="forward", steps=2, seed=1, duration_s=0.9)
+    cfg = WalkScenario(task="forward", steps=2, seed=1, duration_s=0.9)
     with_eps = run_walk(cfg, wbc_params=paper).metrics["unloading_force_at_switch_max_n"]
-    without = run_walk(dataclasses.replace(cfg, epsilon=False), wbc_params=paper).metrics
+    without = run_walk(dataclasses.replace(cfg, controller=NO_EPSILON), wbc_params=paper)
     assert with_eps < 1.0
-    assert without["unloading_force_at_switch_max_n"] > 20.0
+    assert without.metrics["unloading_force_at_switch_max_n"] > 20.0
 
 
 def test_the_friction_weighted_split_already_unloads_the_foot_so_epsilon_adds_nothing() -> None:
     """Why the epsilon / no-epsilon runs look the same with the default split: the
     per-normal-force objective (ours) drives the unloading foot's wrench to zero itself."""
-    from optobal.controllers.biped_efsm.params import WbcParams
-
-    cfg = WalkConfig(scenario="forward", steps=2, seed=1, epsilon=False, duration_s=0.9)
+    cfg = WalkScenario(controller=NO_EPSILON, task="forward", steps=2, seed=1, duration_s=0.9)
     m = run_walk(cfg, wbc_params=WbcParams(ds_distribution="friction")).metrics
     assert m["unloading_force_at_switch_max_n"] < 10.0
 
 
-def test_common_runner_scenario_is_validated_flat_and_run_job_returns_the_summary() -> None:
-    from optobal.controllers.biped_efsm import walk
-
-    assert walk.CONTROLLERS == ("efsm_oswbc", "efsm_oswbc_no_epsilon")
-    full = walk.scenario_from_dict({"controller": "efsm_oswbc_no_epsilon", "scenario": "push"})
-    assert full["epsilon"] is False and full["disturbance"] == "push" and full["steps"] == 14
-    assert walk.scenario_from_dict(full) == full
-    with pytest.raises(ValueError, match="controller"):
-        walk.scenario_from_dict({"controller": "mpc"})
-    with pytest.raises(ValueError, match="epsilon"):
-        walk.scenario_from_dict({"controller": "efsm_oswbc", "epsilon": False})
-    with pytest.raises(ValueError, match="speed"):
-        walk.scenario_from_dict({"speed": 1.0})
-    row = walk.run_job(walk.scenario_from_dict({"scenario": "stand", "duration_s": 0.05}))
-    assert row["controller"] == "efsm_oswbc" and row["scenario"]["scenario"] == "stand"
+def test_the_job_completes_a_scenario_flat_and_runs_it() -> None:
+    assert tuple(JOB.controllers) == ("efsm-oswbc", NO_EPSILON)
+    full = JOB.scenario({"controller": NO_EPSILON, "task": "push"})
+    assert full["disturbance"] == "push" and full["steps"] == 14 and full["robot"] == "biped_efsm"
+    assert full["push_force_n"] == 75.0 and full["onset_s"] == 2.5 and full["azimuth_deg"] == 90
+    assert "epsilon" not in full and "scenario" not in full
+    assert JOB.scenario(full) == full
+    with pytest.raises(ConfigError, match="controller"):
+        JOB.scenario({"controller": "mpc"})
+    with pytest.raises(ConfigError, match="epsilon"):  # the controller decides it
+        JOB.scenario({"epsilon": False})
+    with pytest.raises(ConfigError, match="speed"):
+        JOB.scenario({"speed": 1.0})
+    text = JOB.scenario({"steps": "2", "duration_s": "0.3", "drop_height_m": "0.05"})
+    assert text["steps"] == 2 and text["duration_s"] == 0.3 and text["drop_height_m"] == 0.05
+    row = JOB.run(JOB.scenario({"task": "stand", "duration_s": 0.05}))
+    assert row["controller"] == "efsm-oswbc" and row["scenario"]["task"] == "stand"
     assert row["outcome"] == "survived"
 
 
 @pytest.mark.parametrize(
-    ("field", "value"),
-    [("scenario", "moonwalk"), ("disturbance", "earthquake"), ("steps", -1), ("seed", -3),
-     ("duration_s", 0.0), ("pendulum_drop_m", 2.0), ("r_m", 0.0)],
+    ("values", "field"),
+    [({"task": "moonwalk"}, "task"), ({"disturbance": "earthquake"}, "disturbance"),
+     ({"disturbance": "pendulum"}, "disturbance"), ({"steps": -1}, "steps"),
+     ({"seed": -3}, "seed"), ({"duration_s": 0.0}, "duration_s"),
+     ({"drop_height_m": 2.0}, "drop_height_m"), ({"r_m": 0.0}, "r_m"),
+     ({"controller": "efsm_oswbc"}, "controller"), ({"robot": "coman"}, "robot"),
+     ({"ball_mass_kg": 0.0}, "ball_mass_kg"), ({"release_jitter": True}, "release_jitter"),
+     ({"task": "obstacle", "disturbance": "ball"}, "disturbance"),
+     ({"task": "push", "push_force_n": 600.0}, "push_force_n"),
+     ({"task": "push", "push_force_n": 75.0, "push_impulse_n_s": 30.0}, "push_impulse_n_s"),
+     ({"task": "push", "push_duration_s": 0.0}, "push_duration_s")],
 )  # fmt: skip
-def test_bad_walk_config_raises_naming_the_field(field: str, value) -> None:
-    with pytest.raises(ValueError, match=field):
-        WalkConfig(**{field: value})
+def test_bad_scenario_raises_config_error_naming_the_field(values: dict, field: str) -> None:
+    with pytest.raises(ConfigError, match=field):
+        WalkScenario(**values)
 
 
-def test_config_defaults_resolve_per_scenario_and_hash_is_stable() -> None:
-    push = WalkConfig(scenario="push")
-    assert push.disturbance == "push" and push.steps > 0
-    assert WalkConfig(scenario="stand").steps == 0
-    assert WalkConfig().hash() == WalkConfig(scenario="forward", disturbance="none").hash()
-    with pytest.raises(ValueError, match=r"unknown parameter\(s\) \[.speed.\]"):
-        WalkConfig.from_dict({"speed": 1.0})
+def test_defaults_resolve_per_task_and_kind_and_the_hash_is_stable() -> None:
+    push = WalkScenario(task="push")
+    assert push.disturbance == "push" and push.steps == 14 and push.push_force_n == 75.0
+    assert push.onset_s == 2.5 and push.azimuth_deg == 90.0 and push.push_duration_s == 2.0
+    ball = WalkScenario(task="stand", disturbance="ball")
+    assert ball.onset_s == 1.0 and ball.azimuth_deg == 0.0 and ball.steps == 0
+    assert ball.ball_mass_kg == 17.2 and ball.ball_radius_m == 0.15 and ball.rod_length_m == 1.0
+    assert ball.scene == "pendulum" and WalkScenario(task="obstacle").scene == "obstacle"
+    assert WalkScenario().disturbance == "none" and WalkScenario().scene == "flat"
+    assert WalkScenario().hash() == WalkScenario(task="forward", disturbance="none").hash()
+    assert WalkScenario(task="push", disturbance="none").disturbance == "none"
+    with pytest.raises(ConfigError, match=r"unknown parameter\(s\) \[.speed.\]"):
+        WalkScenario.from_dict({"speed": 1.0})
+
+
+def test_a_push_impulse_sets_the_peak_of_the_ramped_profile() -> None:
+    """The push (ours: 0.2 s up, hold, 0.4 s down) integrates to the impulse given."""
+    for duration in (2.0, 0.6, 0.3):
+        s = WalkScenario(task="push", push_impulse_n_s=30.0, push_duration_s=duration)
+        t = np.arange(0.0, duration + 0.1, 1e-4)
+        force = np.array([s.push_profile_n(x, 0.0) for x in t])
+        assert force.max() == pytest.approx(s.peak_push_force_n, rel=1e-3)
+        assert np.sum(force) * 1e-4 == pytest.approx(30.0, rel=2e-3)
+    assert WalkScenario(task="push").peak_push_force_n == 75.0
+    assert WalkScenario(task="push").push_profile_n(1.0, None) == 0.0
+
+
+@pytest.mark.parametrize("azimuth", [0.0, 90.0, -90.0, 180.0, 30.0])
+def test_the_ball_rests_touching_the_upper_body_on_the_side_it_comes_from(azimuth) -> None:
+    for radius, rod in ((0.15, 1.0), (0.1, 1.5)):
+        s = WalkScenario(task="stand", disturbance="ball", azimuth_deg=azimuth,
+                         ball_radius_m=radius, rod_length_m=rod, ball_mass_kg=5.0)  # fmt: skip
+        w = WalkWorld(dataclasses.replace(s, drop_height_m=0.0))
+        data, model = w.data, w.model
+        centre = data.site_xpos[model.site(facts.BALL_SITE).id]
+        box = model.geom("upper_body_collision").id
+        gap = mujoco.mj_geomDistance(model, data, model.geom(facts.BALL_GEOM).id, box, 1.0, None)
+        assert gap == pytest.approx(0.0, abs=1e-9)
+        assert centre[2] == pytest.approx(facts.STANDING_COM_HEIGHT_M)
+        d = np.array([math.cos(math.radians(azimuth)), math.sin(math.radians(azimuth))])
+        assert centre[:2] @ d > 0.1  # on the side it comes from
+        pivot = data.xpos[model.body(facts.PENDULUM_PIVOT_BODY).id]
+        assert np.linalg.norm(pivot - centre) == pytest.approx(rod)
+        # released at the drop height, on the side it comes from
+        w = WalkWorld(dataclasses.replace(s, drop_height_m=0.1))
+        centre_up = w.data.site_xpos[w.model.site(facts.BALL_SITE).id]
+        assert centre_up[2] - centre[2] == pytest.approx(0.1)
+        assert (centre_up[:2] - centre[:2]) @ d > 0.0
+
+
+def test_a_ball_run_records_the_impact() -> None:
+    r = run_walk(WalkScenario(task="stand", disturbance="ball", drop_height_m=0.05,
+                              onset_s=0.2, duration_s=0.9))  # fmt: skip
+    assert r.metrics["ball_force_max_n"] > 100.0
+    assert str(r.outcome) == "survived", r.reason

@@ -1,48 +1,70 @@
-"""`run_experiment walk`: one paper 001 scenario; prints the summary row as JSON."""
+"""``run_experiment walk``: one paper 001 run of the E-FSM biped.
+
+The shared options (`optobal.runs.commands.add_run_args`) and the robot's own (task,
+steps, r, ball radius, rod length, initial perturbation) default to None, i.e. to
+`WalkScenario`'s defaults. Writes ``result.json`` into ``--out`` (default
+``runs/walk-<controller>-seed<seed>``) and prints the summary block (or ``--json``).
+"""
 
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
-ROBOTS = ("biped_efsm",)
+from optobal.controllers.biped_efsm.metrics import HEADLINE_METRIC
+from optobal.controllers.biped_efsm.scenario import TASKS, WalkScenario
+from optobal.controllers.biped_efsm.walk import WalkResult, run_walk
+from optobal.runs.commands import add_run_args, common_fields, summary_block, write_run
+from optobal.runs.output import json_text
+
+#: The robot's own options: flag -> (scenario field, type, help).
+ROBOT_OPTIONS: dict[str, tuple[str, type, str]] = {
+    "--steps": ("steps", int, "footsteps (default: per task)"),
+    "--r": ("r_m", float, f"Table I's margin r [m] (default {WalkScenario.r_m:g})"),
+    "--ball-radius": (
+        "ball_radius_m", float, f"ball radius [m] (default {WalkScenario.ball_radius_m:g})"
+    ),
+    "--rod-length": (
+        "rod_length_m", float,
+        f"rod length, pivot to ball centre [m] (default {WalkScenario.rod_length_m:g})",
+    ),
+    "--initial-perturbation": (
+        "initial_perturbation_rad", float,
+        "std of the seeded joint offsets at the start [rad] "
+        f"(default {WalkScenario.initial_perturbation_rad:g})",
+    ),
+}  # fmt: skip
 
 
-def add_walk_subcommand(sub: argparse._SubParsersAction) -> None:
-    from optobal.controllers.biped_efsm.walk import DISTURBANCES, SCENARIOS
-
-    p = sub.add_parser("walk", help="paper 001 walking scenarios (E-FSM + OS-WBC biped)")
-    p.add_argument("--robot", choices=ROBOTS, default="biped_efsm")
-    p.add_argument("--scenario", choices=SCENARIOS, default="forward")
-    p.add_argument("--no-epsilon", action="store_true", help="without the transition parameter")
-    p.add_argument("--disturbance", choices=DISTURBANCES, default=None)
-    p.add_argument("--steps", type=int, default=None, help="footsteps (default per scenario)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--duration", type=float, default=30.0, metavar="S", help="time cap [s]")
-    p.add_argument("--out", type=Path, default=None, help="write the summary JSON here")
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Register ``walk``."""
+    p = sub.add_parser("walk", help="paper 001 walking (E-FSM + OS-WBC biped, biped_efsm)")
+    add_run_args(p, "runs/walk-<controller>-seed<seed>")
+    p.add_argument(
+        "--task", choices=TASKS, default=None,
+        help=f"walking task (default {WalkScenario.task}): forward (Experiment #1), obstacle "
+        "(#2), push (#3, the push by default), in_place, stand",
+    )  # fmt: skip
+    for flag, (_, kind, text) in ROBOT_OPTIONS.items():
+        p.add_argument(flag, type=kind, default=None, help=text)
     p.set_defaults(func=cmd_walk)
 
 
-def cmd_walk(args: argparse.Namespace) -> int:
-    from optobal.controllers.biped_efsm.walk import WalkConfig, run_walk
-    from optobal.errors import ConfigError
+def scenario_from_args(args: argparse.Namespace) -> WalkScenario:
+    """The scenario of the options given (the others: `WalkScenario`'s defaults)."""
+    given = common_fields(args)
+    if args.task is not None:
+        given["task"] = args.task
+    for flag, (name, _, _) in ROBOT_OPTIONS.items():
+        value = getattr(args, flag.lstrip("-").replace("-", "_"))
+        if value is not None:
+            given[name] = value
+    return WalkScenario.from_dict(given)
 
-    try:
-        config = WalkConfig(
-            scenario=args.scenario,
-            epsilon=not args.no_epsilon,
-            seed=args.seed,
-            steps=args.steps,
-            disturbance=args.disturbance,
-            duration_s=args.duration,
-        )
-    except ValueError as err:
-        raise ConfigError(str(err)) from None
-    summary = run_walk(config).summary()
-    text = json.dumps(summary, indent=2, sort_keys=True)
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text + "\n")
-    print(text)
+
+def cmd_walk(args: argparse.Namespace) -> int:
+    scenario = scenario_from_args(args)
+    out = args.out or Path("runs") / f"walk-{scenario.controller}-seed{scenario.seed}"
+    summary = write_run(out, args.force, lambda: run_walk(scenario), WalkResult.summary)
+    print(json_text(summary) if args.json else summary_block(summary, HEADLINE_METRIC, out))
     return 0

@@ -1,7 +1,8 @@
-"""E-FSM walking with the three-priority OS-WBC (paper 001, Fig. 4), on a MuJoCo world.
+"""E-FSM walking with the three-priority OS-WBC (paper 001, Fig. 4).
 
-Per control period: the state (encoders; the floating base pose and velocity taken from
-the simulator, standing in for the paper's IMU-based estimate) -> Pinocchio quantities ->
+Per control period: the state (`BipedState`: encoders; the floating base pose and velocity
+taken from the simulator, standing in for the paper's IMU-based estimate) -> Pinocchio
+quantities ->
 O_w for each support choice -> E-FSM -> tasks (eq. 11):
   1. CoM x in O_w, a force from the desired CoP (appendix D-1);
   2. CoM y, z and upper-body yaw, plus the swing foot's 6D pose in single support, times
@@ -15,25 +16,22 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from typing import NamedTuple
 
-import mujoco
 import numpy as np
 
 from optobal.controllers.biped_efsm import wbc
 from optobal.controllers.biped_efsm.efsm import EventFsm, FsmInputs, FsmOutput, WalkState
-from optobal.controllers.biped_efsm.params import (
+from optobal.controllers.biped_efsm.params import EfsmParams, WbcParams
+from optobal.controllers.biped_efsm.state import BipedSetup, BipedState
+from optobal.errors import invalid
+from optobal.robots.biped_efsm import (
     FOOT_LENGTH_M,
     FOOT_WIDTH_M,
-    JOINTS,
     NOMINAL_FOOT_SPACING_M,
     SIDES,
-    EfsmParams,
-    WbcParams,
-    ankle_site,
-    foot_body,
     other_side,
-    sole_site,
 )
 
 Array = wbc.Array
@@ -103,11 +101,11 @@ class FootstepPlan:
 
     def __post_init__(self) -> None:
         if self.n_steps < 0:
-            raise ValueError(f"n_steps must be >= 0, got {self.n_steps!r}")
+            raise invalid("n_steps", self.n_steps, "must be >= 0")
         if not (math.isfinite(self.step_length_m) and -0.3 <= self.step_length_m <= 0.3):
-            raise ValueError(f"step_length_m must be in [-0.3, 0.3], got {self.step_length_m!r}")
+            raise invalid("step_length_m", self.step_length_m, "allowed range [-0.3, 0.3] m")
         if self.first_swing not in SIDES:
-            raise ValueError(f"first_swing must be one of {SIDES}, got {self.first_swing!r}")
+            raise invalid("first_swing", self.first_swing, f"allowed values are {', '.join(SIDES)}")
 
     def target(self, swing: str, support_pos: Array) -> Array:
         lateral = NOMINAL_FOOT_SPACING_M if swing == "left" else -NOMINAL_FOOT_SPACING_M
@@ -139,32 +137,49 @@ class Telemetry(NamedTuple):
     wbc_time_s: float  # wall time of this control step [s]
 
 
-class EfsmWalkingController:
-    """reset(model, data) once, then step(model, data) -> actuator torques (12,) per period.
+class _Tasks(NamedTuple):
+    """The task torques of one control period (eq. 11) and what balancing needs of them."""
 
-    step() reads data after mj_step1 (or mj_forward), like a sampled sensor.
-    """
+    gamma1: Array  # (k,) task 1, CoM x
+    gamma2: Array  # (k,) task 2 in task 1's null space
+    gamma3: Array  # (k,) task 3 in the null space of tasks 1 and 2
+    f3: Array  # (2,) task 3's force
+    proj3: Array  # (k, 2) Tilde-N_12^T Tilde-J_3^T
+    gamma_swing: Array  # (k,) the swing-foot part of gamma2
+    swing_force: Array  # (6,) epsilon F_s after saturation
+    swing_target: Array  # (3,) world target of the swing foot (nan in DS)
+
+
+def _bias(j: Array, jdot_qd: Array, cd: wbc.ContactDynamics) -> Array:
+    """A task's bias acceleration J' q' + J q''_0 (wbc's module docstring)."""
+    return jdot_qd + j @ cd.qdd_0
+
+
+class EfsmWalkingController:
+    """reset(state, setup) once, then step(state) -> joint torques (12,) per control
+    period, `JOINTS` order, clipped to the actuator limits. `period` holds what the paper
+    plots of the last period (`Telemetry`); `telemetry()` its scalars."""
 
     def __init__(
         self,
         efsm: EfsmParams | None = None,
         wbc_params: WbcParams | None = None,
         plan: FootstepPlan | None = None,
+        name: str = "efsm-oswbc",
     ) -> None:
+        self.name = name
         self.efsm_params = efsm or EfsmParams()
         self.p = wbc_params or WbcParams()
         self.plan = plan or FootstepPlan()
         self.dyn = wbc.RobotDynamics()
-        self.telemetry: Telemetry | None = None
+        self.period: Telemetry | None = None
 
     # --- setup -------------------------------------------------------------------------
-    def reset(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        self.dyn.bind_mujoco(model)
-        self.dt = float(model.opt.timestep)
-        self.act_ids = np.array([model.actuator(n).id for n in JOINTS])
-        self.torque_limit = model.actuator_forcerange[self.act_ids, 1].copy()
-        q, v = self.dyn.state_from_mujoco(data)
-        kin = self.dyn.evaluate(q, v)
+    def reset(self, state: BipedState, setup: BipedSetup) -> None:
+        """Prepare a walk from the standing `state`; the world needs nothing back."""
+        self.dt = float(setup.control_period_s)
+        self.torque_limit = setup.torque_limit_n_m
+        kin = self.dyn.evaluate(*self.dyn.configuration(state))
         soles = kin.sole_pos
         self.z_m0 = float(kin.com[2] - 0.5 * (soles["right"][2] + soles["left"][2]))
         self.yaw0 = float(np.arctan2(kin.ub_rot[1, 0], kin.ub_rot[0, 0]))
@@ -174,43 +189,18 @@ class EfsmWalkingController:
         self.swing_xy = self.plan.target(swing, soles[other_side(swing)])
         self.single_since = math.inf
         self.swing_blocked = False
-        self._sensor = {
-            side: (
-                model.sensor(f"{side}_ankle_force").adr[0],
-                model.sensor(f"{side}_ankle_torque").adr[0],
-                model.site(ankle_site(side)).id,
-                model.site(sole_site(side)).id,
-                model.body(foot_body(side)).id,
-            )
-            for side in SIDES
-        }
-        self._foot_mass = {
-            side: float(model.body_subtreemass[self._sensor[side][4]]) for side in SIDES
-        }
+        self.period = None
 
-    # --- measurement (monitoring only) ----------------------------------------------
-    def measured_foot_wrenches(
-        self, model: mujoco.MjModel, data: mujoco.MjData
-    ) -> dict[str, Array]:
-        """Ground wrench on each foot [f; n about the sole centre] (world) from its ankle
-        F/T sensor: quasi-static balance of the foot below the sensor (the sensor reads the
-        wrench of the ankle link on the foot, in the site frame)."""
-        out = {}
-        g = -model.opt.gravity[2]
-        for side, (fa, ta, site, sole, body) in self._sensor.items():
-            r = data.site_xmat[site].reshape(3, 3)
-            f_par = r @ data.sensordata[fa : fa + 3]
-            n_par = r @ data.sensordata[ta : ta + 3]
-            weight = np.array([0.0, 0.0, -self._foot_mass[side] * g])
-            sole_p = data.site_xpos[sole]
-            f = -f_par - weight
-            n = (
-                -n_par
-                - wbc.cross3(data.site_xpos[site] - sole_p, f_par)
-                - wbc.cross3(data.xipos[body] - sole_p, weight)
-            )
-            out[side] = np.concatenate([f, n])
-        return out
+    def telemetry(self) -> dict[str, float]:
+        """The last period's scalars worth logging (empty before the first step)."""
+        tl = self.period
+        if tl is None:
+            return {}
+        return {
+            "x_p_des": tl.x_p_des, "x_cp": tl.x_cp, "x_m": tl.x_m, "xd_m": tl.xd_m,
+            "x_s": tl.x_s, "epsilon": tl.epsilon, "balancing": float(tl.balancing),
+            "unloading_force_n": tl.unloading_force_n,
+        }  # fmt: skip
 
     # --- control ---------------------------------------------------------------------
     def _inputs(self, kin: wbc.Kinematics) -> tuple[dict[str, FsmInputs], dict[str, Frame]]:
@@ -228,15 +218,39 @@ class EfsmWalkingController:
             frames[side] = fr
         return inputs, frames
 
-    def step(self, model: mujoco.MjModel, data: mujoco.MjData) -> Array:
-        import time
-
+    def step(self, state: BipedState) -> Array:
+        """The joint torques (12,) of this control period (Fig. 4, eq. 7)."""
         t0 = time.perf_counter()
-        p, dyn = self.p, self.dyn
-        q, v = dyn.state_from_mujoco(data)
-        kin = dyn.evaluate(q, v)
+        now = float(state.time_s)
+        kin = self.dyn.evaluate(*self.dyn.configuration(state))
         inputs, frames = self._inputs(kin)
         out = self.fsm.step(inputs)
+        support = out.support
+        single = out.state in (WalkState.SSD, WalkState.SSA, WalkState.STOP)
+        self._update_swing_reference(out, kin, single, now)
+        contacts = [support] if single else [support, other_side(support)]
+        jc = np.vstack([kin.j_sole[c] for c in contacts])
+        jc_bias = np.concatenate([kin.sole_bias[c] for c in contacts])
+        cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jc_bias, self.dyn.s, self.p.rank_tolerance)
+        points = [kin.sole_pos[c] for c in contacts]
+        tasks = self._tasks(out, kin, frames[support], cd, single, points)
+        gamma_t, balancing = self._balanced(tasks, kin, cd, contacts, points)
+        gamma_c = np.zeros(self.dyn.k)
+        if not single and cd.v2.shape[1] == 6:
+            gamma_c = self._redistribution(out, cd, gamma_t, points)
+        gamma = gamma_t + gamma_c + cd.gamma_gc
+        self.period = self._period(
+            now, out, inputs[support], frames[support], kin, cd, gamma, tasks, balancing,
+            single, points, t0,
+        )  # fmt: skip
+        self.last_output: FsmOutput = out
+        return np.clip(gamma, -self.torque_limit, self.torque_limit)
+
+    def _update_swing_reference(
+        self, out: FsmOutput, kin: wbc.Kinematics, single: bool, now: float
+    ) -> None:
+        """A new swing target at each footstep event; held where a blocked foot is (ours)."""
+        p = self.p
         support = out.support
         swing = other_side(support)
         stop = out.state is WalkState.STOP
@@ -246,14 +260,13 @@ class EfsmWalkingController:
                 if stop
                 else self.plan.target(swing, kin.sole_pos[support])
             )
-            self.single_since = float(data.time)
+            self.single_since = now
             self.swing_blocked = False
-        single = out.state in (WalkState.SSD, WalkState.SSA, WalkState.STOP)
         if single and not stop and p.hold_blocked_swing and not self.swing_blocked:
             if swing_foot_blocked(
                 self.swing_xy - kin.sole_pos[swing][:2],
                 kin.sole_vel[swing][:2],
-                float(data.time) - self.single_since,
+                now - self.single_since,
                 p,
             ):
                 # ours: hold the reference where the blocked foot is along the walking
@@ -262,20 +275,14 @@ class EfsmWalkingController:
                 heading = kin.sole_rot[support][:2, 0] / np.hypot(*kin.sole_rot[support][:2, 0])
                 ahead = float(heading @ (self.swing_xy - kin.sole_pos[swing][:2]))
                 self.swing_xy = self.swing_xy - ahead * heading
-        contacts = [support] if single else [support, swing]
-        fr = frames[support]
-        ex, ey = fr.rotation[:, 0], fr.rotation[:, 1]
 
-        jc = np.vstack([kin.j_sole[c] for c in contacts])
-        jc_bias = np.concatenate([kin.sole_bias[c] for c in contacts])
-        cd = wbc.contact_dynamics(kin.a, kin.nle, jc, jc_bias, dyn.s, p.rank_tolerance)
-        s = dyn.s
-
-        def bias(j: Array, jdot_qd: Array) -> Array:
-            return jdot_qd + j @ cd.qdd_0
-
-        # --- task 2: CoM y, z in O_w, upper-body yaw (+ swing foot in single support)
-        rot_err = wbc.orientation_error(self.r_ub_des, kin.ub_rot)
+    def _task2_rows(
+        self, out: FsmOutput, kin: wbc.Kinematics, fr: Frame, single: bool, rot_err: Array
+    ) -> tuple[Array, Array, Array, Array]:
+        """Task 2: CoM y, z in O_w, upper-body yaw (+ the swing foot in single support).
+        Returns (J_2, x''*_2, J_2' q', the swing target (nan in DS))."""
+        p = self.p
+        ey = fr.rotation[:, 1]
         com_rel = kin.com - fr.origin
         j2_rows = [ey @ kin.j_com, EZ @ kin.j_com, kin.j_ub[2]]
         a2_ref = [
@@ -286,8 +293,9 @@ class EfsmWalkingController:
         a2_bias = [ey @ kin.com_bias, kin.com_bias[2], kin.ub_bias[2]]
         swing_target = np.full(3, np.nan)
         if single:
+            support, swing = out.support, other_side(out.support)
             h = p.swing_raise_m if out.swing_raise else p.swing_land_m
-            if stop:
+            if out.state is WalkState.STOP:
                 h = 0.0  # STOP (ours): the unloaded rear foot rests where it is
             swing_target = np.array([*self.swing_xy, kin.sole_pos[support][2] + h])
             e_pos = swing_target - kin.sole_pos[swing]
@@ -296,14 +304,28 @@ class EfsmWalkingController:
             j2_rows.extend(kin.j_sole[swing])
             a2_ref.extend(p.kp * np.concatenate([e_pos, e_rot]) - p.kv * vel)
             a2_bias.extend(kin.sole_bias[swing])
-        j2 = np.vstack(j2_rows)
-        j1 = (ex @ kin.j_com)[None, :]
+        return np.vstack(j2_rows), np.array(a2_ref), np.array(a2_bias), swing_target
+
+    def _tasks(
+        self,
+        out: FsmOutput,
+        kin: wbc.Kinematics,
+        fr: Frame,
+        cd: wbc.ContactDynamics,
+        single: bool,
+        points: list[Array],
+    ) -> _Tasks:
+        """Tasks 2, 3 and then 1 (its CoM x force from the desired CoP, appendix D-1)."""
+        p, s = self.p, self.dyn.s
+        rot_err = wbc.orientation_error(self.r_ub_des, kin.ub_rot)
+        j2, a2_ref, a2_bias, swing_target = self._task2_rows(out, kin, fr, single, rot_err)
+        j1 = (fr.rotation[:, 0] @ kin.j_com)[None, :]
         j3 = kin.j_ub[:2]
         m1 = wbc.task_maps(j1, cd, s)
         m12 = wbc.task_maps(np.vstack([j1, j2]), cd, s)
         m2 = wbc.task_maps(j2, cd, s)
         m3 = wbc.task_maps(j3, cd, s)
-        f2 = m2.lam @ (np.array(a2_ref) - bias(j2, np.array(a2_bias)))
+        f2 = m2.lam @ (a2_ref - _bias(j2, a2_bias, cd))
         swing_force = np.zeros(6)
         if single:
             lim = np.array([p.swing_force_limit_n] * 3 + [p.swing_moment_limit_n_m] * 3)
@@ -311,14 +333,15 @@ class EfsmWalkingController:
             f2[3:] = swing_force
         gamma2 = m1.n_tilde_t @ (m2.jt_tilde_t @ f2)
         # the swing-foot part of Gamma_2 (eq. 11), kept apart for the transition metrics
-        gamma_swing = m1.n_tilde_t @ (m2.jt_tilde_t[:, 3:] @ f2[3:]) if single else np.zeros(dyn.k)
-        # --- task 3: upper-body roll and pitch
+        gamma_swing = (
+            m1.n_tilde_t @ (m2.jt_tilde_t[:, 3:] @ f2[3:]) if single else np.zeros(self.dyn.k)
+        )
+        # task 3: upper-body roll and pitch
         a3_ref = p.kp * rot_err[:2] - p.kv * kin.ub_omega[:2]
-        f3 = m3.lam @ (a3_ref - bias(j3, kin.ub_bias[:2]))
+        f3 = m3.lam @ (a3_ref - _bias(j3, kin.ub_bias[:2], cd))
         proj3 = m12.n_tilde_t @ m3.jt_tilde_t  # (k, 2)
         gamma3 = proj3 @ f3
-        # --- task 1: CoM x force from the desired CoP (appendix D-1), in O_w
-        points = [kin.sole_pos[c] for c in contacts]
+        # task 1: CoM x force from the desired CoP (appendix D-1), in O_w
         k_w = wbc.grasp_map(points, fr.origin, fr.rotation)
         kg = -k_w @ cd.g_map  # d(resultant in O_w)/d Gamma (6, k)
         w_bias = k_w @ cd.lambda_0 + kg @ cd.gamma_gc
@@ -326,8 +349,22 @@ class EfsmWalkingController:
         q1 = float(kg[4] @ m1.jt_tilde_t[:, 0])
         f1 = wbc.com_x_force(out.x_p_des, w_rest, w_bias, q1)
         gamma1 = m1.jt_tilde_t[:, 0] * f1
-        # --- balancing (eq. 23-29) in the support rectangle's frame
-        heading = kin.sole_rot[support][:, 0]
+        return _Tasks(gamma1, gamma2, gamma3, f3, proj3, gamma_swing, swing_force, swing_target)
+
+    def _balanced(
+        self,
+        tasks: _Tasks,
+        kin: wbc.Kinematics,
+        cd: wbc.ContactDynamics,
+        contacts: list[str],
+        points: list[Array],
+    ) -> tuple[Array, bool]:
+        """Gamma_t = Gamma_1 + Gamma_2 + Gamma_3, task 3 modified by F_3^bal when the
+        expected CoP leaves the margin-reduced support rectangle (eq. 23-29); and whether
+        it was."""
+        p = self.p
+        gamma1, gamma2, gamma3 = tasks.gamma1, tasks.gamma2, tasks.gamma3
+        heading = kin.sole_rot[contacts[0]][:, 0]
         rect, xr, yr = support_rectangle(
             [(kin.sole_pos[c], kin.sole_rot[c]) for c in contacts], heading, p.polygon_margin_m
         )
@@ -335,43 +372,61 @@ class EfsmWalkingController:
         kg_r = -k_r @ cd.g_map
         gamma_t = gamma1 + gamma2 + gamma3
         wr_total = k_r @ cd.lambda_0 + kg_r @ (gamma_t + cd.gamma_gc)
-        balancing = False
-        if p.balancing and wr_total[2] > 0.0:
-            xe, ye = wbc.cop_from_wrench(wr_total)
-            inside = xr[0] < xe < xr[1] and yr[0] < ye < yr[1]
-            if not inside:
-                w_sigma = k_r @ cd.lambda_0 + kg_r @ (gamma1 + gamma2 + cd.gamma_gc)
-                q3 = kg_r[3:5] @ proj3
-                if abs(np.linalg.det(q3)) > 1e-9:
-                    target = (float(np.clip(xe, *xr)), float(np.clip(ye, *yr)))
-                    f3_bal = wbc.balancing_force(q3, f3, target, w_sigma)
-                    gamma3 = proj3 @ (f3 + f3_bal)
-                    gamma_t = gamma1 + gamma2 + gamma3
-                    balancing = True
-        # --- contact wrench redistribution (appendix C), double support only
-        gamma_c = np.zeros(dyn.k)
-        if not single and cd.v2.shape[1] == 6:
-            lam_pred = cd.lambda_0 - cd.g_map @ (gamma_t + cd.gamma_gc)
-            k_world = wbc.grasp_map(points, np.zeros(3), np.eye(3))
-            per_fz = out.state is WalkState.STAND or p.ds_distribution == "friction"
-            lam_opt = wbc.min_tangential_distribution(
-                lam_pred, k_world, p.normal_force_weight, p.contact_length_m, per_fz
-            )
-            eps = out.epsilon if out.state is WalkState.DS else 1.0
-            f_cor = eps * lam_opt[:6] - lam_pred[:6]  # the unloading foot: contacts[0]
-            select = np.hstack([np.eye(6), np.zeros((6, 6))])
-            gamma_c = wbc.redistribution_torque(cd.v2, cd.g_map, select, f_cor)
-        gamma = gamma_t + gamma_c + cd.gamma_gc
-        # --- telemetry: expected CoP in the world (eq. 18, 22)
+        if not (p.balancing and wr_total[2] > 0.0):
+            return gamma_t, False
+        xe, ye = wbc.cop_from_wrench(wr_total)
+        if xr[0] < xe < xr[1] and yr[0] < ye < yr[1]:
+            return gamma_t, False
+        w_sigma = k_r @ cd.lambda_0 + kg_r @ (gamma1 + gamma2 + cd.gamma_gc)
+        q3 = kg_r[3:5] @ tasks.proj3
+        if abs(np.linalg.det(q3)) <= 1e-9:
+            return gamma_t, False
+        target = (float(np.clip(xe, *xr)), float(np.clip(ye, *yr)))
+        f3_bal = wbc.balancing_force(q3, tasks.f3, target, w_sigma)
+        gamma3 = tasks.proj3 @ (tasks.f3 + f3_bal)
+        return gamma1 + gamma2 + gamma3, True
+
+    def _redistribution(
+        self, out: FsmOutput, cd: wbc.ContactDynamics, gamma_t: Array, points: list[Array]
+    ) -> Array:
+        """Gamma_c, the contact wrench redistribution of appendix C (double support, W
+        with a 6-column null space)."""
+        p = self.p
+        lam_pred = cd.lambda_0 - cd.g_map @ (gamma_t + cd.gamma_gc)
+        k_world = wbc.grasp_map(points, np.zeros(3), np.eye(3))
+        per_fz = out.state is WalkState.STAND or p.ds_distribution == "friction"
+        lam_opt = wbc.min_tangential_distribution(
+            lam_pred, k_world, p.normal_force_weight, p.contact_length_m, per_fz
+        )
+        eps = out.epsilon if out.state is WalkState.DS else 1.0
+        f_cor = eps * lam_opt[:6] - lam_pred[:6]  # the unloading foot: contacts[0]
+        select = np.hstack([np.eye(6), np.zeros((6, 6))])
+        return wbc.redistribution_torque(cd.v2, cd.g_map, select, f_cor)
+
+    def _period(
+        self,
+        now: float,
+        out: FsmOutput,
+        inp: FsmInputs,
+        fr: Frame,
+        kin: wbc.Kinematics,
+        cd: wbc.ContactDynamics,
+        gamma: Array,
+        tasks: _Tasks,
+        balancing: bool,
+        single: bool,
+        points: list[Array],
+        t0: float,
+    ) -> Telemetry:
+        """What the paper plots of this period; the expected CoP from eq. 18, 22; the
+        step's wall time since `t0` (perf_counter)."""
         lam_exp = cd.lambda_0 - cd.g_map @ gamma
         w_world = wbc.grasp_map(points, np.zeros(3), np.eye(3)) @ lam_exp
         cop_exp = np.array(wbc.cop_from_wrench(w_world)) if w_world[2] > 1.0 else np.full(2, np.nan)
-        cop_des = (fr.origin + ex * out.x_p_des)[:2]
-        inp = inputs[support]
-        self.telemetry = Telemetry(
-            time_s=float(data.time),
+        return Telemetry(
+            time_s=now,
             state=str(out.state),
-            support=support,
+            support=out.support,
             x_p_des=out.x_p_des,
             x_cp=out.x_cp,
             x_m=inp.x_m,
@@ -379,18 +434,14 @@ class EfsmWalkingController:
             x_s=inp.x_s,
             epsilon=out.epsilon,
             com=kin.com,
-            swing_target=swing_target,
+            swing_target=tasks.swing_target,
             cop_expected=cop_exp,
-            cop_desired=cop_des,
+            cop_desired=(fr.origin + fr.rotation[:, 0] * out.x_p_des)[:2],
             balancing=balancing,
             torque=gamma,
-            torque_swing=gamma_swing,
+            torque_swing=tasks.gamma_swing,
             unloading_force_n=float(np.linalg.norm(lam_exp[:3])) if not single else math.nan,
-            swing_force=swing_force,
+            swing_force=tasks.swing_force,
             swing_blocked=self.swing_blocked and single,
             wbc_time_s=time.perf_counter() - t0,
         )
-        self.last_output: FsmOutput = out
-        ctrl = np.zeros(model.nu)
-        ctrl[self.act_ids] = np.clip(gamma, -self.torque_limit, self.torque_limit)
-        return ctrl

@@ -13,7 +13,8 @@ import math
 from collections.abc import Mapping
 from enum import StrEnum
 
-from optobal.controllers.biped_efsm.params import SIDES, EfsmParams, other_side
+from optobal.controllers.biped_efsm.params import EfsmParams
+from optobal.robots.biped_efsm import SIDES, other_side
 
 #: STAND keeps the CoP this fraction of the foot distance away from either sole centre
 #: (ours): ~10 % of the weight stays on each foot.

@@ -1,31 +1,27 @@
-"""The E-FSM biped's job (paper 001): registered under the ``optobal.jobs`` entry point."""
+"""The E-FSM biped's job (paper 001), registered under the ``optobal.jobs`` entry point
+``biped_efsm`` (pyproject.toml): its scenario, its run, its controllers, its command."""
 
 from __future__ import annotations
 
-from optobal.controllers.biped_efsm import walk
-from optobal.controllers.biped_efsm.cli import add_walk_subcommand
+from optobal.controllers.biped_efsm.cli import add_commands
+from optobal.controllers.biped_efsm.metrics import HEADLINE_METRIC
+from optobal.controllers.biped_efsm.scenario import CONTROLLERS, WalkScenario
+from optobal.controllers.biped_efsm.walk import run_walk
+from optobal.robots.biped_efsm import ROBOT
 from optobal.runs.job import Job
 
 
-def complete(partial: dict) -> dict:
-    d = {k: v for k, v in partial.items() if k != "robot"}
-    return {**walk.scenario_from_dict(d), "robot": "biped_efsm"}
-
-
 def run(scenario: dict) -> dict:
-    return walk.run_job({k: v for k, v in scenario.items() if k != "robot"})
+    """A full flat scenario (`Job.scenario`) -> the run's summary."""
+    return run_walk(WalkScenario(**scenario)).summary()
 
 
 JOB = Job(
-    robot="biped_efsm",
-    config=walk.WalkConfig,
+    robot=ROBOT,
+    config=WalkScenario,
     run=run,
-    controllers={
-        walk.CONTROLLERS[0]: "paper 001: E-FSM + capture point + OS-WBC",
-        walk.CONTROLLERS[1]: "the same without the state-transition parameter",
-    },
-    headline_metric="peak_torque_n_m",
-    complete=complete,
-    add_commands=add_walk_subcommand,
+    controllers=CONTROLLERS,
+    headline_metric=HEADLINE_METRIC,
+    add_commands=add_commands,
     about="DYROS-RED-like torque-controlled biped, paper 001's event-based FSM walking",
 )

@@ -1,4 +1,4 @@
-"""Paper 001 constants, robot facts and validated parameter sets, in one place.
+"""Paper 001 constants and validated parameter sets (robot facts: `optobal.robots.biped_efsm`).
 
 Lee, Lee, Lee and Park, "Toward Reactive Walking: Control of Biped Robots Exploiting an
 Event-Based FSM", IEEE T-RO 2021. Section and equation numbers refer to that paper.
@@ -9,10 +9,10 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from optobal.paths import SCENES_DIR
+from optobal.errors import invalid
+from optobal.runs.units import GRAVITY_M_S2
 
 # --- paper constants (section V-B unless stated) -------------------------------------
-GRAVITY_M_S2 = 9.81  # MuJoCo's default gravity; the LIPM (eq. 1-2) uses the same value
 ZETA_M = 0.03  # margin parameter zeta of law L1 / eq. 3 [m]
 R_M = 0.08  # margin parameter r of law L2 / Table I (SSA termination) [m]
 DELTA_XP_M = 0.0007  # desired-CoP interval per control period, eq. 4 [m]
@@ -27,59 +27,17 @@ FORWARD_STEPS = 11  # Experiment #1 number of footsteps
 PUSH_FORCE_N = 75.0  # Experiment #3: the push force in equilibrium with the CoM force [N]
 PUSH_DURATION_S = 2.0  # Experiment #3: the push blocks the motion for about 2 s [s]
 
-# --- robot facts (scenes/biped_efsm/robot.xml; README.md there) ------------------------
-SCENE_DIR = SCENES_DIR / "biped_efsm"
-ROBOT_XML = SCENE_DIR / "robot.xml"
-SCENE_XML = {
-    "flat": SCENE_DIR / "scene.xml",
-    "obstacle": SCENE_DIR / "scene_obstacle.xml",
-    "pendulum": SCENE_DIR / "scene_pendulum.xml",
-}
-ROBOT_MASS_KG = 89.6  # section V-A
-ROBOT_HEIGHT_M = 1.43  # section V-A
-FOOT_LENGTH_M = 0.30  # section V-A
-FOOT_WIDTH_M = 0.15  # section V-A
-SIDES = ("right", "left")
-LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
-JOINTS = tuple(f"{side}_{j}" for side in SIDES for j in LEG_JOINTS)  # 12, actuator order
-UPPER_BODY = "upper_body"
-HOME_KEY = "home"
-IMU_QUAT_SENSOR = "imu_quat"
-NOMINAL_FOOT_SPACING_M = 0.21  # lateral distance of the sole centres in the home pose [m]
-PENDULUM_JOINT = "pendulum_hinge"
-PENDULUM_BODY = "pendulum"
-OBSTACLE_GEOM = "obstacle"
-
-
 DS_DISTRIBUTIONS = ("paper", "friction")
-
-
-def sole_site(side: str) -> str:
-    return f"{side}_sole"
-
-
-def ankle_site(side: str) -> str:
-    return f"{side}_ankle_ft"
-
-
-def foot_body(side: str) -> str:
-    return f"{side}_foot"
-
-
-def other_side(side: str) -> str:
-    if side not in SIDES:
-        raise ValueError(f"side must be one of {SIDES}, got {side!r}")
-    return SIDES[1 - SIDES.index(side)]
 
 
 def _finite_positive(name: str, value: float) -> None:
     if not (math.isfinite(value) and value > 0.0):
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+        raise invalid(name, value, "must be finite and > 0")
 
 
 def _finite_nonnegative(name: str, value: float) -> None:
     if not (math.isfinite(value) and value >= 0.0):
-        raise ValueError(f"{name} must be finite and >= 0, got {value!r}")
+        raise invalid(name, value, "must be finite and >= 0")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -166,11 +124,12 @@ class WbcParams:
                 continue
             _finite_positive(f.name, getattr(self, f.name))
         if self.ds_distribution not in DS_DISTRIBUTIONS:
-            raise ValueError(
-                f"ds_distribution must be one of {DS_DISTRIBUTIONS}, got {self.ds_distribution!r}"
+            raise invalid(
+                "ds_distribution",
+                self.ds_distribution,
+                f"allowed values are {', '.join(DS_DISTRIBUTIONS)}",
             )
         if self.swing_land_m >= self.swing_raise_m:
-            raise ValueError(
-                f"swing_land_m must be < swing_raise_m ({self.swing_raise_m}), "
-                f"got {self.swing_land_m!r}"
+            raise invalid(
+                "swing_land_m", self.swing_land_m, f"must be < swing_raise_m={self.swing_raise_m}"
             )

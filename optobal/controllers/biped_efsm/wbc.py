@@ -31,19 +31,13 @@ import dataclasses
 from pathlib import Path
 from typing import NamedTuple
 
-import mujoco
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from optobal.controllers.biped_efsm.params import (
-    JOINTS,
-    ROBOT_XML,
-    SIDES,
-    UPPER_BODY,
-    sole_site,
-)
+from optobal.controllers.biped_efsm.state import BipedState
 from optobal.errors import SceneError
+from optobal.robots.biped_efsm import JOINTS, ROBOT_XML, SIDES, UPPER_BODY, sole_site
 
 Array = NDArray[np.float64]
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -241,7 +235,7 @@ def rot_z(yaw: float) -> Array:
 
 
 # --------------------------------------------------------------------------------------
-# Pinocchio model of robot.xml, state mapping from MuJoCo by name
+# Pinocchio model of robot.xml, joints mapped by name
 
 
 class Kinematics(NamedTuple):
@@ -266,7 +260,7 @@ class Kinematics(NamedTuple):
 
 @dataclasses.dataclass
 class RobotDynamics:
-    """Pinocchio model built from robot.xml alone; joints mapped to MuJoCo by name."""
+    """Pinocchio model built from robot.xml alone; the state's joints mapped to it by name."""
 
     robot_xml: Path = ROBOT_XML
 
@@ -290,31 +284,20 @@ class RobotDynamics:
         self.ub_frame = self.model.getFrameId(UPPER_BODY, pin.FrameType.BODY)
         self.mass = float(sum(i.mass for i in self.model.inertias))
         self._a0 = np.zeros(self.nv)
-        self._mj: tuple[int, np.ndarray, np.ndarray, int, int] | None = None
 
-    def bind_mujoco(self, model: mujoco.MjModel) -> None:
-        """Look up the MuJoCo addresses of the free joint and the 12 joints, by name."""
-        root = model.body("upper_body").jntadr[0]
-        qadr = np.array([model.joint(n).qposadr[0] for n in JOINTS])
-        vadr = np.array([model.joint(n).dofadr[0] for n in JOINTS])
-        self._mj = (root, qadr, vadr, model.jnt_qposadr[root], model.jnt_dofadr[root])
-
-    def state_from_mujoco(self, data: mujoco.MjData) -> tuple[Array, Array]:
-        """Pinocchio (q, v) from MuJoCo. MuJoCo's free joint velocity is [world linear,
-        body angular]; Pinocchio's is [body linear, body angular]."""
-        if self._mj is None:
-            raise RuntimeError("call bind_mujoco(model) first")
-        _, qadr, vadr, rq, rv = self._mj
+    def configuration(self, state: BipedState) -> tuple[Array, Array]:
+        """Pinocchio (q, v) of a state. The state's base velocity is [world linear, base
+        angular] (MuJoCo's free joint); Pinocchio's is [base linear, base angular]."""
         q = np.zeros(self.model.nq)
         v = np.zeros(self.nv)
-        q[:3] = data.qpos[rq : rq + 3]
-        w, x, y, z = data.qpos[rq + 3 : rq + 7]
+        q[:3] = state.base_position
+        w, x, y, z = state.base_quaternion
         q[3:7] = (x, y, z, w)
-        q[self.q_index] = data.qpos[qadr]
+        q[self.q_index] = state.joint_position
         rot = pin.Quaternion(w, x, y, z).normalized().toRotationMatrix()
-        v[:3] = rot.T @ data.qvel[rv : rv + 3]
-        v[3:6] = data.qvel[rv + 3 : rv + 6]
-        v[self.v_index] = data.qvel[vadr]
+        v[:3] = rot.T @ state.base_linear_velocity
+        v[3:6] = state.base_angular_velocity
+        v[self.v_index] = state.joint_velocity
         return q, v
 
     def evaluate(self, q: Array, v: Array) -> Kinematics:
