@@ -1,10 +1,11 @@
 #!/usr/bin/env python
 """Paper 001 controller cost: one E-FSM + OS-WBC control step against one physics step.
 
-    /work/venv/bin/python benchmarks/biped_efsm_speed.py [--seconds 2.0]
+    .venv/bin/python benchmarks/biped_efsm_speed.py [--seconds 2.0]
 
-Runs the forward-walking scenario for --seconds of simulated time and times, per 1 ms
-period: MuJoCo's mj_step1 + mj_step2, the whole controller step, and inside it the
+Runs the forward-walking task for --seconds of simulated time and times, per 1 ms
+period: MuJoCo's mj_step1 + mj_step2, the whole controller step (reading the state
+included), and inside it the
 Pinocchio evaluation (CRBA, nonlinear effects, Jacobians) and the contact-dynamics algebra
 (A^-1, Lambda_c, W and its eigen-decomposition) for single and double support.
 """
@@ -19,32 +20,32 @@ import numpy as np
 
 from optobal.controllers.biped_efsm import wbc
 from optobal.controllers.biped_efsm.controller import EfsmWalkingController, FootstepPlan
-from optobal.controllers.biped_efsm.params import HOME_KEY, SCENE_XML, EfsmParams
+from optobal.controllers.biped_efsm.params import EfsmParams
+from optobal.controllers.biped_efsm.scenario import R_MODEL_M, WalkScenario
+from optobal.controllers.biped_efsm.world import WalkWorld
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seconds", type=float, default=2.0)
     args = ap.parse_args()
-    model = mujoco.MjModel.from_xml_path(str(SCENE_XML["flat"]))
-    data = mujoco.MjData(model)
-    mujoco.mj_resetDataKeyframe(model, data, model.key(HOME_KEY).id)
-    mujoco.mj_forward(model, data)
-    ctrl = EfsmWalkingController(EfsmParams(r_m=0.06), plan=FootstepPlan(n_steps=20))
-    ctrl.reset(model, data)
+    world = WalkWorld(WalkScenario(task="forward", initial_perturbation_rad=0.0))
+    model, data = world.model, world.data
+    ctrl = EfsmWalkingController(EfsmParams(r_m=R_MODEL_M), plan=FootstepPlan(n_steps=20))
+    ctrl.reset(world.state(), world.setup())
     phys, step = [], []
     for _ in range(int(args.seconds / model.opt.timestep)):
         t0 = time.perf_counter()
         mujoco.mj_step1(model, data)
         t1 = time.perf_counter()
-        data.ctrl[:] = ctrl.step(model, data)
+        world.actuate(ctrl.step(world.state()))
         t2 = time.perf_counter()
         mujoco.mj_step2(model, data)
         t3 = time.perf_counter()
         phys.append((t1 - t0) + (t3 - t2))
         step.append(t2 - t1)
     dyn = ctrl.dyn
-    q, v = dyn.state_from_mujoco(data)
+    q, v = dyn.configuration(world.state())
     ev, ss, ds = [], [], []
     for _ in range(300):
         t0 = time.perf_counter()

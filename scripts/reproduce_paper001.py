@@ -2,10 +2,11 @@
 """Reproduce paper 001 section VI on the DYROS-RED-like biped; write docs/results_paper001.md
 and small figures under docs/figures/paper001/ (like the paper's Fig. 7, 8, 12, 14, 15).
 
-    /work/venv/bin/python scripts/reproduce_paper001.py [--quick] [--no-drop-height]
+    .venv/bin/python scripts/reproduce_paper001.py [--quick] [--no-drop-height] [--out DIR]
 
---quick bounds the runs (3 steps, no push / pendulum / drop-height search) for a smoke
-test; --no-drop-height skips the pendulum drop-height bisection (~2-4 min).
+--quick bounds the runs (3 steps, no push / ball / drop-height search) for a smoke
+test; --no-drop-height skips the ball drop-height bisection (~2-4 min); --out writes the
+document and the figures into DIR instead (DIR/results_paper001.md, DIR/figures/paper001/).
 """
 
 from __future__ import annotations
@@ -20,21 +21,29 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from optobal.controllers.biped_efsm.params import JOINTS, R_M, WbcParams  # noqa: E402
+from optobal.controllers.biped_efsm.params import R_M, WbcParams  # noqa: E402
+from optobal.controllers.biped_efsm.scenario import WalkScenario  # noqa: E402
 from optobal.controllers.biped_efsm.walk import (  # noqa: E402
+    BALL_WATCH_S,
     SETTLE_AFTER_STAND_S,
-    WalkConfig,
     WalkResult,
     run_walk,
 )
 from optobal.experiments.report import MAJORITY_NEEDED, MAJORITY_RUNS  # noqa: E402
+from optobal.robots.biped_efsm import (  # noqa: E402
+    DEFAULT_BALL_MASS_KG,
+    DEFAULT_ROD_LENGTH_M,
+    JOINTS,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "results_paper001.md"
 FIG = ROOT / "docs" / "figures" / "paper001"
 #: obstacle face: 0.13 m in front of the right toe (scenes/biped_efsm/scene_obstacle.xml)
 OBSTACLE_FACE_X_M = 0.28
-#: drop-height bisection (pendulum ball, cross-robot comparison): the bracket [m] (0.05
+#: The ablation: paper 001's controller without the state-transition parameter epsilon.
+NO_EPSILON = "efsm-oswbc-no-epsilon"
+#: drop-height bisection (ball pendulum, cross-robot comparison): the bracket [m] (0.05
 #: survived and 0.13 fell standing in the first measurements) and the resolution [m]
 DROP_BRACKET_M = (0.05, 0.13)
 DROP_RESOLUTION_M = 0.01
@@ -51,7 +60,7 @@ def fsm_code(r: WalkResult) -> np.ndarray:
     return np.where(single, sign, 0)
 
 
-def fig_forward(r: WalkResult) -> None:
+def fig_forward(r: WalkResult, fig_dir: Path) -> None:
     s = r.series
     t = s["t"]
     fig, ax = plt.subplots(3, 1, figsize=(7, 6), sharex=True)
@@ -75,7 +84,7 @@ def fig_forward(r: WalkResult) -> None:
         a.grid(alpha=0.3)
     fig.suptitle("Forward walking, CoM and feet (cf. paper Fig. 7)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(FIG / "fig07_forward_com_feet.png", dpi=80)
+    fig.savefig(fig_dir / "fig07_forward_com_feet.png", dpi=80)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(7, 2.2))
@@ -85,7 +94,7 @@ def fig_forward(r: WalkResult) -> None:
     ax.set_ylabel("E-FSM state")
     ax.set_title("-1 right support, 0 DS, 1 left support (cf. Fig. 8)", fontsize=8)
     fig.tight_layout()
-    fig.savefig(FIG / "fig08_states.png", dpi=80)
+    fig.savefig(fig_dir / "fig08_states.png", dpi=80)
     plt.close(fig)
 
     fig, ax = plt.subplots(2, 1, figsize=(7, 4), sharex=True)
@@ -98,11 +107,11 @@ def fig_forward(r: WalkResult) -> None:
     ax[1].set_xlabel("t [s]")
     fig.suptitle("Expected vs measured CoP (cf. Fig. 15)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(FIG / "fig15_cop.png", dpi=80)
+    fig.savefig(fig_dir / "fig15_cop.png", dpi=80)
     plt.close(fig)
 
 
-def fig_epsilon(with_eps: WalkResult, without: WalkResult) -> None:
+def fig_epsilon(with_eps: WalkResult, without: WalkResult, fig_dir: Path) -> None:
     """Fig. 14 with the paper's f_c^cor objective (appendix C as printed), where epsilon
     is what unloads the foot before the contact switch."""
     left = [i for i, n in enumerate(JOINTS) if n.startswith("left")]
@@ -128,11 +137,11 @@ def fig_epsilon(with_eps: WalkResult, without: WalkResult) -> None:
         a.grid(alpha=0.3)
     fig.suptitle("Left-leg reference torques (cf. Fig. 14)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(FIG / "fig14_epsilon_torque.png", dpi=80)
+    fig.savefig(fig_dir / "fig14_epsilon_torque.png", dpi=80)
     plt.close(fig)
 
 
-def fig_obstacle(r: WalkResult) -> None:
+def fig_obstacle(r: WalkResult, fig_dir: Path) -> None:
     """Like Fig. 10: the right foot and its reference in front of the obstacle."""
     s = r.series
     t = s["t"]
@@ -162,18 +171,18 @@ def fig_obstacle(r: WalkResult) -> None:
         a.grid(alpha=0.3)
     fig.suptitle("Obstacle in front of the right foot (cf. Fig. 10)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(FIG / "fig10_obstacle.png", dpi=80)
+    fig.savefig(fig_dir / "fig10_obstacle.png", dpi=80)
     plt.close(fig)
 
 
-def fig_push(r: WalkResult) -> None:
+def fig_push(r: WalkResult, fig_dir: Path) -> None:
     s = r.series
     t = s["t"]
     fig, ax = plt.subplots(4, 1, figsize=(7, 7), sharex=True)
     ax[0].step(t, fsm_code(r), where="post")
     ax[0].set_ylabel("state")
     ax[1].plot(t, s["x_cp"], label="x_CP (O_w)")
-    ax[1].plot(t, s["x_s"] - r.config.r_m, "k:", label="x_s - r")
+    ax[1].plot(t, s["x_s"] - r.scenario.r_m, "k:", label="x_s - r")
     ax[1].set_ylabel("[m]")
     ax[1].legend(fontsize=6)
     ax[2].plot(t, s["com"][:, 1], label="CoM y")
@@ -189,7 +198,7 @@ def fig_push(r: WalkResult) -> None:
         a.grid(alpha=0.3)
     fig.suptitle("75 N push on the upper body while walking in place (cf. Fig. 12)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(FIG / "fig12_push.png", dpi=80)
+    fig.savefig(fig_dir / "fig12_push.png", dpi=80)
     plt.close(fig)
 
 
@@ -213,16 +222,16 @@ def row(name: str, r: WalkResult) -> str:
     )
 
 
-def pendulum_config(walking: bool, drop_m: float, k: int) -> WalkConfig:
+def ball_scenario(walking: bool, drop_m: float, k: int) -> WalkScenario:
     """The k-th of the runs at one drop height: seed k; walking in place also releases
-    the ball WALK_RELEASE_STEP_S later per k. Watched 3 s after the release."""
+    the ball WALK_RELEASE_STEP_S later per k. Watched BALL_WATCH_S after the release."""
     if walking:
         release = 1.0 + k * WALK_RELEASE_STEP_S
-        return WalkConfig(scenario="in_place", disturbance="pendulum", pendulum_drop_m=drop_m,
-                          pendulum_release_s=release, seed=k, steps=20,
-                          duration_s=release + 3.0)  # fmt: skip
-    return WalkConfig(scenario="stand", disturbance="pendulum", pendulum_drop_m=drop_m,
-                      seed=k, duration_s=4.0)  # fmt: skip
+        return WalkScenario(task="in_place", disturbance="ball", drop_height_m=drop_m,
+                            onset_s=release, seed=k, steps=20,
+                            duration_s=release + BALL_WATCH_S)  # fmt: skip
+    return WalkScenario(task="stand", disturbance="ball", drop_height_m=drop_m,
+                        seed=k, duration_s=4.0)  # fmt: skip
 
 
 def height_survived(walking: bool, drop_m: float, log: list[str]) -> bool:
@@ -230,7 +239,7 @@ def height_survived(walking: bool, drop_m: float, log: list[str]) -> bool:
     MAJORITY_RUNS runs survive (stops once the majority is decided)."""
     survived = fell = 0
     for k in range(MAJORITY_RUNS):
-        r = run_walk(pendulum_config(walking, drop_m, k))
+        r = run_walk(ball_scenario(walking, drop_m, k))
         survived += str(r.outcome) == "survived"
         fell += str(r.outcome) != "survived"
         if survived >= MAJORITY_NEEDED or fell > MAJORITY_RUNS - MAJORITY_NEEDED:
@@ -260,36 +269,37 @@ def max_drop_height(walking: bool) -> tuple[float | None, float | None, list[str
     return lo, hi, log
 
 
-def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--quick", action="store_true", help="3 steps, no push or pendulum")
-    ap.add_argument("--no-drop-height", action="store_true", help="skip the bisection")
-    args = ap.parse_args()
-    FIG.mkdir(parents=True, exist_ok=True)
-    steps = 3 if args.quick else None
-    runs: dict[str, WalkResult] = {}
-    base = WalkConfig(scenario="forward", steps=steps)
+def run_plan(quick: bool) -> list[tuple[str, WalkScenario]]:
+    """The named runs of the document (bounded with --quick)."""
+    steps = 3 if quick else None
+    base = WalkScenario(task="forward", steps=steps)
     plan = [
         ("forward, epsilon", base),
-        ("forward, no epsilon", dataclasses.replace(base, epsilon=False)),
+        ("forward, no epsilon", dataclasses.replace(base, controller=NO_EPSILON)),
         ("forward 5 steps, epsilon", dataclasses.replace(base, steps=steps or 5)),
         ("forward, paper r = 0.08 m", dataclasses.replace(base, r_m=R_M)),
         ("forward, paper f_c^cor split, epsilon", base),
-        ("forward, paper f_c^cor split, no epsilon", dataclasses.replace(base, epsilon=False)),
-        ("obstacle", WalkConfig(scenario="obstacle", steps=steps)),
-        ("obstacle, paper (reference kept ahead)", WalkConfig(scenario="obstacle", steps=steps)),
+        ("forward, paper f_c^cor split, no epsilon",
+         dataclasses.replace(base, controller=NO_EPSILON)),
+        ("obstacle", WalkScenario(task="obstacle", steps=steps)),
+        ("obstacle, paper (reference kept ahead)", WalkScenario(task="obstacle", steps=steps)),
     ]
-    if not args.quick:
+    if not quick:
         plan += [
-            ("push 75 N, 2 s (in place)", WalkConfig(scenario="push")),
-            ("pendulum dh 0.05 m, standing", WalkConfig(
-                scenario="stand", disturbance="pendulum", pendulum_drop_m=0.05, duration_s=4.0)),
-            ("pendulum dh 0.13 m, standing", WalkConfig(
-                scenario="stand", disturbance="pendulum", pendulum_drop_m=0.13, duration_s=4.0)),
-            ("pendulum dh 0.05 m, walking in place", WalkConfig(
-                scenario="in_place", disturbance="pendulum", pendulum_drop_m=0.05,
-                pendulum_release_s=1.0)),
+            ("push 75 N, 2 s (in place)", WalkScenario(task="push")),
+            ("pendulum dh 0.05 m, standing", WalkScenario(
+                task="stand", disturbance="ball", drop_height_m=0.05, duration_s=4.0)),
+            ("pendulum dh 0.13 m, standing", WalkScenario(
+                task="stand", disturbance="ball", drop_height_m=0.13, duration_s=4.0)),
+            ("pendulum dh 0.05 m, walking in place", WalkScenario(
+                task="in_place", disturbance="ball", drop_height_m=0.05, onset_s=1.0)),
         ]  # fmt: skip
+    return plan
+
+
+def run_all(plan: list[tuple[str, WalkScenario]]) -> dict[str, WalkResult]:
+    """Run the plan; the f_c^cor and reference-kept-ahead runs with their WBC variants."""
+    runs: dict[str, WalkResult] = {}
     overrides = {
         "f_c^cor": WbcParams(ds_distribution="paper"),
         "reference kept ahead": WbcParams(hold_blocked_swing=False),
@@ -298,28 +308,20 @@ def main() -> int:
         wbc = next((v for k, v in overrides.items() if k in name), None)
         runs[name] = run_walk(cfg, wbc_params=wbc)
         print(name, runs[name].outcome, runs[name].reason, flush=True)
-    fig_forward(runs["forward, epsilon"])
-    fig_epsilon(
-        runs["forward, paper f_c^cor split, epsilon"],
-        runs["forward, paper f_c^cor split, no epsilon"],
-    )
-    fig_obstacle(runs["obstacle"])
-    if "push 75 N, 2 s (in place)" in runs:
-        fig_push(runs["push 75 N, 2 s (in place)"])
-    drops = {}
-    if not (args.quick or args.no_drop_height):
-        for walking in (False, True):
-            drops["walking in place" if walking else "standing"] = max_drop_height(walking)
+    return runs
 
+
+def document(runs: dict[str, WalkResult], drops: dict, quick: bool) -> list[str]:
+    """The lines of docs/results_paper001.md."""
     lines = [
         "# Paper 001 results: E-FSM walking with the OS-WBC (DYROS-RED-like biped)",
         "",
         "Generated by `scripts/reproduce_paper001.py`"
-        + (" --quick (bounded runs)" if args.quick else "")
+        + (" --quick (bounded runs)" if quick else "")
         + ". Simulation and control at 1 kHz (the paper: 2 kHz);",
         "the paper's E-FSM and WBC parameters except r (0.06 m for this model, see",
         "docs/controllers/biped_efsm.md). Seed 0. Metrics as in",
-        "`optobal/controllers/biped_efsm/walk.py`. Walks end with DS -> STOP -> STAND (ours)",
+        "`optobal/controllers/biped_efsm/metrics.py`. Walks end with DS -> STOP -> STAND (ours)",
         f"and stop {SETTLE_AFTER_STAND_S:g} s after STAND begins (column 'stand').",
         "",
         "| run | outcome | sim [s] | steps | stand [s] | CoM distance [m] | speed [m/s] "
@@ -367,12 +369,14 @@ def main() -> int:
     if drops:
         lines += [
             "Pendulum ball (cross-robot comparison, scenes/biped_efsm/scene_pendulum.xml: "
-            "17.2 kg, rod 1.0 m, hitting the front): largest survivable drop height by "
+            f"{DEFAULT_BALL_MASS_KG:g} kg, rod {DEFAULT_ROD_LENGTH_M:.1f} m, hitting the front): "
+            "largest survivable drop height by "
             f"bisection on [{DROP_BRACKET_M[0]}, {DROP_BRACKET_M[1]}] m to "
             f"{DROP_RESOLUTION_M} m; a height counts as survived when {MAJORITY_NEEDED} of "
             f"{MAJORITY_RUNS} runs survive (seeds 0-4, stopped once decided; walking in "
             f"place also releases the ball {WALK_RELEASE_STEP_S} s later per seed, spreading "
-            "the impact over a step cycle); each run is watched 3 s after the release.",
+            f"the impact over a step cycle); each run is watched {BALL_WATCH_S:g} s after the "
+            "release.",
             "",
             "| condition | highest survived [m] | lowest fallen [m] | tested |",
             "|---|---|---|---|",
@@ -387,8 +391,37 @@ def main() -> int:
         + " in docs/figures/paper001/.",
         "",
     ]
-    DOC.write_text("\n".join(lines))
-    print("wrote", DOC)
+    return lines
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--quick", action="store_true", help="3 steps, no push or ball")
+    ap.add_argument("--no-drop-height", action="store_true", help="skip the bisection")
+    ap.add_argument("--out", type=Path, metavar="DIR",
+                    help="write DIR/results_paper001.md and DIR/figures/paper001/ instead")
+    args = ap.parse_args()
+    doc = DOC if args.out is None else args.out / DOC.name
+    fig_dir = FIG if args.out is None else args.out / "figures" / FIG.name
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    runs = run_all(run_plan(args.quick))
+    fig_forward(runs["forward, epsilon"], fig_dir)
+    fig_epsilon(
+        runs["forward, paper f_c^cor split, epsilon"],
+        runs["forward, paper f_c^cor split, no epsilon"],
+        fig_dir,
+    )
+    fig_obstacle(runs["obstacle"], fig_dir)
+    if "push 75 N, 2 s (in place)" in runs:
+        fig_push(runs["push 75 N, 2 s (in place)"], fig_dir)
+    drops = {}
+    if not (args.quick or args.no_drop_height):
+        for walking in (False, True):
+            drops["walking in place" if walking else "standing"] = max_drop_height(walking)
+
+    lines = document(runs, drops, args.quick)
+    doc.write_text("\n".join(lines))
+    print("wrote", doc)
     return 0
 
 
