@@ -311,6 +311,30 @@ def run_all(plan: list[tuple[str, WalkScenario]]) -> dict[str, WalkResult]:
     return runs
 
 
+def obstacle_lines(runs: dict[str, WalkResult]) -> list[str]:
+    """The document's obstacle paragraph (Experiment #2, fig10_obstacle.png)."""
+    lines: list[str] = []
+    o = runs["obstacle"].metrics
+    op = runs["obstacle, paper (reference kept ahead)"]
+    lines += [
+        f"Obstacle (fig10_obstacle.png): the right sole reached x = "
+        f"{fmt(o['right_foot_max_x_m'])} m (toe at the face, {OBSTACLE_FACE_X_M} m); "
+        f"{o['blocked_swings']:.0f} swings were blocked and held (ours), the robot walked "
+        f"in place ({fmt(o['walk_distance_m'])} m of CoM travel in {o['steps_landed']:.0f} "
+        f"steps) and stood at the end. Force on the blocked swing foot: median "
+        f"{fmt(o['obstacle_force_swing_median_n'], 0)} N while touching, max "
+        f"{fmt(o['obstacle_force_swing_max_n'], 0)} N (the impact when the foot meets the "
+        "face, then the 60 N swing bound until the block is detected; paper: ~32 N max when "
+        f"blocked). In DS the landed right foot rests against the face (max "
+        f"{fmt(o['obstacle_force_ds_max_n'], 0)} N, the WBC's internal force between the "
+        "feet). With the paper's reference kept ahead of the blocked foot: "
+        f"{op.outcome} ({op.reason}) after {op.metrics['steps_landed']:.0f} steps, landing "
+        f"tilt up to {fmt(op.metrics['landing_tilt_max_rad'], 2)} rad.",
+        "",
+    ]
+    return lines
+
+
 def document(runs: dict[str, WalkResult], drops: dict, quick: bool) -> list[str]:
     """The lines of docs/results_paper001.md."""
     lines = [
@@ -348,24 +372,7 @@ def document(runs: dict[str, WalkResult], drops: dict, quick: bool) -> list[str]
             f" pushed {fmt(m.get('push_com_speed_min_m_s', float('nan')), 4)} m/s.",
             "",
         ]
-    o = runs["obstacle"].metrics
-    op = runs["obstacle, paper (reference kept ahead)"]
-    lines += [
-        f"Obstacle (fig10_obstacle.png): the right sole reached x = "
-        f"{fmt(o['right_foot_max_x_m'])} m (toe at the face, {OBSTACLE_FACE_X_M} m); "
-        f"{o['blocked_swings']:.0f} swings were blocked and held (ours), the robot walked "
-        f"in place ({fmt(o['walk_distance_m'])} m of CoM travel in {o['steps_landed']:.0f} "
-        f"steps) and stood at the end. Force on the blocked swing foot: median "
-        f"{fmt(o['obstacle_force_swing_median_n'], 0)} N while touching, max "
-        f"{fmt(o['obstacle_force_swing_max_n'], 0)} N (the impact when the foot meets the "
-        "face, then the 60 N swing bound until the block is detected; paper: ~32 N max when "
-        f"blocked). In DS the landed right foot rests against the face (max "
-        f"{fmt(o['obstacle_force_ds_max_n'], 0)} N, the WBC's internal force between the "
-        "feet). With the paper's reference kept ahead of the blocked foot: "
-        f"{op.outcome} ({op.reason}) after {op.metrics['steps_landed']:.0f} steps, landing "
-        f"tilt up to {fmt(op.metrics['landing_tilt_max_rad'], 2)} rad.",
-        "",
-    ]
+    lines += obstacle_lines(runs)
     if drops:
         lines += [
             "Pendulum ball (cross-robot comparison, scenes/biped_efsm/scene_pendulum.xml: "
