@@ -27,6 +27,9 @@ def test_the_job_completes_a_scenario_flat_and_runs_it() -> None:
     assert full["push_force_n"] == 75.0 and full["onset_s"] == 2.5 and full["azimuth_deg"] == 90
     assert "epsilon" not in full and "scenario" not in full
     assert JOB.scenario(full) == full
+    # "none" given as text is the kind none, not the task's default (the push)
+    assert JOB.scenario({"task": "push", "disturbance": "none"})["disturbance"] == "none"
+    assert JOB.describe()["parameters"]["disturbance"] == "task"
     with pytest.raises(ConfigError, match="controller"):
         JOB.scenario({"controller": "mpc"})
     with pytest.raises(ConfigError, match="epsilon"):  # the controller decides it

@@ -9,9 +9,11 @@ Tasks (the walking pattern and the scene, paper 001 sec. VI):
 Disturbances (`optobal.runs.disturbance`): ``none``; ``push``, the Experiment #3 push
 (its profile: `push_profile_n`); ``ball``, the cross-robot ball pendulum (DESIGN.md), its
 ball by default the humanoid's scaled to this robot's body mass
-(`optobal.robots.biped_efsm.DEFAULT_BALL_MASS_KG`). Left as None, the disturbance comes
-from the task (the push for ``push``, else none), and its onset and azimuth from the kind
-(`DEFAULT_ONSET_S`, `DEFAULT_AZIMUTH_DEG`).
+(`optobal.robots.biped_efsm.DEFAULT_BALL_MASS_KG`). By default (`FROM_TASK`) the
+disturbance comes from the task (the push for ``push``, else none); left as None, its onset
+and azimuth come from the kind (`DEFAULT_ONSET_S`, `DEFAULT_AZIMUTH_DEG`) and a push's force
+is Experiment #3's 75 N. `disturbance` is a plain ``str`` field, not ``str | None``: the
+text "none" (``--param disturbance=none``) is then the kind none, never "the default".
 """
 
 from __future__ import annotations
@@ -45,6 +47,8 @@ CONTROLLERS = {
 #: Whether each controller uses epsilon (`EfsmParams.use_epsilon`).
 USES_EPSILON = {"efsm-oswbc": True, "efsm-oswbc-no-epsilon": False}
 TASKS = ("forward", "obstacle", "push", "in_place", "stand")
+#: The default `disturbance`: the task's own (push for the push task, else none).
+FROM_TASK = "task"
 #: Footsteps per task when `steps` is not given.
 DEFAULT_STEPS = {"forward": FORWARD_STEPS, "obstacle": 14, "push": 14, "in_place": 10, "stand": 0}
 #: Step length per task [m].
@@ -92,7 +96,7 @@ class WalkScenario(Disturbance, ScenarioIdentity):
     # DYROS RED; section III-B-2's rule "r too large: the CoM stops too early and the swing
     # foot motion cannot be completed" is what 0.08 m does here; see the docs).
     r_m: float = R_MODEL_M
-    disturbance: str | None = field(default=None, kw_only=True)
+    disturbance: str = field(default=FROM_TASK, kw_only=True)
     azimuth_deg: float | None = field(default=None, kw_only=True)
     onset_s: float | None = field(default=None, kw_only=True)
     ball_mass_kg: float = field(default=DEFAULT_BALL_MASS_KG, kw_only=True)
@@ -115,9 +119,9 @@ class WalkScenario(Disturbance, ScenarioIdentity):
         self._validate_walk()
 
     def _resolve_defaults(self) -> None:
-        """None defaults from the task (disturbance, steps) and the kind (onset, azimuth,
+        """Defaults from the task (disturbance, steps) and the kind (onset, azimuth,
         Experiment #3's 75 N when a push is given neither a force nor an impulse)."""
-        if self.disturbance is None:
+        if self.disturbance == FROM_TASK:
             object.__setattr__(self, "disturbance", "push" if self.task == "push" else "none")
         kind = self.disturbance
         if self.onset_s is None and kind in DEFAULT_ONSET_S:
