@@ -22,13 +22,10 @@ through its own objects.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
 from optobal.runs.outcome import AFTER_FALL_S, Outcome, Verdict
-
-StepHook = Callable[[int], None]
 
 
 class Controller(Protocol):
@@ -56,22 +53,30 @@ class EpisodeEnd:
     verdict: Verdict | None
 
 
+class Episode(Protocol):
+    """One run's hooks (module docstring). Only `physics` is required; a runner leaves
+    out the hooks it has no use for (`HOOKS` lists the optional ones)."""
+
+    def physics(self) -> None: ...
+
+
+#: The optional hooks, in the order `run_episode` calls them within a step.
+HOOKS = ("sense", "disturbance", "tick", "record", "verdict", "actuate")
+
+
 def run_episode(
+    episode: Episode,
     *,
     dt: float,
     duration_s: float,
-    physics: Callable[[], None],
-    actuate: StepHook | None = None,
-    tick: StepHook | None = None,
     tick_steps: int = 1,
-    sense: StepHook | None = None,
-    disturbance: StepHook | None = None,
-    record: StepHook | None = None,
-    verdict: Callable[[int], Verdict | None] | None = None,
     after_fall_s: float = AFTER_FALL_S,
 ) -> EpisodeEnd:
-    """Run the hooks (module docstring) for ``round(duration_s / dt)`` steps or until
-    ``after_fall_s`` after the first fall (at once after a divergence)."""
+    """Run `episode`'s hooks (module docstring) for ``round(duration_s / dt)`` steps or
+    until ``after_fall_s`` after the first fall (at once after a divergence)."""
+    sense, disturbance, tick, record, verdict, actuate = (
+        getattr(episode, name, None) for name in HOOKS
+    )
     n_steps = int(round(duration_s / dt))
     after_fall_steps = int(after_fall_s / dt)
     stop_at = n_steps
@@ -94,7 +99,7 @@ def run_episode(
                     stop_at = min(n_steps, i + later)
         if actuate is not None:
             actuate(i)
-        physics()
+        episode.physics()
         if i + 1 >= stop_at:
             break
     return EpisodeEnd(steps=i + 1, verdict=first)

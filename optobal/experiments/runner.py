@@ -278,11 +278,7 @@ def run_impact(
     wall0 = time.perf_counter()
     run = _ImpactEpisode(scenario, recorder, overlap_render, progress)
     try:
-        run_episode(
-            dt=run.world.dt, duration_s=scenario.duration_s, tick_steps=TICK_STEPS,
-            sense=run.sense, disturbance=run.disturbance, tick=run.tick, record=run.record,
-            verdict=run.verdict, actuate=run.actuate, physics=run.physics,
-        )  # fmt: skip
+        run_episode(run, dt=run.world.dt, duration_s=scenario.duration_s, tick_steps=TICK_STEPS)
     finally:
         run.close()
     return run.result(wall0)

@@ -237,14 +237,9 @@ def run_walk(
     ctrl.reset(world.state(), world.setup())
     walk = _Walk(scenario, world, ctrl)
     run_episode(
+        walk,
         dt=float(world.model.opt.timestep),
         duration_s=scenario.duration_s,
-        physics=walk.physics,
-        actuate=walk.actuate,
-        tick=walk.tick,
-        disturbance=walk.disturbance,
-        record=walk.record,
-        verdict=walk.verdict,
         after_fall_s=STOP_AFTER_VERDICT_S,
     )
     walk.finish()

@@ -194,14 +194,9 @@ def run_stand(config: StandConfig) -> StandResult:
     torque_limit = run.model.actuator_ctrlrange[:, 1].copy()
     mujoco.mj_step1(run.model, run.data)  # step 0 begins (physics() begins the others)
     end = run_episode(
+        run,
         dt=float(run.model.opt.timestep),
         duration_s=config.duration_s,
-        physics=run.physics,
-        actuate=run.actuate,
-        tick=run.tick,
-        disturbance=run.disturbance,
-        record=run.record,
-        verdict=run.verdict,
         after_fall_s=AFTER_FALL_S,
     )
     verdict = end.verdict or run.judged  # judged at the very last step: no later verdict(i)

@@ -171,7 +171,7 @@ class _TrotRun:
 
     # ---- the hooks, in the loop's order ------------------------------------------------
 
-    def disturb(self, i: int) -> None:
+    def disturbance(self, i: int) -> None:
         if self.halted:
             return
         model, data, config = self.model, self.data, self.config
@@ -248,14 +248,9 @@ def run_trot(config: TrotConfig) -> TrotResult:
     wall0 = time.perf_counter()
     run = _TrotRun(config)
     end = run_episode(
+        run,
         dt=run.model.opt.timestep,
         duration_s=config.duration_s,
-        physics=run.physics,
-        actuate=run.actuate,
-        tick=run.tick,
-        disturbance=run.disturb,
-        record=run.record,
-        verdict=run.verdict,
         after_fall_s=AFTER_FALL_S,
     )
     verdict = end.verdict or run.outcome  # or found by the physics of the last step

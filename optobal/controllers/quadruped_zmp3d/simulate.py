@@ -88,7 +88,7 @@ class TrotRunner:
         record_every: int = 10,
     ) -> None:
         self.plan, self.model, self.controller = plan, model, controller
-        self.disturbance = disturbance
+        self.external = disturbance
         self.record_every = record_every
         self.data = data = mujoco.MjData(model)
         self.act, qadr = actuator_and_qpos_indices(model)
@@ -121,9 +121,9 @@ class TrotRunner:
 
     # --- the episode's hooks ----------------------------------------------------------
 
-    def act_disturbance(self, i: int) -> None:
-        if self.disturbance is not None:
-            self.disturbance.act(self.data)
+    def disturbance(self, i: int) -> None:
+        if self.external is not None:
+            self.external.act(self.data)
 
     def tick(self, i: int) -> None:
         """The reading of physics step i - 1 (none before the first step)."""
@@ -131,8 +131,8 @@ class TrotRunner:
             self.after_step(i)
 
     def record(self, i: int) -> None:
-        if self.disturbance is not None and self.seen is None:
-            self.disturbance.measure(self.model, self.data)
+        if self.external is not None and self.seen is None:
+            self.external.measure(self.model, self.data)
 
     def verdict(self, i: int) -> Verdict | None:
         return self.seen
@@ -250,14 +250,9 @@ def run_trot(
     controller = controller if controller is not None else FeedForwardTrot(plan)
     runner = TrotRunner(plan, model, controller, disturbance, record_every)
     end = run_episode(
+        runner,
         dt=runner.dt,
         duration_s=plan.timeline.duration_s + extra_time_s,
-        physics=runner.physics,
-        actuate=runner.actuate,
-        tick=runner.tick,
-        disturbance=runner.act_disturbance,
-        record=runner.record,
-        verdict=runner.verdict,
         after_fall_s=AFTER_VERDICT_S,
     )
     return runner.finish(end.steps)
