@@ -36,21 +36,6 @@ from .scene import (
     ROD_GEOM,
 )
 
-#: Ball disturbance kinds -> unit vector from the robot toward where the ball comes from
-#: (world frame; the robots walk along +x, so "frontal" comes from ahead, "lateral" from
-#: the left).
-BALL_DIRECTIONS: dict[str, tuple[float, float, float]] = {
-    "ball_lateral": (0.0, 1.0, 0.0),
-    "ball_frontal": (1.0, 0.0, 0.0),
-}
-
-
-def ball_direction(kind: str) -> np.ndarray:
-    """Unit vector (3,) from the robot toward where the ball of ``kind`` comes from."""
-    if kind not in BALL_DIRECTIONS:
-        raise invalid("disturbance", kind, f"a ball kind is one of {', '.join(BALL_DIRECTIONS)}")
-    return np.array(BALL_DIRECTIONS[kind])
-
 
 def hinge_axis(direction: np.ndarray) -> np.ndarray:
     """Hinge axis for which a positive rotation swings the ball along +direction (away
@@ -111,7 +96,8 @@ class PendulumBall:
     ``BALL_WITHDRAW_S`` later, its contact force on the robot summed while it is out.
 
     drop_height_m: release height above the bottom of the swing, [0, rod_length_m].
-    direction: unit vector from the robot toward the ball (``ball_direction``).
+    direction: unit vector from the robot toward the ball
+    (`optobal.runs.disturbance.azimuth_direction`).
     """
 
     def __init__(

@@ -36,7 +36,8 @@ METRIC_LABELS = {
     "saturation_time_s": "time with a motor saturated [s]",
     "lead_before_impact_s": "trigger lead before impact [s]",
 }
-_UNITS = (("_mps", "m/s"), ("_nm", "N m"), ("_m", "m"), ("_s", "s"), ("_j", "J"), ("_rad", "rad"))
+_UNITS = (("_mps", "m/s"), ("_m_s", "m/s"), ("_n_m", "N m"), ("_nm", "N m"), ("_n_s", "N s"),
+          ("_n", "N"), ("_m", "m"), ("_s", "s"), ("_j", "J"), ("_rad", "rad"))
 
 
 def metric_label(name: str) -> str:

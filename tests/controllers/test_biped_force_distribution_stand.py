@@ -273,11 +273,11 @@ def test_run_job_returns_the_summary_of_the_completed_scenario():
 
 def test_the_command_line_offers_stand_for_this_robot():
     parser = build_parser()
-    args = parser.parse_args(["stand", "--robot", facts.ROBOT, "--disturbance", "push"])
+    args = parser.parse_args(["stand", "--disturbance", "push"])
     assert args.func is command.cmd_stand and args.disturbance == "push"
     assert args.joint_noise is None  # every default is the scenario's
-    with pytest.raises(SystemExit):
-        parser.parse_args(["stand", "--robot", "coman"])
+    with pytest.raises(SystemExit):  # one robot stands: no single-choice --robot option
+        parser.parse_args(["stand", "--robot", facts.ROBOT])
 
 
 def test_stand_writes_its_result_and_refuses_to_overwrite_it_without_force(tmp_path, capsys):

@@ -12,7 +12,6 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from optobal.robots import biped_force_distribution as facts
 from optobal.runs.commands import add_run_args, common_fields, summary_block, write_run
 from optobal.runs.output import json_text
 
@@ -33,7 +32,6 @@ OWN_OPTIONS: dict[str, tuple[str, str]] = {
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Register ``stand`` on the run_experiment subparsers."""
     p = sub.add_parser(COMMAND, help="a biped standing under a disturbance (paper 004)")
-    p.add_argument("--robot", choices=[facts.ROBOT], default=facts.ROBOT, help="the robot")
     add_run_args(p, f"runs/{COMMAND}-<controller>-seed<seed>")
     defaults = StandConfig.defaults()
     for flag, (name, text) in OWN_OPTIONS.items():
@@ -43,7 +41,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 
 def scenario_of(args: argparse.Namespace) -> StandConfig:
     """The scenario the command line asks for (ConfigError naming a bad field)."""
-    given: dict[str, Any] = {"robot": args.robot, **common_fields(args)}
+    given: dict[str, Any] = common_fields(args)
     for flag, (name, _) in OWN_OPTIONS.items():
         value = getattr(args, flag.lstrip("-").replace("-", "_"))
         if value is not None:
