@@ -24,9 +24,11 @@ Handler = Callable[[argparse.Namespace], int]
 SUMMARY_METRICS = 8
 
 
-#: Command-line option -> scenario field, for the options every run command shares.
-#: Their defaults are None: the robot's scenario dataclass holds the real defaults.
-COMMON_OPTIONS: dict[str, tuple[str, type, str]] = {
+#: Options: flag -> (scenario field, type, help). Their defaults are None: the robot's
+#: scenario dataclass holds the real defaults.
+Options = Mapping[str, tuple[str, type, str]]
+#: The options every run command shares.
+COMMON_OPTIONS: Options = {
     "--controller": ("controller", str, "controller (`run_experiment robots` lists them)"),
     "--seed": ("seed", int, "seed of the run's random streams"),
     "--duration": ("duration_s", float, "simulated time [s]"),
@@ -35,40 +37,47 @@ COMMON_OPTIONS: dict[str, tuple[str, type, str]] = {
     "--onset": ("onset_s", float, "when the disturbance starts [s]"),
     "--drop-height": ("drop_height_m", float, "ball release height above its lowest point [m]"),
     "--ball-mass": ("ball_mass_kg", float, "ball mass [kg]"),
+    "--ball-radius": ("ball_radius_m", float, "ball radius [m]"),
+    "--rod-length": ("rod_length_m", float, "pendulum rod, pivot to ball centre [m]"),
     "--push-impulse": ("push_impulse_n_s", float, "push impulse [N s]"),
     "--push-force": ("push_force_n", float, "push force [N] (instead of an impulse)"),
     "--push-duration": ("push_duration_s", float, "push duration [s]"),
 }
 
 
-def add_run_args(p: argparse.ArgumentParser, default_out: str) -> None:
-    """The options every run command shares (`COMMON_OPTIONS`, each defaulting to the
-    robot's scenario default), ``--out DIR`` (a folder: result.json and figures),
-    ``--force`` and ``--json``."""
-    for flag, (_, kind, text) in COMMON_OPTIONS.items():
-        p.add_argument(flag, type=kind, default=None, help=f"{text} (default: the robot's)")
-    p.add_argument(
-        "--out",
-        type=Path,
-        metavar="DIR",
-        help=f"output folder: result.json and figures (default {default_out})",
-    )
-    p.add_argument("--force", action="store_true", help="overwrite results already in --out")
-    p.add_argument(
-        "--json",
-        action="store_true",
-        help="print the summary (result.json's content) as JSON instead of the block",
-    )
+def add_options(p: argparse.ArgumentParser, options: Options, defaults: str = "") -> None:
+    """Add `options`, each defaulting to None (help: `defaults`, e.g. "the robot's")."""
+    for flag, (_, kind, text) in options.items():
+        p.add_argument(flag, type=kind, default=None,
+                       help=f"{text} (default: {defaults})" if defaults else text)  # fmt: skip
 
 
-def common_fields(args: argparse.Namespace) -> dict[str, Any]:
-    """The scenario fields the shared options set (those given on the command line)."""
+def given_fields(args: argparse.Namespace, options: Options = COMMON_OPTIONS) -> dict[str, Any]:
+    """The scenario fields of `options` given on the command line (the others left out,
+    so the dataclass's defaults apply)."""
     out = {}
-    for flag, (name, _, _) in COMMON_OPTIONS.items():
+    for flag, (name, _, _) in options.items():
         value = getattr(args, flag.lstrip("-").replace("-", "_"))
         if value is not None:
             out[name] = value
     return out
+
+
+def common_fields(args: argparse.Namespace) -> dict[str, Any]:
+    """The scenario fields the shared options set (those given on the command line)."""
+    return given_fields(args, COMMON_OPTIONS)
+
+
+def add_run_args(p: argparse.ArgumentParser, default_out: str) -> None:
+    """The options every run command shares (`COMMON_OPTIONS`, each defaulting to the
+    robot's scenario default), ``--out DIR`` (a folder: result.json and figures),
+    ``--force`` and ``--json``."""
+    add_options(p, COMMON_OPTIONS, "the robot's")
+    p.add_argument("--out", type=Path, metavar="DIR",
+                   help=f"output folder: result.json and figures (default {default_out})")
+    p.add_argument("--force", action="store_true", help="overwrite results already in --out")
+    p.add_argument("--json", action="store_true",
+                   help="print the summary (result.json's content) as JSON instead of the block")
 
 
 def write_run(

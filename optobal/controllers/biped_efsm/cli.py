@@ -1,7 +1,7 @@
 """``run_experiment walk``: one paper 001 run of the E-FSM biped.
 
 The shared options (`optobal.runs.commands.add_run_args`) and the robot's own (task,
-steps, r, ball radius, rod length, initial perturbation) default to None, i.e. to
+steps, r, initial perturbation) default to None, i.e. to
 `WalkScenario`'s defaults. Writes ``result.json`` into ``--out`` (default
 ``runs/walk-<controller>-seed<seed>``) and prints the summary block (or ``--json``).
 """
@@ -14,20 +14,20 @@ from pathlib import Path
 from optobal.controllers.biped_efsm.metrics import HEADLINE_METRIC
 from optobal.controllers.biped_efsm.scenario import TASKS, WalkScenario
 from optobal.controllers.biped_efsm.walk import WalkResult, run_walk
-from optobal.runs.commands import add_run_args, common_fields, summary_block, write_run
+from optobal.runs.commands import (
+    add_options,
+    add_run_args,
+    common_fields,
+    given_fields,
+    summary_block,
+    write_run,
+)
 from optobal.runs.output import json_text
 
 #: The robot's own options: flag -> (scenario field, type, help).
 ROBOT_OPTIONS: dict[str, tuple[str, type, str]] = {
     "--steps": ("steps", int, "footsteps (default: per task)"),
     "--r": ("r_m", float, f"Table I's margin r [m] (default {WalkScenario.r_m:g})"),
-    "--ball-radius": (
-        "ball_radius_m", float, f"ball radius [m] (default {WalkScenario.ball_radius_m:g})"
-    ),
-    "--rod-length": (
-        "rod_length_m", float,
-        f"rod length, pivot to ball centre [m] (default {WalkScenario.rod_length_m:g})",
-    ),
     "--initial-perturbation": (
         "initial_perturbation_rad", float,
         "std of the seeded joint offsets at the start [rad] "
@@ -45,20 +45,15 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         help=f"walking task (default {WalkScenario.task}): forward (Experiment #1), obstacle "
         "(#2), push (#3, the push by default), in_place, stand",
     )  # fmt: skip
-    for flag, (_, kind, text) in ROBOT_OPTIONS.items():
-        p.add_argument(flag, type=kind, default=None, help=text)
+    add_options(p, ROBOT_OPTIONS)
     p.set_defaults(func=cmd_walk)
 
 
 def scenario_from_args(args: argparse.Namespace) -> WalkScenario:
     """The scenario of the options given (the others: `WalkScenario`'s defaults)."""
-    given = common_fields(args)
+    given = {**common_fields(args), **given_fields(args, ROBOT_OPTIONS)}
     if args.task is not None:
         given["task"] = args.task
-    for flag, (name, _, _) in ROBOT_OPTIONS.items():
-        value = getattr(args, flag.lstrip("-").replace("-", "_"))
-        if value is not None:
-            given[name] = value
     return WalkScenario.from_dict(given)
 
 

@@ -10,9 +10,15 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
 
-from optobal.runs.commands import add_run_args, common_fields, summary_block, write_run
+from optobal.runs.commands import (
+    add_options,
+    add_run_args,
+    common_fields,
+    given_fields,
+    summary_block,
+    write_run,
+)
 from optobal.runs.output import json_text
 
 from .figures import FIGURE_FILE, plot_stand
@@ -21,31 +27,26 @@ from .stand import StandResult, run_stand
 
 COMMAND = "stand"
 HEADLINE_METRIC = "com_error_max_m"
-#: This robot's own options -> scenario field (each defaulting to the field's default).
-OWN_OPTIONS: dict[str, tuple[str, str]] = {
-    "--joint-noise": ("joint_noise_rad", "start error of each leg joint, std [rad]"),
-    "--ball-radius": ("ball_radius_m", "ball radius [m]"),
-    "--rod-length": ("rod_length_m", "pendulum rod, pivot to ball centre [m]"),
-}
+#: This robot's own options (each defaulting to the scenario's default).
+OWN_OPTIONS = {
+    "--joint-noise": (
+        "joint_noise_rad", float, "start error of each leg joint, std [rad] (default "
+        f"{StandConfig.joint_noise_rad:g})",
+    ),
+}  # fmt: skip
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Register ``stand`` on the run_experiment subparsers."""
     p = sub.add_parser(COMMAND, help="a biped standing under a disturbance (paper 004)")
     add_run_args(p, f"runs/{COMMAND}-<controller>-seed<seed>")
-    defaults = StandConfig.defaults()
-    for flag, (name, text) in OWN_OPTIONS.items():
-        p.add_argument(flag, type=float, default=None, help=f"{text} (default {defaults[name]:g})")
+    add_options(p, OWN_OPTIONS)
     p.set_defaults(func=cmd_stand)
 
 
 def scenario_of(args: argparse.Namespace) -> StandConfig:
     """The scenario the command line asks for (ConfigError naming a bad field)."""
-    given: dict[str, Any] = common_fields(args)
-    for flag, (name, _) in OWN_OPTIONS.items():
-        value = getattr(args, flag.lstrip("-").replace("-", "_"))
-        if value is not None:
-            given[name] = value
+    given = {**common_fields(args), **given_fields(args, OWN_OPTIONS)}
     return StandConfig.from_dict(given, coerce=True)
 
 
