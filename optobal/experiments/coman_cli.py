@@ -13,6 +13,7 @@ from optobal.experiments.calibration import TresTable
 from optobal.experiments.controllers import CONTROLLERS
 from optobal.experiments.impact import format_summary, run_and_write
 from optobal.experiments.scenario import (
+    DEFAULT_LEVEL,
     DEFAULT_PRESET,
     ESTIMATORS,
     LEVELS,
@@ -23,8 +24,6 @@ from optobal.experiments.scenario import (
 )
 from optobal.robots import coman
 from optobal.runs.output import json_text
-
-DEFAULT_LEVEL = "moderate"
 
 
 def _positive(name: str):

@@ -16,7 +16,7 @@ from optobal.experiments.coman_cli import add_commands
 from optobal.experiments.controllers import CONTROLLERS, NEEDS_CAMERA, NEEDS_ESTIMATES
 from optobal.experiments.preflight import check_scenes
 from optobal.experiments.runner import run_impact
-from optobal.experiments.scenario import LEVELS, Scenario, level_drop_height
+from optobal.experiments.scenario import DEFAULT_LEVEL, LEVELS, Scenario, level_drop_height
 from optobal.robots import coman
 from optobal.runs.job import Job
 from optobal.runs.output import RERUN_DIR_ENV, RERUN_IMAGES_EVERY
@@ -24,14 +24,16 @@ from optobal.sim.gl import select_backend
 
 
 def coman_scenario(partial: dict) -> dict:
-    """Full validated scenario dict of the humanoid."""
+    """Full validated scenario dict of the humanoid; without a level or a drop height,
+    the `DEFAULT_LEVEL` (as the ``impact`` command)."""
     d = dict(partial)
     d.setdefault("robot", "coman")
-    if d.get("drop_height_m") is None and d.get("level") is not None:
+    if d.get("drop_height_m") is None:
+        if d.get("level") is None:
+            d["level"] = DEFAULT_LEVEL
         d["drop_height_m"] = level_drop_height(str(d["level"]), str(d.get("reading", "A")))
-    for name in ("controller", "drop_height_m"):
-        if d.get(name) is None:
-            raise ConfigError(f"{name}: required for robot 'coman' (give a level or a drop height)")
+    if d.get("controller") is None:
+        raise ConfigError("controller: required for robot 'coman'")
     return Scenario.from_dict(d, coerce=True).to_dict()
 
 

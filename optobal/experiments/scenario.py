@@ -33,6 +33,8 @@ LEVELS_BY_READING: dict[str, dict[str, float]] = {
 }
 #: Reading A's drop heights by level: the default (0.05, 0.09, 0.13, 0.17, 0.21 m).
 LEVELS: dict[str, float] = LEVELS_BY_READING["A"]
+#: The level of a run that names neither a level nor a drop height (the middle one).
+DEFAULT_LEVEL = "moderate"
 ROBOTS = ("coman",)
 
 #: Where each controller stands with `stance="paper"` (docs/balance.md, "Stances", quotes

@@ -1,8 +1,8 @@
 <!-- Pendulum-impact scene: the COMAN-like robot, a floor, lights without shadows, a plain
      lab backdrop and a ball pendulum. The pendulum placement (pivot, rod length, azimuth),
-     the ball's mass and radius are set per scenario in code (optobal.sim.scene, via MjSpec);
-     the values here are the defaults of DESIGN.md: rod 1.0 m, ball 6 kg, radius 0.1 m,
-     frontal approach along +x. -->
+     the ball's mass and radius are set per scenario in code (optobal.sim.scene, via MjSpec):
+     no mass here, the ball's is always the scenario's (ball_mass_kg). The geometry here is
+     a placeholder: rod 1.0 m, radius 0.1 m, frontal approach along +x. -->
 <mujoco model="coman_pendulum">
   <include file="robot.xml"/>
 
@@ -38,7 +38,7 @@
       <body name="pendulum">
         <joint name="pendulum_hinge" type="hinge" axis="0 1 0" damping="0" limited="false"/>
         <geom name="pendulum_rod" type="capsule" fromto="0 0 0 0 0 -0.9" size="0.006" mass="0.05" material="rod_mat" contype="0" conaffinity="0" group="1"/>
-        <geom name="ball" type="sphere" pos="0 0 -1.0" size="0.1" mass="6" material="ball_mat" contype="1" conaffinity="3" condim="3" friction="0.5 0.005 0.0001" solref="0.005 1"/>
+        <geom name="ball" type="sphere" pos="0 0 -1.0" size="0.1" material="ball_mat" contype="1" conaffinity="3" condim="3" friction="0.5 0.005 0.0001" solref="0.005 1"/>
         <site name="ball_center" pos="0 0 -1.0" size="0.01"/>
       </body>
     </body>

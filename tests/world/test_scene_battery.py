@@ -4,6 +4,7 @@ from its initial state with zero controls without a warning or a non-finite valu
 from __future__ import annotations
 
 from pathlib import Path
+from xml.etree import ElementTree
 
 import mujoco
 import numpy as np
@@ -37,3 +38,10 @@ def test_scene_compiles_and_steps_half_a_second_without_a_warning(path: Path):
                 if w.number]  # fmt: skip
     assert not warnings
     assert np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()
+
+
+@pytest.mark.parametrize("path", SCENES, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_no_scene_carries_a_disturbance_mass(path: Path):
+    """The ball's mass is always the scenario's (``ball_mass_kg``), never the file's."""
+    balls = [g for g in ElementTree.parse(path).iter("geom") if "ball" in g.get("name", "")]
+    assert not [g.get("name") for g in balls if "mass" in g.attrib or "density" in g.attrib]
