@@ -164,3 +164,21 @@ def run_summary(
         "sim_time_s": float(sim_time_s),
         **extra,
     }
+
+
+def summary_of(result: Any, config: ScenarioIdentity | None = None, **extra: Any) -> dict[str, Any]:
+    """`run_summary` of a robot's result object: its scenario (``result.config``, or
+    `config`) names the robot and the controller; ``outcome``, ``reason``, ``metrics``,
+    ``wall_time_s`` and ``sim_time_s`` are read from the result."""
+    config = result.config if config is None else config
+    return run_summary(
+        config.robot,  # type: ignore[attr-defined]
+        config.controller,  # type: ignore[attr-defined]
+        config,
+        result.outcome,
+        result.reason,
+        result.metrics,
+        result.wall_time_s,
+        result.sim_time_s,
+        **extra,
+    )

@@ -39,10 +39,10 @@ from optobal.controllers.biped_efsm.params import EfsmParams, WbcParams
 from optobal.controllers.biped_efsm.scenario import WalkScenario
 from optobal.controllers.biped_efsm.state import BipedState
 from optobal.controllers.biped_efsm.world import WalkWorld
-from optobal.robots.biped_efsm import ROBOT, SIDES
+from optobal.robots.biped_efsm import SIDES
 from optobal.runs.disturbance import azimuth_direction
 from optobal.runs.outcome import Outcome, Verdict, divergence_reason, fall_reason
-from optobal.runs.row import run_summary
+from optobal.runs.row import summary_of
 
 #: A run ends this long after the robot stands [s] (STOP then STAND, ours: measured to
 #: hold 10 s after 5 steps and 3 s after 2, 5, 11 steps forward, walking in place, the
@@ -78,16 +78,7 @@ class WalkResult:
     sim_time_s: float
 
     def summary(self) -> dict[str, Any]:
-        return run_summary(
-            ROBOT,
-            self.scenario.controller,
-            self.scenario,
-            self.outcome,
-            self.reason,
-            self.metrics,
-            self.wall_time_s,
-            self.sim_time_s,
-        )
+        return summary_of(self, self.scenario)
 
 
 class _Walk:

@@ -33,7 +33,7 @@ import numpy as np
 from optobal.control.episode import run_episode
 from optobal.robots import biped_force_distribution as facts
 from optobal.runs.outcome import AFTER_FALL_S, Outcome, Verdict, divergence_reason, fall_reason
-from optobal.runs.row import run_summary
+from optobal.runs.row import summary_of
 
 from .controller import make_controller
 from .metrics import stand_metrics, support_rectangle
@@ -63,16 +63,7 @@ class StandResult:
 
     def summary(self) -> dict[str, Any]:
         """`optobal.runs.row.run_summary` of the run (the outcome time is a metric)."""
-        return run_summary(
-            facts.ROBOT,
-            self.config.controller,
-            self.config,
-            self.outcome,
-            self.reason,
-            self.metrics,
-            self.wall_time_s,
-            self.sim_time_s,
-        )
+        return summary_of(self)
 
 
 def _warnings(data: mujoco.MjData) -> dict[str, int]:

@@ -43,13 +43,13 @@ import numpy as np
 from optobal.control.episode import run_episode
 from optobal.robots import quadruped_decoupling as facts
 from optobal.runs.outcome import AFTER_FALL_S, Outcome, Verdict, divergence_reason, fall_reason
-from optobal.runs.row import run_summary
+from optobal.runs.row import summary_of
 from optobal.sim.disturbance import PendulumBall, configure_pendulum
 from optobal.sim.scene import BALL_GEOM, BALL_SITE, CONTACT_GAP_M, ROD_GEOM
 
 from .controller import DecouplingTrotController
 from .metrics import trot_metrics
-from .scenario import RIC_BY_CONTROLLER, ROBOT, TrotConfig
+from .scenario import RIC_BY_CONTROLLER, TrotConfig
 from .state import StateReader
 
 #: Gap between ball and trunk when the ball is put in place at the bottom of its swing.
@@ -84,17 +84,7 @@ class TrotResult:
 
     def summary(self) -> dict[str, Any]:
         """`optobal.runs.row.run_summary` of this run (its ``scenario``: the full dict)."""
-        return run_summary(
-            ROBOT,
-            self.config.controller,
-            self.config,
-            self.outcome,
-            self.reason,
-            self.metrics,
-            self.wall_time_s,
-            self.sim_time_s,
-            outcome_time_s=float(self.outcome_time_s),
-        )
+        return summary_of(self, outcome_time_s=float(self.outcome_time_s))
 
 
 def load_model(config: TrotConfig) -> mujoco.MjModel:

@@ -15,12 +15,12 @@ from typing import Any
 
 import numpy as np
 
-from optobal.runs.row import run_summary
+from optobal.runs.row import summary_of
 
 from .controller import FeedForwardTrot
 from .disturbances import load_model, make_disturbance
 from .moments import multibody_moments, point_mass_moments
-from .scenario import ROBOT, TrotConfig, make_plan
+from .scenario import TrotConfig, make_plan
 from .simulate import TrotRun, run_trot
 from .trot import TrotPlan
 
@@ -40,16 +40,7 @@ class TrotResult:
         return float(self.run.t_s[-1]) if self.run.t_s.size else 0.0
 
     def summary(self) -> dict[str, Any]:
-        return run_summary(
-            ROBOT,
-            self.config.controller,
-            self.config,
-            self.outcome,
-            self.reason,
-            self.metrics,
-            self.wall_time_s,
-            self.sim_time_s,
-        )
+        return summary_of(self)
 
 
 def run_experiment(
