@@ -1,7 +1,8 @@
 """One episode loop for every robot, and the controller protocol it drives.
 
 Each robot's runner is a short set-up: it builds its world and controller, then hands
-`run_episode` its hooks. Per physics step ``i`` (time ``i * dt``), in this order:
+`run_episode` one object with the hooks it needs (`Episode`). Per physics step ``i``
+(time ``i * dt``), in this order:
 
 0. ``sense(i)``: sensors with their own rate take their sample (a camera frame), before
    anything acts in this step;
@@ -15,8 +16,8 @@ Each robot's runner is a short set-up: it builds its world and controller, then 
 4. ``physics()``: one physics step.
 
 The first verdict decides the run; the loop then runs on for ``after_fall_s`` (figures
-show how the fall went on) unless the run diverged, where it stops after that step. It also stops
-at ``duration_s``. The hooks never see each other: a runner shares state between them
+show how the fall went on) unless the run diverged, where it stops after that step. It
+also stops at ``duration_s``. The hooks never see each other: a runner shares state between them
 through its own objects.
 """
 

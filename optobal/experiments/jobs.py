@@ -18,6 +18,7 @@ import math
 import os
 import time
 from collections.abc import Callable, Mapping, Sequence
+from functools import cache
 from importlib.metadata import entry_points
 from typing import Any
 
@@ -46,35 +47,38 @@ THREAD_ENV = {
 GL_ENV_KEYS = ("MUJOCO_GL", "PYOPENGL_PLATFORM")
 
 
-#: Robot name -> its job: every entry point of `JOB_GROUP` (loaded on first use, `jobs`),
-#: and any job added with `register_job` (e.g. a test's fake robot).
+#: Jobs added with `register_job` (e.g. a test's fake robot), beside the discovered ones.
 JOBS: dict[str, Job] = {}
-_discovered: list[bool] = []
+
+
+@cache
+def discovered_jobs() -> dict[str, Job]:
+    """The jobs named under the `JOB_GROUP` entry points (loaded once per process)."""
+    found: dict[str, Job] = {}
+    for point in sorted(entry_points(group=JOB_GROUP), key=lambda p: p.name):
+        job = point.load()
+        if not isinstance(job, Job) or job.robot != point.name:
+            raise TypeError(
+                f"entry point {point.name!r} ({point.value}) is not the Job of robot "
+                f"{point.name!r}"
+            )
+        found[job.robot] = job
+    return found
 
 
 def jobs() -> dict[str, Job]:
-    """Every registered robot's job by robot name (discovers the entry points once)."""
-    if not _discovered:
-        _discovered.append(True)
-        for point in sorted(entry_points(group=JOB_GROUP), key=lambda p: p.name):
-            job = point.load()
-            if not isinstance(job, Job) or job.robot != point.name:
-                raise TypeError(
-                    f"entry point {point.name!r} ({point.value}) is not the Job of robot "
-                    f"{point.name!r}"
-                )
-            JOBS.setdefault(job.robot, job)
-    if not JOBS:
+    """Every robot's job by robot name: the discovered ones, then the registered ones."""
+    found = {**discovered_jobs(), **JOBS}
+    if not found:
         raise ConfigError(
             f"no robot jobs registered under {JOB_GROUP!r}: is optobal installed "
             "(pip install -e .)?"
         )
-    return JOBS
+    return found
 
 
 def register_job(job: Job) -> Job:
     """Add (or replace) the job of `job.robot` beside the discovered ones."""
-    jobs()
     JOBS[job.robot] = job
     return job
 
