@@ -99,13 +99,6 @@ def expand_grid(
         seeds: list[Any] = [None]
     else:
         seeds = list(range(first_seed, first_seed + repeats))
-    controllers = set(job.controllers)
-    for name in axes["controller"]:
-        if name not in controllers:
-            raise ConfigError(
-                f"controller={name!r}: allowed values for robot {robot!r} are "
-                f"{', '.join(sorted(controllers))}"
-            )
     out: list[dict] = []
     seen: set[str] = set()
     for seed in seeds:

@@ -109,11 +109,6 @@ class Disturbance:
         return math.sqrt(2.0 * GRAVITY_M_S2 * self.drop_height_m)
 
     @property
-    def impact_energy_j(self) -> float:
-        """The ball's kinetic energy at the bottom of its swing, m g dh [J]."""
-        return self.ball_mass_kg * GRAVITY_M_S2 * self.drop_height_m
-
-    @property
     def push_force_profile_n(self) -> float:
         """The push's constant force [N]: push_force_n, or impulse / duration."""
         if self.push_force_n is not None:
