@@ -24,7 +24,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from optobal.balance.trigger import first_arrival_time
+from optobal.control.trigger import first_arrival_time
 from optobal.runs.units import GRAVITY_M_S2
 
 FloatArray = NDArray[np.float64]

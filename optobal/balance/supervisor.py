@@ -27,7 +27,7 @@ import math
 from dataclasses import dataclass, field
 from enum import StrEnum
 
-from optobal.balance.trigger import trigger_condition, validate_gamma_m
+from optobal.control.trigger import trigger_condition, validate_gamma_m
 from optobal.errors import ConfigError
 
 

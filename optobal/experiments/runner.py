@@ -13,9 +13,9 @@ from numpy.typing import NDArray
 
 from optobal.control.base import BallAwareController, ImpactGeometry, ObjectModel
 from optobal.control.episode import run_episode
+from optobal.control.perception_frontend import PerceptionFrontEnd
 from optobal.control.sea import SEAController
 from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES, make_controller
-from optobal.experiments.frontend import PerceptionFrontEnd
 from optobal.experiments.metrics import Metrics, Trace, compute_metrics
 from optobal.experiments.scenario import (
     RELEASE_HEIGHT_SIGMA_M,
@@ -139,7 +139,8 @@ class _ImpactEpisode:
         self.perception = None
         if scenario.controller in NEEDS_ESTIMATES:
             self.perception = PerceptionFrontEnd(
-                scenario, world, drop_rng, noise_rng, camera=scenario.controller in NEEDS_CAMERA,
+                scenario, world, drop_rng, noise_rng,
+                camera=coman.CAMERA if scenario.controller in NEEDS_CAMERA else None,
                 recorder=recorder, overlap=overlap_render,
             )  # fmt: skip
         self.pc_center, _ = _polygon_extent(
@@ -273,7 +274,7 @@ def run_impact(
 
     recorder: an optional `optobal.viz.rerun_run.RunRecorder` fed during the run.
     overlap_render: render and process camera frames on a second thread while the
-    physics runs (same result either way; see `optobal.experiments.frontend`).
+    physics runs (same result either way; see `optobal.control.perception_frontend`).
     """
     wall0 = time.perf_counter()
     run = _ImpactEpisode(scenario, recorder, overlap_render, progress)

@@ -44,7 +44,7 @@ def test_track_of_an_approaching_ball_is_accurate_under_sensor_noise(noisy_scene
 
 #: The no-false-track tests run for the constant-acceleration filter (confirmation after
 #: three hits) and for the pendulum filter as the vision runs use it, confirmed after two
-#: (``optobal.experiments.frontend.VISION_CONFIRM_HITS``).
+#: (``optobal.control.perception_frontend.VISION_CONFIRM_HITS``).
 FILTERS = pytest.mark.parametrize("estimator", ["kf", "pendulum"])
 
 

@@ -88,12 +88,12 @@ def test_rendering_on_the_second_thread_gives_the_same_run_as_rendering_inline()
 
 
 def test_vision_tracks_with_the_pendulum_filter_of_the_scenario_rod_by_default():
-    from optobal.experiments.frontend import PerceptionFrontEnd
+    from optobal.control.perception_frontend import PerceptionFrontEnd
 
     scenario = Scenario.at_level("vision", "moderate", rod_length_m=0.8)
     world = World.pendulum_impact(scenario.pendulum, scenario.scene_path)
     front = PerceptionFrontEnd(
-        scenario, world, np.random.default_rng(0), np.random.default_rng(1), camera=True
+        scenario, world, np.random.default_rng(0), np.random.default_rng(1), camera=coman.CAMERA
     )
     try:
         assert front.pipeline.config.estimator == "pendulum"

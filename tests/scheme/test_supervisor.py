@@ -14,7 +14,7 @@ from optobal.balance.supervisor import (
     SupervisorConfig,
     Threat,
 )
-from optobal.balance.trigger import reaches_in_time, time_to_impact
+from optobal.control.trigger import reaches_in_time, time_to_impact
 from optobal.errors import ConfigError
 
 QUIET = dict(lean_error_m=math.inf, com_speed_mps=0.0, stiffness_restored=True)

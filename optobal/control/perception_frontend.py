@@ -1,5 +1,11 @@
 """The perception front end of a run: camera frames -> (delayed) ball estimates.
 
+Any robot with an RGB-D camera body uses it: `PerceptionFrontEnd` takes the camera's
+name, the settings (`settings`: any object with the attributes of `FrontEndSettings`; the
+humanoid's `Scenario` has them) and a `source` with the MuJoCo ``model``, ``data`` and
+``time_s`` (the humanoid's `World`, or `MjSource` for a bare model and data); the oracle
+also reads the source's ``ball()`` and ``pendulum.pivot_world``.
+
 Vision renders the head camera and runs `perception.PerceptionPipeline`; the oracle
 delivers the true ball state at the same frame times, as a pendulum estimate with the true
 pivot (so the scheme predicts its impact along the true swing, as vision's pendulum filter
@@ -30,13 +36,13 @@ from __future__ import annotations
 import time
 from collections import deque
 from concurrent.futures import Future, ThreadPoolExecutor
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-from optobal.robots import coman
 from optobal.sim.camera import CameraNoise, RGBDCamera
-from optobal.sim.world import World
+from perception.geometry import MeasurementConfig
 from perception.pendulum import PendulumBallEstimate, PendulumTrackerConfig, pendulum_acceleration
 from perception.pipeline import PerceptionPipeline, PipelineConfig
 from perception.tracker import TrackerConfig
@@ -58,23 +64,50 @@ _TIME_EPS_S = 1e-9
 VISION_CONFIRM_HITS = 2
 
 
+@dataclass(frozen=True)
+class FrontEndSettings:
+    """What the front end reads of a scenario (the humanoid's `Scenario` has the same
+    fields): the pendulum filter's rod and the ball's radius (known, like its mass), the
+    estimator, the camera's noise, the share of frames lost, and the latency from a
+    frame's capture to its estimate's delivery."""
+
+    rod_length_m: float
+    ball_radius_m: float
+    estimator: str = "pendulum"
+    camera_noise: bool = True
+    frame_drop: float = 0.0
+    latency_s: float = 0.0
+
+
+@dataclass
+class MjSource:
+    """A bare MuJoCo model and data as the front end's source (no oracle)."""
+
+    model: mujoco.MjModel
+    data: mujoco.MjData
+
+    @property
+    def time_s(self) -> float:
+        return float(self.data.time)
+
+
 class PerceptionFrontEnd:
     """Frames -> (delayed) ball estimates for vision; ground truth for the oracle.
 
-    camera: render and run the perception pipeline (vision); False feeds the true ball
-    state (oracle). drop_rng draws which frames are lost, noise_rng the camera's noise:
-    two streams, so changing one fault leaves the other's draws alone. overlap: render
-    and process each frame on a worker thread while the
+    camera: the name of the camera to render and run the perception pipeline on (vision);
+    None feeds the true ball state (oracle). drop_rng draws which frames are lost,
+    noise_rng the camera's noise: two streams, so changing one fault leaves the other's
+    draws alone. overlap: render and process each frame on a worker thread while the
     simulation goes on (vision only; see the module docstring).
     """
 
     def __init__(
         self,
         scenario,
-        world: World,
+        world,
         drop_rng: np.random.Generator,
         noise_rng: np.random.Generator,
-        camera: bool,
+        camera: str | None,
         recorder=None,
         overlap: bool = True,
     ) -> None:
@@ -91,15 +124,16 @@ class PerceptionFrontEnd:
         self.render_s = 0.0
         self.wait_s = 0.0  # main-thread time spent waiting for the worker
         self.estimates: list[tuple[float, object]] = []  # (stamp, estimate) for scoring
-        self._gravity = float(-world.model.opt.gravity[2])
+        self._gravity = float(-world.model.opt.gravity[2])  # world: the source (docstring)
         self.camera = None
-        self.overlap = bool(overlap and camera)
+        self.overlap = bool(overlap and camera is not None)
         self._executor: ThreadPoolExecutor | None = None
         self._pending: tuple[float, Future] | None = None  # (capture stamp, job)
-        if camera:
+        if camera is not None:
             noise = CameraNoise() if scenario.camera_noise else None
             self.pipeline = PerceptionPipeline(
                 PipelineConfig(
+                    measurement=MeasurementConfig(ball_radius_m=scenario.ball_radius_m),
                     estimator=scenario.estimator,
                     pendulum=PendulumTrackerConfig(
                         rod_length_m=scenario.rod_length_m,
@@ -112,7 +146,7 @@ class PerceptionFrontEnd:
             self._executor = ThreadPoolExecutor(1, thread_name_prefix="optobal-render")
             try:
                 self.camera = self._executor.submit(
-                    RGBDCamera, world.model, coman.CAMERA, noise=noise, rng=noise_rng
+                    RGBDCamera, world.model, camera, noise=noise, rng=noise_rng
                 ).result()
             except BaseException:  # no GL: stop the worker before the error goes up
                 self._executor.shutdown(wait=True)
