@@ -145,6 +145,9 @@ class Scenario(Disturbance, ScenarioIdentity):
     #: The humanoid's disturbance is the ball pendulum (`Disturbance`): the drop height
     #: is required (or a paper level sets it, `at_level`); the preset gives the ball.
     DISTURBANCES: ClassVar[tuple[str, ...]] = ("ball",)
+    #: How its world puts the ball in (`optobal.runs.disturbance`).
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("swing",)
+    ball_release: str = field(default="swing", kw_only=True)
 
     controller: str
     drop_height_m: float = field(kw_only=True)

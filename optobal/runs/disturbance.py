@@ -12,7 +12,10 @@ Kinds:
   lowest point (its impact speed is sqrt(2 g dh), `impact_speed_m_s`); ``ball_mass_kg``,
   ``ball_radius_m``, ``rod_length_m`` (pivot to ball centre); ``release_jitter``: the
   release repeats its height and phase only as well as a hand does (the robot's runner
-  states the sigmas), else exactly.
+  states the sigmas), else exactly. ``ball_release``: ``swing`` releases the ball at rest
+  from its drop height, so it swings in (and a camera sees it coming); ``bottom`` puts
+  it at the bottom of its swing moving at the impact speed (`optobal.sim.disturbance`).
+  A robot narrows `BALL_RELEASES` to what its world does.
 - ``push``: a force on the trunk for ``push_duration_s``, given as an impulse
   ``push_impulse_n_s`` [N s] (a constant force impulse / duration) or as a force
   ``push_force_n`` [N] (the robot's runner states its profile); exactly one of the two.
@@ -38,6 +41,8 @@ from optobal.runs.units import GRAVITY_M_S2
 
 #: Every disturbance kind a scenario can name.
 DISTURBANCE_KINDS = ("ball", "push", "none")
+#: Every way a ball can be put in (module docstring).
+BALL_RELEASE_KINDS = ("bottom", "swing")
 
 
 def _finite_at_least(name: str, value: object, low: float, unit: str) -> None:
@@ -54,6 +59,8 @@ class Disturbance:
 
     #: The kinds this robot supports (a robot narrows it).
     DISTURBANCES: ClassVar[tuple[str, ...]] = DISTURBANCE_KINDS
+    #: The ball releases this robot's world does (a robot narrows it).
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = BALL_RELEASE_KINDS
 
     disturbance: str = "ball"
     azimuth_deg: float = 0.0
@@ -63,6 +70,7 @@ class Disturbance:
     ball_radius_m: float = 0.1
     rod_length_m: float = 1.0
     release_jitter: bool = False
+    ball_release: str = "bottom"
     push_impulse_n_s: float | None = None
     push_force_n: float | None = None
     push_duration_s: float = 0.1
@@ -74,6 +82,12 @@ class Disturbance:
                 "disturbance",
                 self.disturbance,
                 f"allowed values are {', '.join(self.DISTURBANCES)}",
+            )
+        if self.ball_release not in self.BALL_RELEASES:
+            raise invalid(
+                "ball_release",
+                self.ball_release,
+                f"allowed values are {', '.join(self.BALL_RELEASES)}",
             )
         if not (isinstance(self.azimuth_deg, int | float) and math.isfinite(self.azimuth_deg)):
             raise invalid("azimuth_deg", self.azimuth_deg, "a finite angle [deg]")

@@ -1,12 +1,19 @@
 """The scaled pendulum ball for the comparison robots' runs (shared by their experiments).
 
-The comparison controllers do not swing the ball in from its release angle: at the
-disturbance time the pendulum's mocap pivot is moved beside the robot so that the ball
-hangs at the bottom of its swing, just clear of the trunk, moving toward it at the
-speed a release from the drop height dh gives there, sqrt(2 g dh). After
-``BALL_WITHDRAW_S`` the pivot goes to ``BALL_PARK_M`` (a real pendulum is caught after
-one hit). Mass, rod and radius are the humanoid scene's pendulum (``sim.scene``), the
-mass scaled to the robot's (``ball_mass_scaled_to``).
+Two releases (the scenario's ``ball_release``, `BALL_RELEASES`):
+
+- ``bottom`` (the comparison papers' runs): at the disturbance time the pendulum's mocap
+  pivot is moved beside the robot so that the ball hangs at the bottom of its swing, just
+  clear of the trunk, moving toward it at the speed a release from the drop height dh
+  gives there, sqrt(2 g dh);
+- ``swing`` (the cross-robot protocol, as the humanoid's pendulum): the pivot is put above
+  that same rest point and the ball is released at rest from its drop height, the angle
+  acos(1 - dh / L) on the side it comes from; it arrives a quarter swing later
+  (`quarter_swing_s`), at the same sqrt(2 g dh), and a camera sees it coming.
+
+``BALL_WITHDRAW_S`` after the arrival the pivot goes to ``BALL_PARK_M`` (a real pendulum
+is caught after one hit). Mass, rod and radius are the humanoid scene's pendulum
+(``sim.scene``), the mass scaled to the robot's (``ball_mass_scaled_to``).
 
 Scenes that already hold the pendulum (its names as in ``sim.scene``) are set up with
 ``configure_pendulum``; scenes without one get it added by ``add_pendulum`` (MjSpec,
@@ -19,6 +26,7 @@ import math
 
 import mujoco
 import numpy as np
+from scipy.special import ellipk
 
 from optobal.errors import invalid
 from optobal.runs.units import GRAVITY_M_S2
@@ -35,6 +43,18 @@ from .scene import (
     PIVOT_BODY,
     ROD_GEOM,
 )
+
+#: How the ball is put in (module docstring).
+BALL_RELEASES = ("bottom", "swing")
+
+
+def quarter_swing_s(drop_height_m: float, rod_length_m: float) -> float:
+    """Time from a release at rest at drop height dh to the bottom of the swing [s]: the
+    exact quarter period K(sin^2(phi_0 / 2)) sqrt(L / g) of a pendulum released at
+    phi_0 = acos(1 - dh / L) (K: the complete elliptic integral of the first kind, scipy's
+    parameter m = k^2); (pi / 2) sqrt(L / g) for small swings."""
+    phi0 = math.acos(1.0 - drop_height_m / rod_length_m)
+    return float(ellipk(math.sin(phi0 / 2.0) ** 2)) * math.sqrt(rod_length_m / GRAVITY_M_S2)
 
 
 def hinge_axis(direction: np.ndarray) -> np.ndarray:
@@ -97,7 +117,7 @@ class PendulumBall:
 
     drop_height_m: release height above the bottom of the swing, [0, rod_length_m].
     direction: unit vector from the robot toward the ball
-    (`optobal.runs.disturbance.azimuth_direction`).
+    (`optobal.runs.disturbance.azimuth_direction`). release: one of `BALL_RELEASES`.
     """
 
     def __init__(
@@ -108,7 +128,10 @@ class PendulumBall:
         rod_length_m: float = DEFAULT_ROD_LENGTH_M,
         radius_m: float = DEFAULT_BALL_RADIUS_M,
         gap_m: float = CONTACT_GAP_M,
+        release: str = "bottom",
     ) -> None:
+        if release not in BALL_RELEASES:
+            raise invalid("ball_release", release, f"allowed values are {', '.join(BALL_RELEASES)}")
         if not (math.isfinite(drop_height_m) and 0.0 <= drop_height_m <= rod_length_m):
             raise invalid(
                 "drop_height_m", drop_height_m, f"allowed range [0, {rod_length_m}] m (the rod)"
@@ -122,6 +145,10 @@ class PendulumBall:
         self.radius_m = radius_m
         self.gap_m = gap_m
         self.speed_m_s = math.sqrt(2.0 * GRAVITY_M_S2 * drop_height_m)
+        self.release = release
+        self.release_angle_rad = math.acos(1.0 - drop_height_m / rod_length_m)
+        #: From the placement to the bottom of the swing [s] (0 for ``bottom``).
+        self.arrival_s = quarter_swing_s(drop_height_m, rod_length_m) if release == "swing" else 0.0
         self.placed = False
         self.withdrawn = False
 
@@ -130,13 +157,18 @@ class PendulumBall:
         return np.asarray(surface_m, dtype=float) + (self.radius_m + self.gap_m) * self.direction
 
     def place(self, data: mujoco.MjData, rest_centre_m: np.ndarray) -> None:
-        """Hang the ball with its centre at rest_centre_m, moving at sqrt(2 g dh) along
-        -direction (toward the robot). Call mj_forward (or step) afterwards."""
+        """Hang the pendulum so that the bottom of its swing has the ball's centre at
+        rest_centre_m: ``bottom`` puts the ball there moving at sqrt(2 g dh) along
+        -direction (toward the robot); ``swing`` releases it at rest from its drop height
+        on the side it comes from. Call mj_forward (or step) afterwards."""
         data.mocap_pos[self.mocap] = np.asarray(rest_centre_m) + np.array(
             [0.0, 0.0, self.rod_length_m]
         )
-        data.qpos[self.q_adr] = 0.0
-        data.qvel[self.v_adr] = -self.speed_m_s / self.rod_length_m  # toward the robot
+        if self.release == "swing":  # a positive hinge angle is away from the robot
+            data.qpos[self.q_adr], data.qvel[self.v_adr] = self.release_angle_rad, 0.0
+        else:
+            data.qpos[self.q_adr] = 0.0
+            data.qvel[self.v_adr] = -self.speed_m_s / self.rod_length_m  # toward the robot
         self.placed = True
 
     def withdraw(self, data: mujoco.MjData) -> None:
@@ -146,8 +178,13 @@ class PendulumBall:
         data.qvel[self.v_adr] = 0.0
         self.withdrawn = True
 
+    @property
+    def withdraw_after_s(self) -> float:
+        """From the placement to the withdrawal [s]: the arrival, then BALL_WITHDRAW_S."""
+        return self.arrival_s + BALL_WITHDRAW_S
+
     def due_for_withdrawal(self, t_since_onset_s: float) -> bool:
-        return self.placed and not self.withdrawn and t_since_onset_s >= BALL_WITHDRAW_S
+        return self.placed and not self.withdrawn and t_since_onset_s >= self.withdraw_after_s
 
     def touched_bodies(self, model: mujoco.MjModel, data: mujoco.MjData) -> set[int]:
         """Ids of the bodies whose geoms the ball is in contact with now."""

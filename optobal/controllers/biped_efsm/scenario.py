@@ -84,6 +84,9 @@ class WalkScenario(Disturbance, ScenarioIdentity):
     """
 
     DISTURBANCES: ClassVar[tuple[str, ...]] = ("push", "ball", "none")
+    #: How its world puts the ball in (`optobal.runs.disturbance`).
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("swing",)
+    ball_release: str = field(default="swing", kw_only=True)
 
     controller: str = "efsm-oswbc"
     robot: str = ROBOT

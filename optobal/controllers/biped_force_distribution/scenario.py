@@ -77,6 +77,8 @@ class StandConfig(Disturbance, ScenarioIdentity):
     """
 
     DISTURBANCES: ClassVar[tuple[str, ...]] = DISTURBANCES
+    #: How its world puts the ball in (`optobal.runs.disturbance`).
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom",)
 
     controller: str = DEFAULT_CONTROLLER
     duration_s: float = DEFAULT_DURATION_S

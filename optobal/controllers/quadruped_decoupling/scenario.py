@@ -72,6 +72,8 @@ class TrotConfig(Disturbance, ScenarioIdentity):
     """
 
     DISTURBANCES: ClassVar[tuple[str, ...]] = ("none", "push", "ball")
+    #: How its world puts the ball in (`optobal.runs.disturbance`).
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom",)
 
     controller: str = CONTROLLER_RIC
     speed_m_s: float = 0.5

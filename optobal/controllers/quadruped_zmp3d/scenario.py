@@ -84,6 +84,8 @@ class TrotConfig(Disturbance, ScenarioIdentity):
     """
 
     DISTURBANCES: ClassVar[tuple[str, ...]] = ("none", "push", "ball")
+    #: How its world puts the ball in (`optobal.runs.disturbance`).
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom",)
 
     controller: str = "zmp3d"
     robot: str = ROBOT
