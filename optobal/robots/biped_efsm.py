@@ -50,6 +50,9 @@ JOINTS = tuple(f"{side}_{j}" for side in SIDES for j in LEG_JOINTS)
 UPPER_BODY = "upper_body"
 #: The standing keyframe of robot.xml (knees bent 0.70 rad).
 HOME_KEY = "home"
+#: The head RGB-D camera of the cross-robot comparison (robot.xml, at the head's front): the
+#: humanoid's intrinsics and rate (`coman.CAMERA`, `coman.CAMERA_FRAME_PERIOD_S`).
+CAMERA = "head_rgbd"
 IMU_QUAT_SENSOR = "imu_quat"
 
 # --- props ---------------------------------------------------------------------------

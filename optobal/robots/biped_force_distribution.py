@@ -23,6 +23,9 @@ SCENE_PENDULUM_XML = ROBOT_DIR / "scene_pendulum.xml"
 TRUNK_BODY = "trunk"
 #: Keyframe of the standing posture: double support, knees bent 0.6 rad, trunk upright.
 HOME_KEY = "home"
+#: The head RGB-D camera of the cross-robot comparison (robot.xml, at the head's front): the
+#: humanoid's intrinsics and rate (`coman.CAMERA`, `coman.CAMERA_FRAME_PERIOD_S`).
+CAMERA = "head_rgbd"
 #: The two feet, in the order of the foot wrench u = [f_R, n_R, f_L, n_L] (paper eq. 4-5).
 FEET = ("right", "left")
 #: Six hinges per leg, trunk to foot (paper sec. 2: "6 joints for each leg"); a leg

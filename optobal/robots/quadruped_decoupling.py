@@ -25,6 +25,9 @@ TRUNK_BODY = "trunk"  # root body, origin at the trunk's CoM (the paper's {B} or
 TRUNK_COLLISION_GEOM = "trunk_collision"  # the box the pendulum ball hits
 ROOT_JOINT = "root"  # the trunk's free joint
 HOME_KEY = "home"  # balanced posture of Fig. 1: CMPG over MP, feet at their nominal ^B O_f
+#: The head RGB-D camera of the cross-robot comparison (robot.xml, at the trunk's front): the
+#: humanoid's intrinsics and rate (`coman.CAMERA`, `coman.CAMERA_FRAME_PERIOD_S`).
+CAMERA = "head_rgbd"
 START_KEY = "trot_start"  # sec. 4.1: "CMPG is 0.03 m ahead of MP initially"
 IMU_SITE = "imu"  # at the trunk origin
 IMU_QUAT_SENSOR = "imu_quat"  # framequat of the imu site

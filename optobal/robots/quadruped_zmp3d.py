@@ -29,6 +29,9 @@ BASE_BODY = "base"
 ROOT_JOINT = "root"
 #: Each foot under its hip, body CoM 0.7 m up.
 HOME_KEY = "home"
+#: The head RGB-D camera of the cross-robot comparison (robot.xml, at the trunk's front): the
+#: humanoid's intrinsics and rate (`coman.CAMERA`, `coman.CAMERA_FRAME_PERIOD_S`).
+CAMERA = "head_rgbd"
 #: The height field (and its geom) of scene_terrain.xml.
 TERRAIN_HFIELD = "terrain"
 #: Paper leg numbering 1..4 (Fig. 6 colours: left front, left hind, right hind, right

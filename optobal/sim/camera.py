@@ -19,6 +19,12 @@ from optobal.errors import ConfigError
 from optobal.sim.gl import gl_context
 from perception.frame import DEPTH_MAX_M, DEPTH_MIN_M, Frame, Intrinsics
 
+#: The projection's near plane at most this far [m]. MuJoCo puts it at
+#: ``vis.map.znear`` x ``stat.extent``, and a scene whose parked pendulum sits 50 m away
+#: (`optobal.sim.scene.BALL_PARK_M`) has an extent of ~100 m: a 1 m near plane, which
+#: clips a ball about to hit. 0.05 m is well inside the sensor's 0.4 m minimum range; a
+#: scene whose near plane is already closer (the humanoid's, 0.015 m) is left as it is.
+NEAR_PLANE_MAX_M = 0.05
 #: Noise pool size in frames of draws (see `RGBDCamera._noise_window`).
 NOISE_POOL_FRAMES = 4
 # MuJoCo camera frame (x right, y up, looking along -z) -> OpenCV optical frame
@@ -104,6 +110,8 @@ class RGBDCamera:
         self._rgb = np.empty((height, width, 3), dtype=np.uint8)
         self._depth = np.empty((height, width), dtype=np.float32)
         extent = model.stat.extent
+        if model.vis.map.znear * extent > NEAR_PLANE_MAX_M:  # mjv_updateScene reads it
+            model.vis.map.znear = NEAR_PLANE_MAX_M / extent
         self._znear = float(model.vis.map.znear * extent)
         self._zfar = float(model.vis.map.zfar * extent)
 

@@ -76,6 +76,10 @@
       <geom class="collision" type="box" size="0.075 0.11 0.24" pos="0 0 0.2"/>
       <site name="trunk" pos="0 0 0"/>
       <site name="imu" pos="0 0 0.30"/>
+      <!-- Head RGB-D camera of the cross-robot comparison: the humanoid's (640x480, fovy 45,
+           25 fps), at the head's front, tilted 27.5 deg down (its optical axis through the
+           ball at its release at the protocol's moderate level); looks along -z (MuJoCo). -->
+      <camera name="head_rgbd" pos="0.065 0 0.525" xyaxes="0 -1 0 0.4617486 0 0.8870108" fovy="45" resolution="640 480"/>
 
       <!-- Right leg: hip at y = -0.105 m so that the sole centres sit at +-0.105 m and the
            outer sole edges at +-0.155 m, the lateral support bounds of paper Fig. 6(b). -->

@@ -58,6 +58,10 @@
       <geom class="visual" type="box" size="0.4 0.1 0.075"/>
       <geom name="trunk_collision" class="collision" type="box" size="0.4 0.1 0.075"/>
       <site name="imu" pos="0 0 0"/>
+      <!-- Head RGB-D camera of the cross-robot comparison: the humanoid's (640x480, fovy 45,
+           25 fps), at the trunk's front, tilted 5.3 deg up (its optical axis through the
+           ball at its release at the protocol's moderate level); looks along -z (MuJoCo). -->
+      <camera name="head_rgbd" pos="0.405 0 0.05" xyaxes="0 -1 0 -0.0923706 0 0.9957247" fovy="45" resolution="640 480"/>
       <body name="lf_hip" pos="0.3359 0.0528 -0.0085">
         <joint name="lf_hip_roll" class="hip_roll"/>
         <!-- Table I hip 0.5 kg: a 0.06 m cylinder along the L0 offset. -->

@@ -44,6 +44,10 @@
       <geom class="visual" type="box" size="0.4 0.15 0.075" rgba="0.2 0.4 0.8 1"/>
       <geom class="collision" type="box" size="0.4 0.15 0.075"/>
       <site name="base_imu" pos="0 0 0" size="0.01"/>
+      <!-- Head RGB-D camera of the cross-robot comparison: the humanoid's (640x480, fovy 45,
+           25 fps), at the trunk's front, tilted 5.3 deg up (its optical axis through the
+           ball at its release at the protocol's moderate level); looks along -z (MuJoCo). -->
+      <camera name="head_rgbd" pos="0.405 0 0.05" xyaxes="0 -1 0 -0.0923706 0 0.9957247" fovy="45" resolution="640 480"/>
       <body name="lf_hip" pos="0.4 0.15 0">
         <inertial pos="0 0 0" mass="0.001" diaginertia="1e-6 1e-6 1e-6"/>
         <joint name="lf_hip_pitch" class="hip_pitch"/>
