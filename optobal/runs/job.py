@@ -21,6 +21,33 @@ AddCommands = Callable[[argparse._SubParsersAction], None]
 
 
 @dataclass(frozen=True)
+class CrossRobot:
+    """A robot's part in the cross-robot comparison (docs/results_cross_robot.md).
+
+    blind, vision, baseline: its controller names: the controller without the camera,
+    the same with paper 003's perception trigger and the robot's own reaction, and the
+    paper's own baseline. scenario: the fixed scenario fields of its runs (its task,
+    duration, onset); the impact protocol sets the ball. robot_xml, standing_key: the
+    robot alone and its standing keyframe, where the protocol measures its mass and CoM
+    height. floor_xml: the robot on a flat floor without a pendulum (None: the scene
+    holds one already). camera: its head RGB-D camera.
+    """
+
+    blind: str
+    vision: str
+    baseline: str
+    robot_xml: str
+    standing_key: str
+    floor_xml: str | None
+    camera: str
+    scenario: Mapping[str, Any] = field(default_factory=dict)
+
+    def controllers(self) -> dict[str, str]:
+        """role -> controller name, in the document's order."""
+        return {"blind": self.blind, "vision": self.vision, "baseline": self.baseline}
+
+
+@dataclass(frozen=True)
 class Job:
     """How one robot's runs are described and executed.
 
@@ -41,6 +68,7 @@ class Job:
     about: one line on the robot and its paper (``run_experiment robots``).
     levels: named impact levels (name -> ball drop height [m]) the robot's scenario
         accepts as ``level`` (the sweep's ``--levels``); empty: none.
+    cross_robot: optional; its part in the cross-robot comparison (`CrossRobot`).
     """
 
     robot: str
@@ -53,6 +81,15 @@ class Job:
     add_commands: AddCommands | None = None
     about: str = ""
     levels: Mapping[str, float] = field(default_factory=dict)
+    cross_robot: CrossRobot | None = None
+
+    def __post_init__(self) -> None:
+        if self.cross_robot is not None:
+            for role, name in self.cross_robot.controllers().items():
+                if name not in self.controllers:
+                    raise ConfigError(
+                        f"cross_robot.{role}={name!r}: not a controller of robot {self.robot!r}"
+                    )
 
     def parameters(self) -> tuple[str, ...]:
         """The scenario field names this job accepts."""
