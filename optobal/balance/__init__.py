@@ -1,7 +1,7 @@
 """Optical impedance balancing of paper 003 as small pure functions, and the scheme.
 
 Equations: :mod:`~optobal.balance.lyapunov` (eq. 4, 6-9, 18, 26-27),
-:mod:`~optobal.balance.impact` (eq. 12-14), :mod:`~optobal.control.trigger`
+:mod:`~optobal.control.impact` (eq. 12-14), :mod:`~optobal.control.trigger`
 (eq. 15-17), :mod:`~optobal.balance.impedance` (eq. 10, 19-25, 28-29).
 The scheme (:mod:`~optobal.balance.scheme`) composes the supervisor (sec. III-IV), the
 energy monitor (:mod:`~optobal.balance.energy_monitor`, eq. 8, 18), the stiffness schedule
@@ -11,7 +11,7 @@ energy monitor (:mod:`~optobal.balance.energy_monitor`, eq. 8, 18), the stiffnes
 ``docs/balance.md``.
 """
 
-from optobal.balance.impact import (
+from optobal.control.impact import (
     CoMTarget,
     ImpactPrediction,
     com_acceleration,

@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from optobal.balance.config import SchemeConfig
-from optobal.balance.impact import predict_impact
+from optobal.control.impact import predict_impact
 from optobal.control.base import ImpactGeometry, ObjectModel
 from optobal.model.reduction import DoubleSupport, Posture
 from optobal.robots import coman
