@@ -11,17 +11,6 @@ energy monitor (:mod:`~optobal.balance.energy_monitor`, eq. 8, 18), the stiffnes
 ``docs/balance.md``.
 """
 
-from optobal.control.impact import (
-    CoMTarget,
-    ImpactPrediction,
-    com_acceleration,
-    com_target,
-    com_velocity_after_impact,
-    compression,
-    contact_time,
-    impact_point_stiffness,
-    predict_impact,
-)
 from optobal.balance.impedance import (
     DEFAULT_MIN_WEIGHT,
     ImpedanceGains,
@@ -57,6 +46,17 @@ from optobal.balance.lyapunov import (
     min_eigenvalue,
     operating_range_samples,
     t_d_matrix,
+)
+from optobal.control.impact import (
+    CoMTarget,
+    ImpactPrediction,
+    com_acceleration,
+    com_target,
+    com_velocity_after_impact,
+    compression,
+    contact_time,
+    impact_point_stiffness,
+    predict_impact,
 )
 from optobal.control.trigger import (
     first_arrival_time,

@@ -24,8 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from optobal.balance.config import SchemeConfig
-from optobal.control.impact import predict_impact
 from optobal.control.base import ImpactGeometry, ObjectModel
+from optobal.control.impact import predict_impact
 from optobal.model.reduction import DoubleSupport, Posture
 from optobal.robots import coman
 from optobal.runs.units import GRAVITY_M_S2

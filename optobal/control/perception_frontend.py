@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from optobal.robots import coman
 from optobal.sim.camera import CameraNoise, RGBDCamera
 from perception.geometry import MeasurementConfig
 from perception.pendulum import PendulumBallEstimate, PendulumTrackerConfig, pendulum_acceleration
@@ -76,7 +77,9 @@ class FrontEndSettings:
     estimator: str = "pendulum"
     camera_noise: bool = True
     frame_drop: float = 0.0
-    latency_s: float = 0.0
+    #: One frame period: the paper's ~35 ms of processing per frame (the humanoid's
+    #: `Scenario.latency_s` default, `tests/scheme/test_scheme_parts.py`).
+    latency_s: float = coman.CAMERA_FRAME_PERIOD_S
 
 
 @dataclass

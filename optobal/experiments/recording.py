@@ -22,11 +22,12 @@ from pathlib import Path
 import numpy as np
 
 from optobal.errors import ConfigError, RecordingFailed
-from optobal.experiments.scenario import LEVELS, RELEASE_HEIGHT_SIGMA_M, level_drop_height
+from optobal.experiments.scenario import LEVELS, level_drop_height
 from optobal.experiments.standing import StandingRobot
 from optobal.robots import coman
 from optobal.runs.units import GRAVITY_M_S2
 from optobal.sim.camera import CameraNoise, RGBDCamera
+from optobal.sim.disturbance import RELEASE_HEIGHT_SIGMA_M
 from optobal.sim.frame_source import SimulatedFrameSource
 from optobal.sim.scene import PendulumConfig
 from perception.recording import RecordingWriter

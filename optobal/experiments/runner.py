@@ -18,14 +18,13 @@ from optobal.control.sea import SEAController
 from optobal.experiments.controllers import NEEDS_CAMERA, NEEDS_ESTIMATES, make_controller
 from optobal.experiments.metrics import Metrics, Trace, compute_metrics
 from optobal.experiments.scenario import (
-    RELEASE_HEIGHT_SIGMA_M,
-    RELEASE_PHASE_MAX_S,
     Scenario,
     preset_of,
 )
 from optobal.model.shared import robot_model
 from optobal.robots import coman
 from optobal.runs.outcome import OutcomeDetector, Verdict
+from optobal.sim.disturbance import jittered_release
 from optobal.sim.world import World
 
 
@@ -46,6 +45,13 @@ class RunResult:
     controller: object = None  # the BalanceController after the run (logs, telemetry)
     perception: object = None  # the perception front end (vision/oracle), else None
 
+    @property
+    def trigger_time_s(self) -> float:
+        """When the scheme's lean was triggered (eq. 17) [s]; NaN without a trigger or a
+        supervisor (the cross-robot metric every robot reports)."""
+        supervisor = getattr(self.controller, "supervisor", None)
+        return float(getattr(supervisor, "trigger_time_s", math.nan))
+
     def summary(self) -> dict:
         return {
             "scenario": self.scenario.to_dict(),
@@ -58,7 +64,7 @@ class RunResult:
             "stance": self.scenario.robot_stance,
             "preset": preset_of(self.scenario),
             "pivot_height_m": self.pivot_height_m,
-            "metrics": self.metrics.to_dict(),
+            "metrics": {**self.metrics.to_dict(), "trigger_time_s": self.trigger_time_s},
             "wall_time_s": self.wall_time_s,
             "sim_time_s": float(self.trace.time_s[-1]) if len(self.trace.time_s) else 0.0,
         }
@@ -113,11 +119,10 @@ class _ImpactEpisode:
         self.scenario, self.recorder, self.progress = scenario, recorder, progress
         # Seeded streams (DESIGN.md "Conventions"): the release, lost frames, camera noise
         rng, drop_rng, noise_rng = np.random.default_rng(scenario.seed).spawn(3)
-        jitter = 1.0 if scenario.release_jitter else 0.0
-        noise = jitter * RELEASE_HEIGHT_SIGMA_M * rng.standard_normal()
-        drop = float(scenario.drop_height_m + noise)
-        self.drop = min(max(drop, 1e-3), scenario.rod_length_m)
-        self.release_time = scenario.onset_s + jitter * float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
+        self.drop, self.release_time = jittered_release(
+            scenario.drop_height_m, scenario.onset_s, scenario.rod_length_m,
+            scenario.release_jitter, rng,
+        )  # fmt: skip
         pendulum = dataclasses.replace(scenario.pendulum, drop_height_m=self.drop)
         self.world = world = World.pendulum_impact(
             pendulum, scenario.scene_path, scenario.robot_stance

@@ -106,10 +106,6 @@ PREVIOUS_DEFAULT: dict[str, float | str] = {
     "stance": "centred",
 }
 
-#: Seeded release variability: a hand-released pendulum repeats its height to a few mm
-#: (sigma 2 mm) and the release falls anywhere in a camera frame period (40 ms).
-RELEASE_HEIGHT_SIGMA_M = 0.002
-RELEASE_PHASE_MAX_S = coman.CAMERA_FRAME_PERIOD_S
 #: Perception estimators (`perception.pipeline.PipelineConfig.estimator`): the constant-
 #: acceleration Kalman filter, the paper's five-frame differences, and the pendulum-
 #: constrained filter (knows the rod length: `rod_length_m`, like the ball's mass).

@@ -29,6 +29,7 @@ import numpy as np
 from scipy.special import ellipk
 
 from optobal.errors import invalid
+from optobal.robots import coman
 from optobal.runs.units import GRAVITY_M_S2
 
 from .scene import (
@@ -46,6 +47,30 @@ from .scene import (
 
 #: How the ball is put in (module docstring).
 BALL_RELEASES = ("bottom", "swing")
+#: Seeded release variability (a scenario's ``release_jitter``): a hand-released pendulum
+#: repeats its height to a few mm (sigma 2 mm), and the release falls anywhere in a camera
+#: frame period (40 ms).
+RELEASE_HEIGHT_SIGMA_M = 0.002
+RELEASE_PHASE_MAX_S = coman.CAMERA_FRAME_PERIOD_S
+#: The smallest realised drop height [m] (a jittered release stays a release).
+MIN_DROP_HEIGHT_M = 1e-3
+
+
+def jittered_release(
+    drop_height_m: float,
+    onset_s: float,
+    rod_length_m: float,
+    jitter: bool,
+    rng: np.random.Generator,
+) -> tuple[float, float]:
+    """The realised (drop height [m], release time [s]) of a release at `onset_s`: with
+    `jitter`, N(0, RELEASE_HEIGHT_SIGMA_M) on the height (kept in [MIN_DROP_HEIGHT_M,
+    rod]) and U(0, RELEASE_PHASE_MAX_S) on the time. `rng` draws both either way, in that
+    order, so a jittered and an exact run draw the same stream."""
+    scale = 1.0 if jitter else 0.0
+    drop = float(drop_height_m + scale * RELEASE_HEIGHT_SIGMA_M * rng.standard_normal())
+    release = onset_s + scale * float(rng.uniform(0.0, RELEASE_PHASE_MAX_S))
+    return min(max(drop, MIN_DROP_HEIGHT_M), rod_length_m), release
 
 
 def quarter_swing_s(drop_height_m: float, rod_length_m: float) -> float:

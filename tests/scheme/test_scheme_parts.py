@@ -127,3 +127,18 @@ def test_the_lean_planner_moves_the_reference_from_the_balanced_to_the_lean_post
     q_d, hold = planner.stop()
     assert not planner.leaning and hold is planner.home_hold
     np.testing.assert_array_equal(q_d, ds.home.q_sea)
+
+
+def test_every_robots_front_end_defaults_are_the_humanoid_scenarios():
+    """One camera, one perception chain: a comparison robot's `FrontEndSettings` default to
+    what the humanoid's scenario does by default (estimator, noise, drops, latency)."""
+    from dataclasses import fields
+
+    from optobal.control.perception_frontend import FrontEndSettings
+    from optobal.experiments.scenario import Scenario
+
+    humanoid = Scenario.at_level("vision", "moderate")
+    settings = FrontEndSettings(rod_length_m=1.0, ball_radius_m=0.1)
+    for f in fields(FrontEndSettings):
+        if f.name not in ("rod_length_m", "ball_radius_m"):
+            assert getattr(settings, f.name) == getattr(humanoid, f.name), f.name
