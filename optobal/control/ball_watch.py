@@ -32,6 +32,9 @@ from .trigger import trigger_condition, validate_gamma_m
 GAMMA_M = 0.8
 #: How far ahead the path test looks [s]: the humanoid scheme's `threat_horizon_s`.
 THREAT_HORIZON_S = 2.0
+#: A path within this many CoM-to-ball distances at contact reaches the robot: the
+#: humanoid scheme's `threat_radius_m` (0.35 m) over its ball's 0.2 m at contact.
+THREAT_RADIUS_PER_CONTACT = 0.35 / 0.2
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,23 @@ class ImpactPlane:
     normal: NDArray[np.float64]
     centre: NDArray[np.float64]
     radius_m: float
+
+    @classmethod
+    def at_contact(
+        cls,
+        com_m: NDArray[np.float64],
+        rest_centre_m: NDArray[np.float64],
+        direction: NDArray[np.float64],
+        ball_radius_m: float,
+    ) -> ImpactPlane:
+        """The plane where a ball hanging at `rest_centre_m` (the bottom of its swing)
+        touches the robot, the path test around the CoM with `THREAT_RADIUS_PER_CONTACT`
+        times the CoM-to-ball distance at contact."""
+        d = np.asarray(direction, dtype=float)
+        rest = np.asarray(rest_centre_m, dtype=float)
+        com = np.asarray(com_m, dtype=float)
+        reach = float(np.linalg.norm((rest - com)[:2]))
+        return cls(rest - ball_radius_m * d, d, com.copy(), THREAT_RADIUS_PER_CONTACT * reach)
 
 
 class BallWatch:
