@@ -57,9 +57,10 @@ class Trigger:
 
 @dataclass(frozen=True)
 class ImpactPlane:
-    """Where the ball meets the robot: a point on the robot's surface facing the ball and
-    the unit normal toward the ball (the approach direction), world frame; `radius_m`:
-    a predicted path within this distance of `centre` reaches the robot."""
+    """Where the ball meets the robot: a point of the plane the ball's centre crosses at
+    contact and its unit normal toward the ball (the approach direction), world frame, as
+    the humanoid's `ImpactGeometry`; `radius_m`: a predicted path within this distance
+    of `centre` reaches the robot."""
 
     point: NDArray[np.float64]
     normal: NDArray[np.float64]
@@ -72,16 +73,15 @@ class ImpactPlane:
         com_m: NDArray[np.float64],
         rest_centre_m: NDArray[np.float64],
         direction: NDArray[np.float64],
-        ball_radius_m: float,
     ) -> ImpactPlane:
-        """The plane where a ball hanging at `rest_centre_m` (the bottom of its swing)
-        touches the robot, the path test around the CoM with `THREAT_RADIUS_PER_CONTACT`
-        times the CoM-to-ball distance at contact."""
+        """The plane the centre of a ball hanging at `rest_centre_m` (the bottom of its
+        swing, touching the robot) crosses at contact, and the path test around the CoM
+        with `THREAT_RADIUS_PER_CONTACT` times the CoM-to-ball distance at contact."""
         d = np.asarray(direction, dtype=float)
         rest = np.asarray(rest_centre_m, dtype=float)
         com = np.asarray(com_m, dtype=float)
         reach = float(np.linalg.norm((rest - com)[:2]))
-        return cls(rest - ball_radius_m * d, d, com.copy(), THREAT_RADIUS_PER_CONTACT * reach)
+        return cls(rest.copy(), d, com.copy(), THREAT_RADIUS_PER_CONTACT * reach)
 
 
 class BallWatch:

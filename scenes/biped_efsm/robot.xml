@@ -74,9 +74,10 @@
       <geom name="upper_body_collision" class="collision" type="box" size="0.15 0.19 0.26" pos="0 0 0.16"/>
       <site name="imu" pos="0 0 0.25"/>
       <!-- Head RGB-D camera of the cross-robot comparison: the humanoid's (640x480, fovy 45,
-           25 fps), at the head's front, tilted 7.0 deg down (its optical axis through the
+           25 fps), at the chest's top front edge (from the head it sees the red chest, which
+           the detector takes for the ball), tilted 6.3 deg down (its optical axis through the
            ball at its release at the protocol's moderate level); looks along -z (MuJoCo). -->
-      <camera name="head_rgbd" pos="0.085 0 0.395" xyaxes="0 -1 0 0.1218693 0 0.9925462" fovy="45" resolution="640 480"/>
+      <camera name="head_rgbd" pos="0.145 0 0.37" xyaxes="0 -1 0 0.1097343 0 0.9939610" fovy="45" resolution="640 480"/>
 
       <body name="right_hip_yaw_link" pos="0 -0.105 -0.05">
         <joint name="right_hip_yaw" class="hip_yaw"/>
