@@ -82,6 +82,19 @@ class FrontEndSettings:
     latency_s: float = coman.CAMERA_FRAME_PERIOD_S
 
 
+def pipeline_config(settings) -> PipelineConfig:
+    """The perception chain of a run with `settings` (a `FrontEndSettings` or a scenario
+    with its fields): the ball's radius and the rod known, `VISION_CONFIRM_HITS`."""
+    return PipelineConfig(
+        measurement=MeasurementConfig(ball_radius_m=settings.ball_radius_m),
+        estimator=settings.estimator,
+        pendulum=PendulumTrackerConfig(
+            rod_length_m=settings.rod_length_m,
+            start=TrackerConfig(confirm_hits=VISION_CONFIRM_HITS),
+        ),
+    )
+
+
 @dataclass
 class MjSource:
     """A bare MuJoCo model and data as the front end's source (no oracle)."""
@@ -134,16 +147,7 @@ class PerceptionFrontEnd:
         self._pending: tuple[float, Future] | None = None  # (capture stamp, job)
         if camera is not None:
             noise = CameraNoise() if scenario.camera_noise else None
-            self.pipeline = PerceptionPipeline(
-                PipelineConfig(
-                    measurement=MeasurementConfig(ball_radius_m=scenario.ball_radius_m),
-                    estimator=scenario.estimator,
-                    pendulum=PendulumTrackerConfig(
-                        rod_length_m=scenario.rod_length_m,
-                        start=TrackerConfig(confirm_hits=VISION_CONFIRM_HITS),
-                    ),
-                )
-            )
+            self.pipeline = PerceptionPipeline(pipeline_config(scenario))
             self._snapshot = mujoco.MjData(world.model)
             # The GL context belongs to the thread that creates it: the worker owns it.
             self._executor = ThreadPoolExecutor(1, thread_name_prefix="optobal-render")

@@ -18,7 +18,7 @@ from optobal.experiments.preflight import check_scenes
 from optobal.experiments.runner import run_impact
 from optobal.experiments.scenario import DEFAULT_LEVEL, LEVELS, Scenario, level_drop_height
 from optobal.robots import coman
-from optobal.runs.job import Job
+from optobal.runs.job import CrossRobot, Job
 from optobal.runs.output import RERUN_DIR_ENV, RERUN_IMAGES_EVERY
 from optobal.sim.gl import select_backend
 
@@ -79,4 +79,16 @@ JOB = Job(
     add_commands=add_commands,
     about="COMAN-like compliant humanoid, paper 003's optical impedance balancing",
     levels=LEVELS,
+    # paper 003's own comparison: the scheme with vision, blind balancing and fixed-high
+    # gains (Fig. 6-8), each where the paper stands it (stance "paper"), the paper's
+    # scenario otherwise (its defaults: release jitter, 3.5 s, release at 0.5 s)
+    cross_robot=CrossRobot(
+        blind="blind",
+        vision="vision",
+        baseline="fixed-high",
+        robot_xml=str(coman.ROBOT_XML),
+        standing_key=coman.STANCE_KEYS["zero"],
+        floor_xml=None,
+        camera=coman.CAMERA,
+    ),
 )

@@ -1,8 +1,11 @@
 """Paired comparison of two controllers on identical scenarios and seeds.
 
 Two runs pair when their scenarios are identical except for the controller
-(`jobs.pair_hash`) and they belong to the same robot. Pairs with an ``error`` on either
-side are left out (and counted). For each pair:
+(`jobs.pair_hash`) and they belong to the same robot. A and B are controller names, or
+cross-robot roles (``vision``, ``blind``, ``baseline``), which name each robot's own
+controller in that role (`controller_for`): ``--a vision --b blind`` on the cross-robot
+store pairs every robot's vision variant with its blind controller. Pairs with an
+``error`` on either side are left out (and counted). For each pair:
 
 - outcome: a *win* for A when A survived and B did not, a *loss* when B survived and A
   did not, a tie otherwise; the exact two-sided sign test (binomial, p = 1/2) on wins
@@ -28,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from optobal.errors import ConfigError
-from optobal.experiments.jobs import headline_metric, pair_hash
+from optobal.experiments.jobs import headline_metric, jobs, pair_hash
 from optobal.experiments.report import (
     fmt,
     impact_of,
@@ -85,22 +88,41 @@ def _win(ra: Row, rb: Row) -> int:
     return int(sa) - int(sb)
 
 
+def controller_for(robot: str, name: str) -> str:
+    """The controller `name` stands for on `robot`: a cross-robot role (``blind``,
+    ``vision``, ``baseline``: `optobal.runs.job.CrossRobot`) names that robot's controller
+    in the role; any other name is a controller's own."""
+    job = jobs().get(robot)
+    roles = job.cross_robot.controllers() if job is not None and job.cross_robot else {}
+    return roles.get(name, name)
+
+
 def pair_runs(rows: Sequence[Row], a: str, b: str) -> Comparison:
-    """Pairs (A row, B row) on identical scenarios except the controller."""
-    controllers = sorted({r["controller"] for r in rows})
-    for name, option in ((a, "--a"), (b, "--b")):
-        if name not in controllers:
-            raise ConfigError(
-                f"{option} {name!r}: no runs of this controller in the store; controllers "
-                f"present: {', '.join(controllers) or 'none'}"
-            )
+    """Pairs (A row, B row) on identical scenarios except the controller; A and B are
+    controllers or cross-robot roles (`controller_for`), resolved per robot."""
     if a == b:
         raise ConfigError(f"--a and --b: both are {a!r}; compare two different controllers")
+
+    def side(r: Row) -> str | None:
+        robot = str(r.get("robot"))
+        for name in (a, b):
+            if r["controller"] == controller_for(robot, name):
+                return name
+        return None
+
     sides: dict[str, dict[tuple[str, str], Row]] = {a: {}, b: {}}
     for r in rows:
-        if r["controller"] in sides:
+        name = side(r)
+        if name is not None:
             key = (str(r.get("robot")), pair_hash(scenario_of(r)))
-            sides[r["controller"]][key] = r
+            sides[name][key] = r
+    controllers = sorted({r["controller"] for r in rows})
+    for name, option in ((a, "--a"), (b, "--b")):
+        if not sides[name]:
+            raise ConfigError(
+                f"{option} {name!r}: no runs of this controller (or cross-robot role) in the "
+                f"store; controllers present: {', '.join(controllers) or 'none'}"
+            )
     cmp = Comparison(a, b)
     for key, ra in sorted(sides[a].items()):
         rb = sides[b].get(key)
@@ -297,7 +319,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register the `compare` subcommand."""
     p = sub.add_parser("compare", help="paired comparison of two controllers in a store")
     p.add_argument("store", type=Path, metavar="DIR", help="results store (a sweep's --out)")
-    p.add_argument("--a", required=True, metavar="CONTROLLER")
+    p.add_argument("--a", required=True, metavar="CONTROLLER",
+                   help="a controller, or a cross-robot role: vision, blind, baseline")
     p.add_argument("--b", required=True, metavar="CONTROLLER")
     p.add_argument("--metric", help="metric of the paired scatter (default: the robot's "
                    "headline metric, `run_experiment robots`)")

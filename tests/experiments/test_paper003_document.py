@@ -8,13 +8,14 @@ itself shown to fail on a hand-typed number.
 
 from __future__ import annotations
 
-import ast
 import math
 import re
 from pathlib import Path
 
+import document_checks
 import numpy as np
 import pytest
+from document_checks import literal_text
 
 from optobal.experiments.paper003 import document
 from optobal.experiments.paper003.runs import (
@@ -31,26 +32,10 @@ from optobal.experiments.scenario import LEVEL_NAMES, LEVELS_BY_READING
 REFERENCE = re.compile(
     r"(?i:paper) ?003|Fig\. [\d\-, ;]+|sec\. [IVX]+(?:-[A-Z])?|eq\. [\d\-, ]+|k_P,min"
 )
-NUMBER = re.compile(r"-?\d+(?:\.\d+)?")
-
-
-def _literal_text(path: Path) -> list[str]:
-    """Literal strings of a module, without docstrings and f-string format specs."""
-    tree = ast.parse(path.read_text())
-    skip: set[int] = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.FormattedValue) and node.format_spec is not None:
-            skip |= {id(n) for n in ast.walk(node.format_spec)}
-        body = getattr(node, "body", None)
-        if isinstance(body, list) and body and isinstance(body[0], ast.Expr) and isinstance(
-                body[0].value, ast.Constant):
-            skip.add(id(body[0].value))  # a docstring
-    return [n.value for n in ast.walk(tree) if isinstance(n, ast.Constant)
-            and isinstance(n.value, str) and id(n) not in skip]
 
 
 def test_the_template_types_in_no_number_of_its_own():
-    for text in _literal_text(Path(document.__file__)):
+    for text in literal_text(Path(document.__file__)):
         assert not re.search(r"\d", REFERENCE.sub("", text)), text
 
 
@@ -100,31 +85,8 @@ META = {"command": "python scripts/reproduce_paper003.py --seeds 3", "date": "20
         "machine": "x86_64", "cores": 2, "minutes": 17.25}
 
 
-def _values(obj, out: set[str]) -> set[str]:
-    """Every number in `obj` (values and keys, recursively) as the template may format it,
-    and the numbers inside its strings."""
-    if isinstance(obj, dict):
-        for k, v in obj.items():
-            _values(k, out)
-            _values(v, out)
-    elif isinstance(obj, list | tuple):
-        for v in obj:
-            _values(v, out)
-    elif isinstance(obj, bool) or obj is None:
-        pass
-    elif isinstance(obj, int | float) and math.isfinite(obj):
-        out |= {f"{obj:.{d}f}" for d in range(4)} | {f"{obj:g}", str(obj)}
-        out |= {f"{-obj:.{d}f}" for d in range(4)}  # a '-' that is a dash, not a sign
-    elif isinstance(obj, str):
-        out |= set(NUMBER.findall(obj))
-    return out
-
-
 def stray_numbers(doc: str, summary: dict) -> list[str]:
-    """Numbers in `doc` that are not a formatted value of `summary`."""
-    allowed = _values(summary, set())
-    text = REFERENCE.sub("", doc)
-    return [n for n in NUMBER.findall(text) if n not in allowed and n.lstrip("-") not in allowed]
+    return document_checks.stray_numbers(doc, summary, REFERENCE)
 
 
 def test_every_number_in_the_document_is_a_value_of_the_results():

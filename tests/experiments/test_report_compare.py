@@ -176,3 +176,16 @@ def test_push_and_undisturbed_runs_are_not_counted_as_ball_impacts():
     assert survival_points([push, calm]) == {}
     assert sum(len(p) for p in survival_points([ball, push]).values()) == 1
     assert max_survivable_drop_height([push, calm], []) == []
+
+
+def test_compare_takes_a_cross_robot_role_for_each_robots_own_controller():
+    """``baseline`` is the humanoid's fixed-high (its `CrossRobot`): the role pairs the
+    fixed-high runs with blind's; a robot without a role keeps the literal name."""
+    rows = [_row("fixed-high", "low", s, "fell") for s in range(3)]
+    rows += [_row("blind", "low", s, "survived") for s in range(3)]
+    cmp = pair_runs(rows, "baseline", "blind")
+    assert len(cmp.pairs) == 3
+    assert all(ra["controller"] == "fixed-high" for ra, _ in cmp.pairs)
+    assert (cmp.wins, cmp.losses) == (0, 3)
+    with pytest.raises(ConfigError, match="--a 'vision'"):
+        pair_runs(rows, "vision", "blind")

@@ -17,6 +17,8 @@ from optobal.runs.disturbance import azimuth_direction
 from optobal.runs.job import CrossRobot
 from optobal.sim.disturbance import PendulumBall, add_pendulum
 from optobal.sim.robot_size import measure_size
+from optobal.sim.scene import PendulumConfig
+from optobal.sim.world import World
 
 from .protocol import ProtocolBall, ball_for
 
@@ -39,11 +41,15 @@ def strike_surface(
 def release_scene(
     cross: CrossRobot, s: float, azimuth_deg: float = 0.0
 ) -> tuple[mujoco.MjModel, mujoco.MjData, ProtocolBall]:
-    """The robot standing with the protocol ball held at its release (module docstring)."""
-    if cross.floor_xml is None:
-        raise ConfigError("release_scene needs the robot's floor scene (floor_xml)")
+    """The robot standing with the protocol ball held at its release (module docstring).
+    A robot without a floor scene (``floor_xml`` None: the humanoid, whose scene holds its
+    pendulum) is built by its own `World.pendulum_impact`."""
     size = measure_size(cross.robot_xml, cross.standing_key)
     ball = ball_for(size, s)
+    if cross.floor_xml is None:
+        config = PendulumConfig(**ball.fields(), azimuth_deg=azimuth_deg)
+        world = World.pendulum_impact(config, stance=cross.standing_key)
+        return world.model, world.data, ball
     direction = azimuth_direction(azimuth_deg)
     spec = mujoco.MjSpec.from_file(cross.floor_xml)
     add_pendulum(spec, ball.ball_mass_kg, direction, ball.rod_length_m, ball.ball_radius_m)
