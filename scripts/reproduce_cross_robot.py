@@ -1,6 +1,6 @@
 """Vision against blind balancing on every robot: docs/results_cross_robot.md.
 
-    python scripts/reproduce_cross_robot.py --seeds 5 --steps 3 --workers 2
+    python scripts/reproduce_cross_robot.py --seeds 5 --steps 4 --workers 2
 
 runs paper 003's five levels, scaled to each robot by the cross-robot protocol
 (`optobal.experiments.cross_robot.protocol`), for each robot's blind controller, its
@@ -49,7 +49,7 @@ def _positive_int(text: str) -> int:
 def parse_args(argv=None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--seeds", type=_positive_int, default=5, help="seeds per condition (5)")
-    p.add_argument("--steps", type=int, default=3, help="bisection halvings (3)")
+    p.add_argument("--steps", type=int, default=4, help="bisection halvings (4)")
     p.add_argument("--workers", type=_positive_int, default=os.cpu_count() or 1)
     p.add_argument("--out", type=Path, default=ROOT / "runs" / "cross_robot",
                    help="results store (default runs/cross_robot; resumable)")

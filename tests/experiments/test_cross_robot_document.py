@@ -27,7 +27,7 @@ from optobal.runs import row as row_module
 from optobal.runs.identity import scenario_hash
 
 #: Where each role of the synthetic humanoid stops surviving (severity).
-THRESHOLD = {"blind": 0.16, "vision": 0.245, "baseline": 0.05}
+THRESHOLD = {"blind": 0.16, "vision": 0.30, "baseline": 0.05}  # between, above, below the levels
 ROLE_OF = {"blind": "blind", "vision": "vision", "fixed-high": "baseline"}
 REFERENCE = re.compile(r"(?i:paper) ?003|Fig\. [\d\-, ;]+|eq\. [\d\-, ]+")
 META = {"command": "python scripts/reproduce_cross_robot.py", "date": "2031-07-19",

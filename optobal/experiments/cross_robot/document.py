@@ -92,7 +92,11 @@ def largest(s: dict) -> list[str]:
     rows, sentences = [], []
     for robot, r in s["robots"].items():
         big = r["largest"]
-        rows.append([robot, *(num(big[role]) for role in ROLES), _ratio(r["ratio"])])
+        brackets = r["brackets"]
+        rows.append([
+            robot, *(f"{num(brackets[role][0])} - {num(brackets[role][1])}" for role in ROLES),
+            _ratio(r["ratio"]),
+        ])  # fmt: skip
         if math.isfinite(r["ratio"]):
             word = "more" if r["ratio"] > 1 else "less" if r["ratio"] < 1 else "the same"
             sentences.append(
@@ -105,6 +109,8 @@ def largest(s: dict) -> list[str]:
     return [
         f"## Largest survivable severity (bisection, {s['steps']} steps, majority of "
         f"{s['seeds']} seeds)", "",
+        "Each cell: the largest severity survived - the smallest fallen, by the majority "
+        "of the seeds; the ratio is of the largest survived.", "",
         markdown_table(["robot", *ROLES, "vision / blind"], rows), "",
         *sentences, "",
     ]  # fmt: skip

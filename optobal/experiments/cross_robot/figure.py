@@ -35,5 +35,5 @@ def plot_survival(s: dict, path: Path) -> Path:
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6, loc="lower left")
     axes[0][0].set_ylabel("share of seeds that survived")
-    fig.suptitle("Survival against severity (dotted: largest survivable severity, bisection)")
+    fig.suptitle("Survival against severity (dotted: the largest severity survived, bisection)")
     return save(fig, path)
