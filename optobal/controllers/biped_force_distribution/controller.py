@@ -58,6 +58,8 @@ CONTROLLERS: dict[str, str] = {
     "force-distribution": "paper 004: posture control (eq. 38-45), optimal force "
     "distribution (eq. 51-52) and per-foot force control",
     "force-distribution-no-admittance": "the same without the foot force control layer",
+    "force-distribution-vision": "ours (issue 20): the paper's, leaning its CoM and posture "
+    "reference (eq. 38-39) toward a ball the head camera sees coming (vision.py)",
 }
 DEFAULT_CONTROLLER = "force-distribution"
 

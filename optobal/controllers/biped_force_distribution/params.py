@@ -130,3 +130,38 @@ class ServoGains:
                 _check_positive(name, value)
             else:
                 _check_nonnegative(name, value)
+
+
+# ---- the vision-triggered variant (issue 20, ours: `vision.py`, `lean.py`) --------------
+#: The shortest hold of a swing release [s]: the ball hangs at its release point for at
+#: least five frames of the 25 fps head camera before it swings (background learning).
+SWING_HOLD_S = 0.2
+#: K_s of paper 003's eq. 12 at the trunk [N/m]: a ball of mass m on a spring K stays in
+#: contact for pi sqrt(m / K); the protocol's 6.9 kg ball stays on this robot's trunk for
+#: ~40 ms at every level (blind runs), so K_s = 6.9 (pi / 0.040)^2 ~ 4e4 N/m. Eq. 14's
+#: target saturates at the clamp for any K_s above ~50 N/m (a_CoM > 1.3 m/s^2 even at the
+#: low level), so the exact value does not move the lean.
+IMPACT_STIFFNESS_N_PER_M = 4.0e4
+#: The lean's static ZMP (under the CoM) stays this far inside the support's edge along
+#: the approach [m]: the CoM target is at most 0.04 m ahead of the support centre, 0.03 m
+#: inside eq. 44's ZMP bound (0.071 m). The closed loop needs that room: on its way to
+#: the lean the measured ZMP swings back toward the heel to start the CoM and then forward
+#: past the target to stop it; with the target at eq. 44's bound the ramp below throws
+#: the robot over its toes.
+LEAN_MARGIN_M = 0.05
+#: The lean's references ramp (quintic, rest to rest) over this time [s]: about the
+#: linear inverted pendulum's time scale sqrt(l / g) = 0.24 s, and slow enough that the
+#: measured ZMP of the ramp's start stays inside the heel (a step reference puts it past).
+LEAN_RAMP_S = 0.3
+#: The references hold the lean until this long after the predicted impact [s], while
+#: the posture loop stops the CoM the impact has set moving (the ball is withdrawn
+#: `BALL_WITHDRAW_S` = 0.5 s after its arrival, as a caught pendulum), then return to
+#: nominal over `LEAN_RETURN_RAMP_S`: the time scale of Table 1's CoM loop (1 rad/s).
+LEAN_RETURN_AFTER_S = 0.5
+LEAN_RETURN_RAMP_S = 1.0
+#: t_res (eq. 16-17): the closed loop has reached the lean when its CoM and its capture
+#: point are both within this distance of the target [m] (an eighth of the lean).
+LEAN_REACHED_M = 0.005
+#: The calibration run: quiet standing before the lean starts, and its longest wait [s].
+CALIBRATION_SETTLE_S = 0.2
+CALIBRATION_TIMEOUT_S = 2.0

@@ -31,6 +31,7 @@ from optobal.runs.identity import ScenarioIdentity
 from optobal.sim.scene import DEFAULT_BALL_RADIUS_M, DEFAULT_ROD_LENGTH_M
 
 from .controller import CONTROLLERS, DEFAULT_CONTROLLER
+from .params import SWING_HOLD_S
 
 ROBOTS = (facts.ROBOT,)
 #: The disturbance kinds this robot supports (of `optobal.runs.disturbance`).
@@ -78,7 +79,7 @@ class StandConfig(Disturbance, ScenarioIdentity):
 
     DISTURBANCES: ClassVar[tuple[str, ...]] = DISTURBANCES
     #: How its world puts the ball in (`optobal.runs.disturbance`).
-    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom",)
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom", "swing")  # swing: `swing.py`
 
     controller: str = DEFAULT_CONTROLLER
     duration_s: float = DEFAULT_DURATION_S
@@ -129,7 +130,13 @@ class StandConfig(Disturbance, ScenarioIdentity):
             raise invalid(
                 "onset_s", self.onset_s, f"allowed range [0, duration_s={self.duration_s:g}) s"
             )
-        if self.release_jitter:
+        if self.ball_release == "swing" and self.onset_s < SWING_HOLD_S:
+            raise invalid(
+                "onset_s",
+                self.onset_s,
+                f"at least {SWING_HOLD_S:g} s for a swing release (held in view until then)",
+            )
+        if self.release_jitter and self.ball_release == "bottom":
             raise invalid(
                 "release_jitter",
                 self.release_jitter,

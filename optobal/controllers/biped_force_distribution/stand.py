@@ -35,10 +35,16 @@ from optobal.robots import biped_force_distribution as facts
 from optobal.runs.outcome import AFTER_FALL_S, Outcome, Verdict, divergence_reason, fall_reason
 from optobal.runs.row import summary_of
 
-from .controller import make_controller
+from .calibration import reaction_time_s
 from .metrics import stand_metrics, support_rectangle
 from .scenario import StandConfig
 from .state import StateReader
+from .vision import (
+    VisionForceDistributionController,
+    VisionTrigger,
+    impact_metrics,
+    make_stand_controller,
+)
 from .world import StandDisturbance, load_model
 
 #: The trace of a run: one (N, ...) array per key, one row per physics step.
@@ -91,12 +97,17 @@ class _StandRun:
         data.qpos[legs] += config.joint_noise_rad * rng.standard_normal(legs.size)
         mujoco.mj_forward(model, data)
         self.reader = StateReader(model)
-        self.controller = make_controller(config.controller)
+        self.controller = make_stand_controller(config.controller)
         self.controller.reset(self.reader.read(data), model)
         self.trunk = model.body(facts.TRUNK_BODY).id
         self.soles = [model.site(facts.sole_site(s)).id for s in facts.FEET]
         self.z0 = float(data.xpos[self.trunk, 2])
         self.disturb = StandDisturbance(model, data, config)
+        self.watch = None  # the head camera's trigger: vision, with a swinging ball
+        vision = isinstance(self.controller, VisionForceDistributionController)
+        if vision and self.disturb.swing is not None:
+            t_res = reaction_time_s(config.azimuth_deg)
+            self.watch = VisionTrigger(model, data, config, self.disturb, self.controller, t_res)
         self.rows: dict[str, list] = {k: [] for k in TRACE_KEYS}
         self.command = np.zeros(model.nu)
         self.judged: Verdict | None = None
@@ -115,6 +126,10 @@ class _StandRun:
         return self.judged is not None and self.judged.outcome is Outcome.DIVERGED
 
     # ---- the episode hooks, in their order -----------------------------------------
+
+    def sense(self, i: int) -> None:
+        if self.watch is not None and not self.halted:
+            self.watch.step(i)
 
     def disturbance(self, i: int) -> None:
         if not self.halted:
@@ -184,18 +199,23 @@ def run_stand(config: StandConfig) -> StandResult:
     domain = run.support_domain()
     torque_limit = run.model.actuator_ctrlrange[:, 1].copy()
     mujoco.mj_step1(run.model, run.data)  # step 0 begins (physics() begins the others)
-    end = run_episode(
-        run,
-        dt=float(run.model.opt.timestep),
-        duration_s=config.duration_s,
-        after_fall_s=AFTER_FALL_S,
-    )
+    try:
+        end = run_episode(
+            run,
+            dt=float(run.model.opt.timestep),
+            duration_s=config.duration_s,
+            after_fall_s=AFTER_FALL_S,
+        )
+    finally:
+        if run.watch is not None:
+            run.watch.close()
     verdict = end.verdict or run.judged  # judged at the very last step: no later verdict(i)
     if verdict is None:
         verdict = Verdict(Outcome.SURVIVED, "standing at the end", config.duration_s)
     trace = {k: np.asarray(v, dtype=float) for k, v in run.rows.items()}
     metrics = stand_metrics(trace, config, domain, torque_limit)
     metrics["outcome_time_s"] = float(verdict.time_s)
+    metrics.update(impact_metrics(trace, run.disturb, run.watch))
     return StandResult(
         config=config,
         outcome=str(verdict.outcome),

@@ -16,6 +16,7 @@ from optobal.sim.disturbance import PendulumBall, configure_pendulum
 from optobal.sim.scene import BALL_GEOM, BALL_SITE, BALL_WITHDRAW_S, CONTACT_GAP_M, ROD_GEOM
 
 from .scenario import StandConfig
+from .swing import SwingBall
 
 #: Gap between ball and robot when the ball is put at the bottom of its swing [m]
 #: (positive, so the ball does not preload the robot).
@@ -79,8 +80,13 @@ class StandDisturbance:
         self.direction = config.source_direction
         self.push_force = -self.direction * config.push_force_profile_n
         self.push_body, self.push_local = -1, np.zeros(3)
-        self.ball = None
-        if config.disturbance == "ball":
+        self.ball = self.swing = None
+        if config.disturbance == "ball" and config.ball_release == "swing":
+            self.swing = SwingBall(model, config, self.direction, BALL_GAP_M)
+            self.ball = self.swing.ball
+            self.swing.hang(data, self._rest_centre())  # held in view from the start
+            mujoco.mj_forward(model, data)
+        elif config.disturbance == "ball":
             self.ball = PendulumBall(
                 model,
                 config.drop_height_m,
@@ -96,6 +102,9 @@ class StandDisturbance:
         self.applied = np.zeros(3)
         if self.config.disturbance == "push":
             self._push(k)
+        elif self.swing is not None:
+            if self.swing(i, self.data):
+                mujoco.mj_forward(self.model, self.data)
         elif self.ball is not None:
             self._ball(k)
 
@@ -123,15 +132,21 @@ class StandDisturbance:
         model, data, ball = self.model, self.data, self.ball
         assert ball is not None
         if k >= 0 and not ball.placed:
-            com = data.subtree_com[self.trunk].copy()
-            _, surface = strike_point(model, data, com, self.direction)
-            rest = ball.rest_centre(surface)
-            rest[2] = com[2]  # the ball's centre at the CoM height
-            ball.place(data, rest)
+            ball.place(data, self._rest_centre())
             mujoco.mj_forward(model, data)
         elif k >= self.withdraw_steps and not ball.withdrawn:
             ball.withdraw(data)
             mujoco.mj_forward(model, data)
+
+    def _rest_centre(self) -> np.ndarray:
+        """The ball's centre at the bottom of its swing: at the CoM height, touching the
+        surface a ray along the approach meets (the cross-robot protocol's geometry)."""
+        assert self.ball is not None
+        com = self.data.subtree_com[self.trunk].copy()
+        _, surface = strike_point(self.model, self.data, com, self.direction)
+        rest = self.ball.rest_centre(surface)
+        rest[2] = com[2]  # the ball's centre at the CoM height
+        return rest
 
     def measure(self) -> None:
         """After ``mj_step2``: the ball's contact force on the robot during this step."""
