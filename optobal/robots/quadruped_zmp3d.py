@@ -104,3 +104,32 @@ DEFAULT_DROP_HEIGHT_M = 0.13
 #: Default push impulse [N s]: the humanoid's ~9 N s limit scaled by mass (10.8 / 31.2)
 #: -> 3 N s, i.e. 0.28 m/s for the 10.8 kg robot.
 DEFAULT_PUSH_IMPULSE_N_S = 3.0
+
+# The vision-triggered variant of the cross-robot comparison (issue 20, ours:
+# `optobal.controllers.quadruped_zmp3d.vision` and `.ball_release`).
+#: The swing release holds the ball at its release angle this long after hanging it [s]:
+#: the head camera's background model learns the scene with the held ball from these
+#: 7-8 frames of 40 ms (the perception needs >= 0.2 s of them).
+BALL_HOLD_S = 0.3
+#: The lean's static ZMP stays this far inside the support polygon's edge [m]: the
+#: planner's point mass sits 15-18 mm off the real CoM (the legs' 0.8 kg, measured in the
+#: trot, docs/controllers/quadruped_zmp3d.md) and the feet are 2 cm spheres; 5 cm covers
+#: both with room for the servos' lag.
+LEAN_MARGIN_M = 0.05
+#: The lean is reached when the base (the planner's point mass) is within this of its
+#: target [m]: the humanoid's `lean_reached_m` (t_res calibration, `vision.calibrate`).
+LEAN_REACHED_M = 0.01
+#: The calibration gives up when the lean is not reached within this time [s].
+LEAN_CALIBRATION_WINDOW_S = 3.0
+#: The shifted ZMP reference holds the lean until this long after the predicted impact,
+#: then returns to nominal [s]: the optimal tracking previews the return, and the CoG
+#: starts back ~0.5 s before it (measured on the step response, Q = 1, R = 1e-6).
+LEAN_HOLD_AFTER_IMPACT_S = 1.0
+#: The feet's CoP after the impact is followed this long [s] (the protocol's 1.5 s).
+COP_WINDOW_S = 1.5
+#: Effective stiffness K_s of paper 003's eq. 12 at the trunk's front [N/m]: the
+#: standing robot's measured contact with the protocol's moderate ball (3.46 kg) lasts
+#: t_c = 0.11 s, a half period of the ball on that spring, K_s = m (pi / t_c)^2. Eq. 14
+#: then asks for a lean past the support's edge at every protocol level (it would take
+#: K_s < 305 N/m at the lowest level to stay inside), so the lean is the clamp.
+IMPACT_STIFFNESS_N_PER_M = 2.8e3

@@ -75,6 +75,7 @@ class BallDisturbance:
         self.impulse_n_s = np.zeros(3)
         self.contact_steps = 0
         self.touched: set[int] = set()
+        self.impact_time_s = float("nan")  # the first contact's time [s]
 
     def act(self, data: mujoco.MjData) -> None:
         td = float(data.time) - self.onset_s
@@ -90,6 +91,8 @@ class BallDisturbance:
         f = self.ball.force_on_robot(model, data)  # contacts of the last step
         norm = float(np.linalg.norm(f))
         if norm > 0.0:
+            if self.contact_steps == 0:
+                self.impact_time_s = float(data.time)
             self.touched |= self.ball.touched_bodies(model, data)
             self.contact_steps += 1
             self.peak_force_n = max(self.peak_force_n, norm)

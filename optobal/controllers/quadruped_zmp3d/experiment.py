@@ -17,12 +17,12 @@ import numpy as np
 
 from optobal.runs.row import summary_of
 
-from .controller import FeedForwardTrot
-from .disturbances import load_model, make_disturbance
+from .disturbances import load_model
 from .moments import multibody_moments, point_mass_moments
 from .scenario import TrotConfig, make_plan
 from .simulate import TrotRun, run_trot
 from .trot import TrotPlan
+from .vision import close_world, event_metrics, make_world
 
 
 @dataclass
@@ -52,12 +52,15 @@ def run_experiment(
     wall0 = time.perf_counter() if wall0 is None else wall0
     plan = make_plan(config) if plan is None else plan
     model = load_model(config, plan.terrain)
-    disturbance = make_disturbance(config, model)
-    controller = FeedForwardTrot(plan, config.body_feedback_gain, config.sag_compensation)
-    run = run_trot(plan, model=model, controller=controller, disturbance=disturbance)
+    disturbance, controller, runner = make_world(config, plan, model)
+    try:
+        run = run_trot(plan, model, controller, disturbance, runner_type=runner)
+    finally:
+        close_world(controller)
     metrics = trot_metrics(plan, run)
     if disturbance is not None:
         metrics.update(disturbance.metrics())
+    metrics.update(event_metrics(disturbance, controller))
     return TrotResult(
         config, plan, run, str(run.outcome), run.reason, metrics, time.perf_counter() - wall0
     )

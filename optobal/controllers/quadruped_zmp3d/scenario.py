@@ -28,7 +28,10 @@ ROBOT = facts.ROBOT
 CONTROLLERS: dict[str, str] = {
     "zmp3d": "3D ZMP on the supporting diagonal (paper 002, eq. 12-28)",
     "zmp-ground": "ZMP on the ground plane z = 0, prescribed CoG height (Kalakrishnan et al.)",
+    "zmp3d-vision": "zmp3d with paper 003's camera trigger shifting the ZMP reference (ours)",
 }
+#: Vision-triggered variants (`vision`, issue 20) -> the paper controller whose plan they play.
+VISION_OF: dict[str, str] = {"zmp3d-vision": "zmp3d"}
 #: Scenario terrain names -> terrain module names ("profile" = eq. 35, Fig. 6(a)).
 TERRAIN_NAMES: dict[str, str] = {
     "profile": "eq35",
@@ -71,13 +74,19 @@ class TrotConfig(Disturbance, ScenarioIdentity):
     sag_compensation: servo pre-deflection by the planned load (ours; default off: it
         removes the early touch-downs that also steady the diagonal stance, see docs).
     body_feedback_gain: beyond the paper, [0, 1]; 0 = the paper's feed-forward.
-    seed: kept for the sweeps' repeats; the trot itself draws nothing at random.
+    seed: kept for the sweeps' repeats; the trot itself draws nothing at random (the
+        swing release and the vision variant's camera do, `ball_release.run_streams`).
+    dwell_s: the four-support phases before and after the trot, (0, 10] s in 0.01 s
+        (None: `GaitParams`' 1 s; the paper does not state them; the cross-robot protocol
+        stands in the first one, `job.CROSS_ROBOT`).
 
     Disturbances (`optobal.runs.disturbance.Disturbance`): "none" (default), "push" (a
     constant force on the base for push_duration_s, pushing away from azimuth_deg; an
     impulse push_impulse_n_s or a force push_force_n, default `DEFAULT_PUSH_IMPULSE_N_S`
     when neither is given) or "ball" (the scaled pendulum ball from azimuth_deg, placed at
-    the bottom of its swing beside the base at onset_s, `disturbances.BallDisturbance`).
+    the bottom of its swing beside the base at onset_s, `disturbances.BallDisturbance`;
+    with ball_release="swing" hung there at onset_s and released at rest from its drop
+    height `BALL_HOLD_S` later, `ball_release.SwingBallDisturbance`, release_jitter allowed).
     The old kinds: "lateral" = push from azimuth -90 (toward +y), "ball_lateral" = ball
     from 90 (+y), "ball_frontal" = ball from 0 (+x, head-on). onset_s: >= 0 and, with a
     disturbance, before the end of the plan (dwells + n_steps x step time).
@@ -85,7 +94,7 @@ class TrotConfig(Disturbance, ScenarioIdentity):
 
     DISTURBANCES: ClassVar[tuple[str, ...]] = ("none", "push", "ball")
     #: How its world puts the ball in (`optobal.runs.disturbance`).
-    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom",)
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom", "swing")
 
     controller: str = "zmp3d"
     robot: str = ROBOT
@@ -99,6 +108,7 @@ class TrotConfig(Disturbance, ScenarioIdentity):
     sag_compensation: bool = False
     body_feedback_gain: float = 0.0
     seed: int = 0
+    dwell_s: float | None = None
     disturbance: str = field(default="none", kw_only=True)
     onset_s: float = field(default=3.0, kw_only=True)
     drop_height_m: float = field(default=facts.DEFAULT_DROP_HEIGHT_M, kw_only=True)
@@ -128,6 +138,11 @@ class TrotConfig(Disturbance, ScenarioIdentity):
                 "reduction", self.reduction, f"allowed values are {', '.join(REDUCTIONS)}"
             )
         self._resolve_foothold_rule()
+        if self.dwell_s is None:
+            object.__setattr__(self, "dwell_s", GaitParams.dwell_s)
+        d = self.dwell_s
+        if not (math.isfinite(d) and 0.0 < d <= 10.0 and abs(d * 100.0 - round(d * 100.0)) < 1e-9):
+            raise invalid("dwell_s", d, "allowed range (0, 10] s, a multiple of 0.01 s")
         for name in ("vertical_landing", "sag_compensation"):
             if not isinstance(getattr(self, name), bool):
                 raise invalid(name, getattr(self, name), "must be True or False")
@@ -152,12 +167,12 @@ class TrotConfig(Disturbance, ScenarioIdentity):
 
     def _check_disturbance(self) -> None:
         """This robot's own limits on the disturbance (after `validate_disturbance`)."""
-        if self.release_jitter:
+        if self.release_jitter and self.ball_release != "swing":
             raise invalid(
                 "release_jitter",
                 self.release_jitter,
-                "must be false: this robot's ball is placed at the bottom of its swing, "
-                "not released by hand",
+                "must be false with ball_release='bottom': the ball is placed at the bottom "
+                "of its swing, not released by hand",
             )
         if self.disturbance != "none":
             gait = self.gait()
@@ -169,6 +184,7 @@ class TrotConfig(Disturbance, ScenarioIdentity):
         step = self.step_time_s * (2.0 if self.reduction == "double_step_time" else 1.0)
         return GaitParams(
             step_time_s=step,
+            dwell_s=self.dwell_s,
             n_steps=self.n_steps,
             edge_margin_m=self.edge_margin_m,
             max_foothold_slope_deg=self.max_foothold_slope_deg,
@@ -195,7 +211,7 @@ def make_plan(config: TrotConfig) -> TrotPlan:
     terrain = make_terrain(TERRAIN_NAMES[config.terrain])
     gait = config.gait()
     plan = plan_trot(
-        terrain, gait=gait, footsteps=hand_footholds(config, gait), method=config.controller
+        terrain, gait=gait, footsteps=hand_footholds(config, gait), method=VISION_OF.get(config.controller, config.controller)
     )
     if config.reduction == "roll_adjustment":
         plan = plan_with_roll_adjustment(plan)

@@ -242,13 +242,15 @@ def run_trot(
     disturbance: TrotDisturbance | None = None,
     extra_time_s: float = EXTRA_TIME_S,
     record_every: int = 10,
+    runner_type: type[TrotRunner] = TrotRunner,
 ) -> TrotRun:
     """Simulate the plan (default controller: `FeedForwardTrot(plan)`, the paper's
     feed-forward) on `model` (default: the plan terrain's scene) for the plan's duration
-    plus `extra_time_s`; stop at a fall or a divergence."""
+    plus `extra_time_s`; stop at a fall or a divergence. runner_type: the world's hooks
+    (`vision.WatchedTrotRunner` adds the camera)."""
     model = model if model is not None else load_model(plan.terrain)
     controller = controller if controller is not None else FeedForwardTrot(plan)
-    runner = TrotRunner(plan, model, controller, disturbance, record_every)
+    runner = runner_type(plan, model, controller, disturbance, record_every)
     end = run_episode(
         runner,
         dt=runner.dt,
