@@ -144,7 +144,8 @@ class Eye:
 class WatchedTrotRunner(TrotRunner):
     """`TrotRunner` with the episode's ``sense`` hook: the vision controller's eye looks
     at every physics step (before the disturbance acts, `optobal.control.episode`) and
-    a trigger goes to the controller at once."""
+    a trigger goes to the controller at once. The verdict's planned height and attitude
+    are the same on the leaning plan (the lean is horizontal)."""
 
     def sense(self, i: int) -> None:
         ctrl, ball = self.controller, self.external
@@ -152,8 +153,8 @@ class WatchedTrotRunner(TrotRunner):
             return
         if isinstance(ctrl, VisionTrot) and ctrl.eye is not None:
             fired = ctrl.eye.look(i, self.model, self.data, ball, self.base)
-            if fired is not None:
-                ctrl.react(fired)
+            if fired is not None and ctrl.react(fired) is not None:
+                self.plan = ctrl.plan  # the trace's planned pose is the leaning plan's
 
 
 def nominal_speed_m_s(config: TrotConfig) -> float:
@@ -221,16 +222,22 @@ def make_world(
     config: TrotConfig, plan: TrotPlan, model: mujoco.MjModel
 ) -> tuple[TrotDisturbance | None, FeedForwardTrot, type[TrotRunner]]:
     """A run's disturbance (the swing release for ``ball_release="swing"``), controller
-    and runner type, for every controller of this robot."""
+    and runner type, for every controller of this robot. The vision variant watches only
+    a swing ball released in a four-support dwell that holds the calibration's window;
+    otherwise it plays the paper's plan (t_res NaN)."""
     swing = config.disturbance == "ball" and config.ball_release == "swing"
     disturbance = SwingBallDisturbance(config, model) if swing else make_disturbance(config, model)
     gains = (config.body_feedback_gain, config.sag_compensation)
     if config.controller not in VISION_OF:
         return disturbance, FeedForwardTrot(plan, *gains), TrotRunner
-    t_res = t_res_s(config)
-    _, perception = run_streams(config.seed)
-    eye = Eye(FrontEndSettings(config.rod_length_m, config.ball_radius_m), t_res, perception)
     direction = azimuth_direction(config.azimuth_deg)
+    start = config.onset_s + BALL_HOLD_S
+    can_lean = four_support_throughout(plan, start, start + LEAN_CALIBRATION_WINDOW_S)
+    t_res, eye = math.nan, None  # no swing ball to see, or no dwell to lean in: blind
+    if swing and can_lean:
+        t_res = t_res_s(config)
+        _, perception = run_streams(config.seed)
+        eye = Eye(FrontEndSettings(config.rod_length_m, config.ball_radius_m), t_res, perception)
     controller = VisionTrot(
         plan, config.controller, config.ball_mass_kg, direction, t_res, eye, *gains
     )
