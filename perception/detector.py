@@ -27,6 +27,9 @@ Choices this module makes (docs/perception.md):
   model is then used at that pose. While colour-only, the detector only continues an
   existing track inside its ROI and returns nothing for a full-frame search, so a moving
   camera (or a switched light) cannot start a track on a static ball-coloured object.
+  A camera on a walking or trotting trunk never holds a pose long enough to relearn:
+  ``colour_only_search`` lets its full-frame search return the largest ball-coloured
+  blob, so a track can start (the view must then hold no other ball-coloured object).
 - Before any background is learned (UNTRAINED) a full-frame search is colour-only.
 """
 
@@ -307,11 +310,9 @@ class BallDetector:
             fraction = float("nan")
             if mode is DetectorMode.MOG2:  # this frame went to the relearning model
                 mode = DetectorMode.COLOUR_ONLY
-            if mode is DetectorMode.COLOUR_ONLY and not use_roi:
-                return None  # no background: continue a track in its ROI, start none
             mask = colour
-        if mode is DetectorMode.COLOUR_ONLY and not use_roi:
-            return None
+        if mode is DetectorMode.COLOUR_ONLY and not use_roi and not c.colour_only_search:
+            return None  # no background: continue a track in its ROI, start none
         return self._largest_blob(mask, (x0, y0, x1, y1), (h, w), mode, fraction)
 
     def _with_held_ball(self, fg: NDArray[np.uint8], colour: NDArray[np.uint8],

@@ -60,6 +60,12 @@ class DetectorConfig:
     0-2, all drop heights): without it the notch put the centroid 1.0 px low and the
     outline fit 2.3 % too far; with it -0.2 px and 0.5 % (docs/perception.md). Off: the
     filled contour AND-ed with the mask, holes included.
+    colour_only_search: in colour-only mode (no valid background: the camera moved) a
+    full-frame search returns the largest ball-coloured blob instead of nothing, so a
+    track can start. For a camera on a moving trunk, whose pose never stays within
+    max_rotation_rad / max_translation_m long enough to relearn; the view must hold no
+    other ball-coloured object. Off: a standing robot's camera starts tracks only from
+    the background model (a static ball-coloured object never starts one).
     """
 
     hsv_lower: tuple[int, int, int] = (0, 120, 60)
@@ -85,6 +91,7 @@ class DetectorConfig:
     mask_held_ball: bool = True
     held_ball_dilate_px: int = 2
     convex_hull: bool = True
+    colour_only_search: bool = False
 
     def __post_init__(self) -> None:
         for name in ("hsv_lower", "hsv_upper"):

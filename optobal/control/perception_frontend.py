@@ -43,6 +43,7 @@ import numpy as np
 
 from optobal.robots import coman
 from optobal.sim.camera import CameraNoise, RGBDCamera
+from perception.detector_types import DetectorConfig
 from perception.geometry import MeasurementConfig
 from perception.pendulum import PendulumBallEstimate, PendulumTrackerConfig, pendulum_acceleration
 from perception.pipeline import PerceptionPipeline, PipelineConfig
@@ -80,12 +81,17 @@ class FrontEndSettings:
     #: One frame period: the paper's ~35 ms of processing per frame (the humanoid's
     #: `Scenario.latency_s` default, `tests/scheme/test_scheme_parts.py`).
     latency_s: float = coman.CAMERA_FRAME_PERIOD_S
+    #: The camera rides a walking or trotting trunk: tracks may start from colour alone
+    #: (`perception.detector_types.DetectorConfig.colour_only_search`). The humanoid
+    #: stands: False, as its scenario (which has no such field) always is.
+    moving_camera: bool = False
 
 
 def pipeline_config(settings) -> PipelineConfig:
     """The perception chain of a run with `settings` (a `FrontEndSettings` or a scenario
     with its fields): the ball's radius and the rod known, `VISION_CONFIRM_HITS`."""
     return PipelineConfig(
+        detector=DetectorConfig(colour_only_search=getattr(settings, "moving_camera", False)),
         measurement=MeasurementConfig(ball_radius_m=settings.ball_radius_m),
         estimator=settings.estimator,
         pendulum=PendulumTrackerConfig(

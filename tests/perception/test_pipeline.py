@@ -274,3 +274,30 @@ def test_a_held_ball_gives_the_release_point_and_its_track_starts_after_two_hits
     measured = [k for k, r in enumerate(results) if r.measurement is not None]
     first_estimate = next(k for k, r in enumerate(results) if r.estimate is not None)
     assert first_estimate == measured[1]
+
+
+def trotting(t: float) -> np.ndarray:
+    """A camera on a trotting trunk: it bobs 2 cm and pitches 1 degree at 2 Hz, never
+    steady for the detector's 3 mm / 0.3 deg pose check."""
+    pose = camera_pose(20.0 + np.sin(2 * np.pi * 2.0 * t))
+    pose[2, 3] += 0.02 * np.sin(2 * np.pi * 2.0 * t + 0.5)
+    return pose
+
+
+@pytest.mark.parametrize("search", [False, True])
+def test_a_camera_that_never_holds_still_tracks_only_with_colour_only_search(
+    noisy_scene, search
+):
+    """Off (the humanoid's standing camera): no background holds, so no track ever starts.
+    On (`DetectorConfig.colour_only_search`, a camera on a moving trunk): the ball is
+    tracked in the world frame as accurately as from a still camera's colour alone."""
+    src = SyntheticFrameSource(STAMPS, ball_after(APPROACH), trotting, noisy_scene)
+    config = PipelineConfig(detector=DetectorConfig(colour_only_search=search))
+    pipeline, results = run(list(src.frames()), PerceptionPipeline(config))
+    assert pipeline.detector.mode is DetectorMode.COLOUR_ONLY
+    errs = errors(results, APPROACH)
+    if not search:
+        assert errs == []
+    else:
+        assert len(errs) >= 20  # the still camera's bound (the first test of this file)
+        assert np.sqrt(np.mean(np.square(errs))) < 0.01

@@ -131,7 +131,8 @@ def test_the_lean_planner_moves_the_reference_from_the_balanced_to_the_lean_post
 
 def test_every_robots_front_end_defaults_are_the_humanoid_scenarios():
     """One camera, one perception chain: a comparison robot's `FrontEndSettings` default to
-    what the humanoid's scenario does by default (estimator, noise, drops, latency)."""
+    what the humanoid's scenario does by default (estimator, noise, drops, latency; a
+    standing camera, as the humanoid's)."""
     from dataclasses import fields
 
     from optobal.control.perception_frontend import FrontEndSettings
@@ -140,5 +141,6 @@ def test_every_robots_front_end_defaults_are_the_humanoid_scenarios():
     humanoid = Scenario.at_level("vision", "moderate")
     settings = FrontEndSettings(rod_length_m=1.0, ball_radius_m=0.1)
     for f in fields(FrontEndSettings):
-        if f.name not in ("rod_length_m", "ball_radius_m"):
+        if f.name not in ("rod_length_m", "ball_radius_m", "moving_camera"):
             assert getattr(settings, f.name) == getattr(humanoid, f.name), f.name
+    assert settings.moving_camera is False

@@ -210,9 +210,8 @@ def make_plan(config: TrotConfig) -> TrotPlan:
     """The trot plan of ``config`` (raises ValueError if infeasible)."""
     terrain = make_terrain(TERRAIN_NAMES[config.terrain])
     gait = config.gait()
-    plan = plan_trot(
-        terrain, gait=gait, footsteps=hand_footholds(config, gait), method=VISION_OF.get(config.controller, config.controller)
-    )
+    method = VISION_OF.get(config.controller, config.controller)
+    plan = plan_trot(terrain, gait=gait, footsteps=hand_footholds(config, gait), method=method)
     if config.reduction == "roll_adjustment":
         plan = plan_with_roll_adjustment(plan)
     return plan
