@@ -14,6 +14,7 @@ from .params import GaitParams, RobotGeometry, VmcGains
 from .scenario import CONTROLLERS, ROBOT, TrotConfig
 from .state import StateReader, TrotState
 from .trot import TrotResult, run_trot
+from .vision import VisionTrotRun  # registers decoupling-ric-vision's run
 
 __all__ = [
     "CONTROLLERS",
@@ -26,6 +27,7 @@ __all__ = [
     "TrotResult",
     "TrotState",
     "TrotTelemetry",
+    "VisionTrotRun",
     "VmcGains",
     "evaluation_index",
     "run_trot",

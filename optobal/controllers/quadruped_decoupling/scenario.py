@@ -23,13 +23,21 @@ from optobal.runs.identity import ScenarioIdentity
 from .controller import CONTROLLER_NO_RIC, CONTROLLER_RIC
 
 ROBOT = facts.ROBOT
+#: Ours (issue 20): the paper's RIC trot plus paper 003's perception trigger, which moves
+#: the eq. 24 landing point so the CMPG leads the support toward the ball (`vision`).
+CONTROLLER_VISION = "decoupling-ric-vision"
 #: Controller name -> one line (`Job.controllers`); the first is the default.
 CONTROLLERS: dict[str, str] = {
     CONTROLLER_RIC: "paper 000: 6x6 GRF decoupling + region intervention control (RIC)",
     CONTROLLER_NO_RIC: "paper 000's decoupling without region intervention control",
+    CONTROLLER_VISION: "ours: decoupling-ric + head camera trigger, CMPG led toward the ball",
 }
 #: Controller name -> region intervention control on (how the runner builds it).
-RIC_BY_CONTROLLER: dict[str, bool] = {CONTROLLER_RIC: True, CONTROLLER_NO_RIC: False}
+RIC_BY_CONTROLLER: dict[str, bool] = {
+    CONTROLLER_RIC: True,
+    CONTROLLER_NO_RIC: False,
+    CONTROLLER_VISION: True,
+}
 #: The metric `compare` and `report` show first: the paper's headline is the average
 #: speed (0.50 m/s with RIC, 0.43 without, sec. 4.2-4.4).
 HEADLINE_METRIC = "average_speed_m_s"
@@ -62,9 +70,10 @@ class TrotConfig(Disturbance, ScenarioIdentity):
     The disturbance fields come from `optobal.runs.disturbance.Disturbance` (module
     docstring); here ``disturbance`` defaults to ``none`` and ``onset_s`` to 10 s; a push
     given neither an impulse nor a force is `DEFAULT_PUSH_IMPULSE_N_S`; the ball's mass
-    defaults to the humanoid's scaled to this robot (`facts.BALL_MASS_KG`, 8.65 kg); the
-    ball is placed, never released, so ``release_jitter`` must stay false.
-    controller: ``decoupling-ric`` or ``decoupling`` (`CONTROLLERS`).
+    defaults to the humanoid's scaled to this robot (`facts.BALL_MASS_KG`, 8.65 kg); a
+    ``bottom`` ball (default) is placed, never released, so ``release_jitter`` needs
+    ``swing`` (the cross-robot protocol's release, `swing`).
+    controller: ``decoupling-ric``, ``decoupling`` or ``decoupling-ric-vision`` (`CONTROLLERS`).
     speed_m_s: commanded average speed V_exp, [0, 1] m/s (paper: 0.5).
     duration_s: simulated time, (0, 120] s; a disturbance's onset_s lies before its end.
     seed: seeds the start posture's joint noise (numpy Generator), integer >= 0.
@@ -73,7 +82,7 @@ class TrotConfig(Disturbance, ScenarioIdentity):
 
     DISTURBANCES: ClassVar[tuple[str, ...]] = ("none", "push", "ball")
     #: How its world puts the ball in (`optobal.runs.disturbance`).
-    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom",)
+    BALL_RELEASES: ClassVar[tuple[str, ...]] = ("bottom", "swing")
 
     controller: str = CONTROLLER_RIC
     speed_m_s: float = 0.5
@@ -118,10 +127,19 @@ class TrotConfig(Disturbance, ScenarioIdentity):
             raise invalid(
                 "onset_s", self.onset_s, f"allowed range [0, duration_s={self.duration_s})"
             )
-        if self.release_jitter:
+        if self.controller == CONTROLLER_VISION and (
+            self.disturbance != "ball" or self.ball_release != "swing"
+        ):
+            raise invalid(
+                "ball_release",
+                self.ball_release,
+                f"controller {CONTROLLER_VISION!r} needs disturbance='ball' with "
+                "ball_release='swing' (its camera learns the held ball's background)",
+            )
+        if self.release_jitter and self.ball_release != "swing":
             raise invalid(
                 "release_jitter",
                 self.release_jitter,
-                "this robot's ball is placed at the bottom of its swing, never released: "
-                "allowed value is false",
+                "a ball_release='bottom' ball is placed at the bottom of its swing, never "
+                "released: allowed value is false (true needs ball_release='swing')",
             )

@@ -49,8 +49,10 @@ from optobal.sim.scene import BALL_GEOM, BALL_SITE, CONTACT_GAP_M, ROD_GEOM
 
 from .controller import DecouplingTrotController
 from .metrics import trot_metrics
+from .params import GaitParams
 from .scenario import RIC_BY_CONTROLLER, TrotConfig
 from .state import StateReader
+from .swing import swing_release
 
 #: Gap between ball and trunk when the ball is put in place at the bottom of its swing.
 BALL_GAP_M = CONTACT_GAP_M
@@ -153,6 +155,13 @@ class _TrotRun:
             if config.disturbance == "ball" else None
         )  # fmt: skip
         self.push = push_force(config) if config.disturbance == "push" else None
+        self.swing = swing_release(model, config, self.trunk,
+                                   trunk_surface_distance(config.source_direction),
+                                   GaitParams().period_s)  # fmt: skip
+        if self.swing is not None:
+            self.ball = self.swing.ball
+        #: The ball's first contact with the robot [s], and its speed then [m/s] (NaN: none).
+        self.impact_time_s = self.impact_speed_m_s = math.nan
         self.rows: dict[str, list] = {k: [] for k in TRACE_KEYS}
         self.torques = np.zeros(len(facts.JOINT_NAMES))
         #: The first outcome a physics step ended in (None: none yet).
@@ -170,6 +179,8 @@ class _TrotRun:
         if self.push is not None:
             on = 0.0 <= since_onset < config.push_duration_s
             data.xfrc_applied[self.trunk, :3] = self.push if on else 0.0
+        elif self.swing is not None:
+            self.swing.step(model, data, float(data.time))
         elif self.ball is not None and since_onset >= 0.0 and not self.ball.placed:
             centre = data.xpos[self.trunk] + self.ball.direction * trunk_surface_distance(
                 self.ball.direction
@@ -178,6 +189,11 @@ class _TrotRun:
             mujoco.mj_forward(model, data)
         elif self.ball is not None and self.ball.due_for_withdrawal(since_onset):
             self.ball.withdraw(data)
+        ball = self.ball
+        if ball is not None and ball.placed and math.isnan(self.impact_time_s):
+            if ball.touched_bodies(model, data) - {0}:  # the robot (body 0: the floor)
+                self.impact_time_s = float(data.time)
+                self.impact_speed_m_s = abs(float(data.qvel[ball.v_adr])) * ball.rod_length_m
 
     def tick(self, i: int) -> None:
         if self.halted:
@@ -232,17 +248,40 @@ class _TrotRun:
     def trace(self) -> dict[str, np.ndarray]:
         return {k: np.asarray(v) for k, v in self.rows.items()}
 
+    def ball_metrics(self) -> dict[str, float]:
+        """What every controller reports of the ball (NaN where none): its first contact,
+        its speed then, and when a perception trigger fired (none here: blind)."""
+        swing = self.swing
+        return {
+            "impact_time_s": self.impact_time_s,
+            "impact_ball_speed_m_s": self.impact_speed_m_s,
+            "trigger_time_s": math.nan,
+            "release_time_s": swing.release_time_s if swing else math.nan,
+            "release_drop_height_m": swing.drop_height_m if swing else math.nan,
+        }
+
+    def close(self) -> None:
+        """Free what the run holds beyond its arrays (nothing here; a camera: vision)."""
+
+
+#: Controller name -> its run, where not `_TrotRun` (`vision` registers
+#: ``decoupling-ric-vision``: it subclasses the run, so this module cannot import it).
+RUN_CLASSES: dict[str, type[_TrotRun]] = {}
+
 
 def run_trot(config: TrotConfig) -> TrotResult:
     """Simulate ``config`` to its end (or shortly after a fall). Deterministic per seed."""
     wall0 = time.perf_counter()
-    run = _TrotRun(config)
-    end = run_episode(
-        run,
-        dt=run.model.opt.timestep,
-        duration_s=config.duration_s,
-        after_fall_s=AFTER_FALL_S,
-    )
+    run = RUN_CLASSES.get(config.controller, _TrotRun)(config)
+    try:
+        end = run_episode(
+            run,
+            dt=run.model.opt.timestep,
+            duration_s=config.duration_s,
+            after_fall_s=AFTER_FALL_S,
+        )
+    finally:
+        run.close()
     verdict = end.verdict or run.outcome  # or found by the physics of the last step
     if verdict is None:
         verdict = Verdict(Outcome.SURVIVED, SURVIVED_REASON, config.duration_s)
@@ -253,6 +292,6 @@ def run_trot(config: TrotConfig) -> TrotResult:
         reason=verdict.reason,
         outcome_time_s=verdict.time_s,
         trace=trace,
-        metrics=trot_metrics(trace, config),
+        metrics={**trot_metrics(trace, config), **run.ball_metrics()},
         wall_time_s=time.perf_counter() - wall0,
     )
