@@ -11,7 +11,6 @@ import pytest
 from optobal.controllers.quadruped_decoupling import TrotConfig, run_trot
 from optobal.controllers.quadruped_decoupling.job import JOB
 from optobal.controllers.quadruped_decoupling.params import GaitParams
-from optobal.controllers.quadruped_decoupling.scenario import CONTROLLER_VISION
 from optobal.controllers.quadruped_decoupling.swing import MIN_HOLD_S, hold_s
 from optobal.controllers.quadruped_decoupling.vision import reaction_time_s
 from optobal.errors import ConfigError
@@ -87,11 +86,6 @@ def test_cross_robot_duration_covers_the_highest_level() -> None:
     )
     impact = CROSS.scenario["onset_s"] + lead + RELEASE_PHASE_MAX_S
     assert CROSS.scenario["duration_s"] - impact >= 1.5
-
-
-def test_vision_needs_the_swing_release() -> None:
-    with pytest.raises(ConfigError, match="ball_release"):
-        TrotConfig(controller=CONTROLLER_VISION, disturbance="ball")
 
 
 def test_jitter_needs_the_swing_release() -> None:

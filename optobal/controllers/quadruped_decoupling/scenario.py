@@ -127,15 +127,6 @@ class TrotConfig(Disturbance, ScenarioIdentity):
             raise invalid(
                 "onset_s", self.onset_s, f"allowed range [0, duration_s={self.duration_s})"
             )
-        if self.controller == CONTROLLER_VISION and (
-            self.disturbance != "ball" or self.ball_release != "swing"
-        ):
-            raise invalid(
-                "ball_release",
-                self.ball_release,
-                f"controller {CONTROLLER_VISION!r} needs disturbance='ball' with "
-                "ball_release='swing' (its camera learns the held ball's background)",
-            )
         if self.release_jitter and self.ball_release != "swing":
             raise invalid(
                 "release_jitter",

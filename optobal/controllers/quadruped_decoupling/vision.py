@@ -170,8 +170,10 @@ class VisionTrotRun(_LeaningRun):
     camera from the hang on, the lean from the trigger to the predicted impact."""
 
     def __init__(self, config: TrotConfig) -> None:
-        super().__init__(config)  # TrotConfig checks that the ball swings in
-        self.t_res_s = reaction_time_s(config.speed_m_s)
+        super().__init__(config)
+        # the camera watches a swing release only (it learns the held ball's background):
+        # without one the run is the blind trot's
+        self.t_res_s = reaction_time_s(config.speed_m_s) if self.swing else math.nan
         self.watch: BallWatch | None = None
         self.trigger: Trigger | None = None
         self.lean_until_s = math.inf
@@ -191,7 +193,7 @@ class VisionTrotRun(_LeaningRun):
     def tick(self, i: int) -> None:
         if self.halted:
             return
-        if self.watch is None and self.swing.ball.placed:
+        if self.watch is None and self.swing is not None and self.swing.ball.placed:
             self._start_watch()
         if self.watch is not None:
             fired = self.watch.step(i, self.swing.released)
