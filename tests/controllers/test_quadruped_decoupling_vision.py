@@ -61,12 +61,6 @@ def test_blind_and_vision_share_the_release(blind, vision) -> None:
     assert abs(vision.metrics["impact_time_s"] - blind.metrics["impact_time_s"]) <= 0.002
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the shared front end's ego-motion guard (DetectorConfig.max_translation_m = 3 mm "
-    "per frame from the learned pose) keeps a trotting robot's camera (~20 mm per frame) "
-    "in colour-only mode, which starts no track (docs/controllers/quadruped_decoupling.md)",
-)
 def test_vision_triggers_before_the_impact_and_leans(blind, vision) -> None:
     m = vision.metrics
     assert m["impact_time_s"] - m["trigger_time_s"] > 0.0

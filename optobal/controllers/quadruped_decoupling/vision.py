@@ -185,7 +185,10 @@ class VisionTrotRun(_LeaningRun):
                                        config.source_direction)  # fmt: skip
         self.watch = BallWatch(
             self.model, self.data, camera=facts.CAMERA,
-            settings=FrontEndSettings(config.rod_length_m, config.ball_radius_m),
+            # the trotting trunk moves the camera every frame (colour-only search)
+            settings=FrontEndSettings(
+                config.rod_length_m, config.ball_radius_m, moving_camera=True
+            ),
             plane=plane, t_res_s=self.t_res_s, frame_steps=coman.CAMERA_FRAME_STEPS,
             rng=protocol_streams(config.seed)[1],
         )  # fmt: skip
