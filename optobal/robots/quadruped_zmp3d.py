@@ -8,6 +8,8 @@ against the compiled MJCF. The planner's model of the robot
 
 from __future__ import annotations
 
+import math
+
 from optobal.paths import SCENES_DIR
 from optobal.robots import coman
 
@@ -34,8 +36,10 @@ TERRAIN_HFIELD = "terrain"
 #: Paper leg numbering 1..4 (Fig. 6 colours: left front, left hind, right hind, right
 #: front), so the trot diagonals are legs 1-3 and 2-4; index i is paper leg i + 1.
 LEG_NAMES: tuple[str, str, str, str] = ("lf", "lh", "rh", "rf")
-#: The three hinges of a leg, hip to foot (hip pitch about y, hip roll about x, knee
-#: about y); each has a position servo of the same name.
+#: The three hinges of a leg in actuator order (hip pitch about y, hip roll about x,
+#: knee about y); each has a position servo of the same name. The chain from the trunk
+#: runs hip roll -> hip pitch -> knee (robot.xml; why: `optobal.controllers.
+#: quadruped_zmp3d.kinematics`).
 JOINT_ROLES: tuple[str, str, str] = ("hip_pitch", "hip_roll", "knee")
 
 
@@ -75,6 +79,18 @@ THIGH_COM_M = 0.2
 SHANK_LENGTH_M = 0.6
 SHANK_MASS_KG = 0.1
 SHANK_COM_M = 0.3
+#: Deepest knee fold [rad]: the knee joint's range is [-KNEE_FOLD_LIMIT_RAD, 0]
+#: (robot.xml; ours, the paper's hardware knee of Fig. 14 reaches -2.2 rad). With it
+#: the hip-foot distance cannot fall below sqrt(l1^2 + l2^2 + 2 l1 l2 cos 2.3) = 0.45 m.
+KNEE_FOLD_LIMIT_RAD = 2.3
+#: Largest hip-to-foot-centre distance plans may use, as a fraction of the straight leg
+#: (keeps the knee off its singular straight pose; 0.95 m).
+REACH_FRACTION = 0.95
+#: Height scale of eq. 35 for the contact trot (beyond the paper, terrain
+#: "profile-scaled"): the paper's only hardware trot climbed a 10 deg slope, so the
+#: profile's mean slope, 2.17 m over 2.6 m (39.8 deg), is scaled to tan(10 deg):
+#: 0.211. The feed-forward servo trot is the paper's hardware scheme.
+PROFILE_SCALE = math.tan(math.radians(10.0)) / (2.17 / 2.6)
 #: Foot sphere radius [m] (ours: point-like feet as in the paper's model).
 FOOT_RADIUS_M = 0.02
 #: Total mass [kg]: body and four legs (the 1 g hip links between the two hip hinges

@@ -1,8 +1,8 @@
 <!-- The 18-DoF quadruped of Khorram & Moosavian 2015 (paper 002), Table 1.
      Sources of every number: README.md beside this file. Generated once by hand-run
      script and then kept as the source; legs in paper order LF, LH, RH, RF.
-     Joint chain per leg: hip pitch (y) -> hip roll (x) -> knee pitch (y), one hinge
-     per body; zero angles = leg straight down; knee bends with negative angles. -->
+     Joint chain per leg: hip roll (x) -> hip pitch (y) -> knee pitch (y), one hinge
+     per body (roll first: see kinematics.py); zero angles = leg straight down; knee bends with negative angles. -->
 <mujoco model="quadruped_zmp3d">
   <compiler angle="radian" autolimits="true"/>
   <option timestep="0.001" integrator="implicitfast"/>
@@ -46,10 +46,10 @@
       <site name="base_imu" pos="0 0 0" size="0.01"/>
       <body name="lf_hip" pos="0.4 0.15 0">
         <inertial pos="0 0 0" mass="0.001" diaginertia="1e-6 1e-6 1e-6"/>
-        <joint name="lf_hip_pitch" class="hip_pitch"/>
+        <joint name="lf_hip_roll" class="hip_roll"/>
         <body name="lf_thigh">
           <inertial pos="0 0 -0.2" mass="0.1" diaginertia="1.3383e-3 1.3383e-3 2e-5"/>
-          <joint name="lf_hip_roll" class="hip_roll"/>
+          <joint name="lf_hip_pitch" class="hip_pitch"/>
           <geom class="visual" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.02"/>
           <geom class="collision" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.02"/>
           <body name="lf_shank" pos="0 0 -0.4">
@@ -64,10 +64,10 @@
       </body>
       <body name="lh_hip" pos="-0.4 0.15 0">
         <inertial pos="0 0 0" mass="0.001" diaginertia="1e-6 1e-6 1e-6"/>
-        <joint name="lh_hip_pitch" class="hip_pitch"/>
+        <joint name="lh_hip_roll" class="hip_roll"/>
         <body name="lh_thigh">
           <inertial pos="0 0 -0.2" mass="0.1" diaginertia="1.3383e-3 1.3383e-3 2e-5"/>
-          <joint name="lh_hip_roll" class="hip_roll"/>
+          <joint name="lh_hip_pitch" class="hip_pitch"/>
           <geom class="visual" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.02"/>
           <geom class="collision" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.02"/>
           <body name="lh_shank" pos="0 0 -0.4">
@@ -82,10 +82,10 @@
       </body>
       <body name="rh_hip" pos="-0.4 -0.15 0">
         <inertial pos="0 0 0" mass="0.001" diaginertia="1e-6 1e-6 1e-6"/>
-        <joint name="rh_hip_pitch" class="hip_pitch"/>
+        <joint name="rh_hip_roll" class="hip_roll"/>
         <body name="rh_thigh">
           <inertial pos="0 0 -0.2" mass="0.1" diaginertia="1.3383e-3 1.3383e-3 2e-5"/>
-          <joint name="rh_hip_roll" class="hip_roll"/>
+          <joint name="rh_hip_pitch" class="hip_pitch"/>
           <geom class="visual" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.02"/>
           <geom class="collision" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.02"/>
           <body name="rh_shank" pos="0 0 -0.4">
@@ -100,10 +100,10 @@
       </body>
       <body name="rf_hip" pos="0.4 -0.15 0">
         <inertial pos="0 0 0" mass="0.001" diaginertia="1e-6 1e-6 1e-6"/>
-        <joint name="rf_hip_pitch" class="hip_pitch"/>
+        <joint name="rf_hip_roll" class="hip_roll"/>
         <body name="rf_thigh">
           <inertial pos="0 0 -0.2" mass="0.1" diaginertia="1.3383e-3 1.3383e-3 2e-5"/>
-          <joint name="rf_hip_roll" class="hip_roll"/>
+          <joint name="rf_hip_pitch" class="hip_pitch"/>
           <geom class="visual" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.02"/>
           <geom class="collision" type="capsule" fromto="0 0 0 0 0 -0.4" size="0.02"/>
           <body name="rf_shank" pos="0 0 -0.4">
@@ -135,7 +135,7 @@
   </actuator>
 
   <keyframe>
-    <key name="home" qpos="0 0 0.7 1 0 0 0 1.06745752 0 -1.69108621 1.06745752 0 -1.69108621 1.06745752 0 -1.69108621 1.06745752 0 -1.69108621"
+    <key name="home" qpos="0 0 0.7 1 0 0 0 0 1.06745752 -1.69108621 0 1.06745752 -1.69108621 0 1.06745752 -1.69108621 0 1.06745752 -1.69108621"
          ctrl="1.06745752 0 -1.69108621 1.06745752 0 -1.69108621 1.06745752 0 -1.69108621 1.06745752 0 -1.69108621"/>
   </keyframe>
 </mujoco>

@@ -22,10 +22,6 @@ EDGE_TOLERANCE_M = 0.007
 EDGE_SEARCH_M = 0.12
 EDGE_SEARCH_STEP_M = 0.01
 
-# Largest hip-to-foot-centre distance the planner allows, as a fraction of the
-# straight leg: keeps the knee off its singular straight pose.
-REACH_FRACTION = 0.95
-
 
 @dataclass(frozen=True)
 class FootstepPlan:
@@ -76,9 +72,9 @@ def max_step_length_m(geometry: RobotGeometry, gait: GaitParams) -> float:
 
     A foot must be reachable from its hip both at lift-off and at touch-down; with the
     hip about cog_height_m above the ground, the horizontal reach on either side of the
-    hip is sqrt(L^2 - h^2), L = REACH_FRACTION x leg length.
+    hip is sqrt(L^2 - h^2), L = ``geometry.reach_max_m``.
     """
-    reach = REACH_FRACTION * geometry.leg_length_m
+    reach = geometry.reach_max_m
     h = gait.cog_height_m - geometry.foot_radius_m
     if h >= reach:
         raise ValueError(

@@ -7,7 +7,9 @@ Two readings of the same plan:
   through MuJoCo, no contact, no servo): eq. 37 in full, with every link's mass and
   the angular momentum, from the robot's total momentum: M_ij = e_ij . [(c - P_i) x
   m (g_vec - c'') - H_c'], c the whole-body CoM, H_c the angular momentum about it.
-  This is what the paper plots in Fig. 12-13 and tabulates in Table 2.
+  This is what the paper plots in Fig. 12-13 and tabulates in Table 2;
+- ``leg_gravity_moments``: its static leg-gravity part (the legs' weight away from the
+  point-mass CoG), which the mean of Table 2 carries.
 
 Also the roll adjustment of Table 2 (method 3): per-step roll amplitudes chosen to
 minimise the multibody moment.
@@ -28,8 +30,12 @@ from .scene import actuator_and_qpos_indices, load_model
 from .stability import diagonal_axis, point_mass_tumbling_moment
 from .trot import TrotPlan, plan_trot
 
-#: Sample time of the kinematic replay [s]; accelerations are central differences.
+#: Sample time of the kinematic replay [s].
 REPLAY_DT_S = 0.005
+#: Half-width of the central differences of the plan that give velocities and
+#: accelerations [s]: small beside the 0.1 s swing quarters (error ~ h^2 x the fourth
+#: derivative), large beside round-off (~1e-16 m / h^2 = 1e-8 m/s^2).
+DIFF_H_S = 1e-4
 #: Roll amplitudes searched by the roll adjustment [rad] (about +-11 degrees).
 ROLL_BOUND_RAD = 0.2
 
@@ -100,47 +106,97 @@ def multibody_moments(
     return _split(plan, t, _multibody(plan, t, model))
 
 
-def _multibody(plan: TrotPlan, t: np.ndarray, model: mujoco.MjModel | None) -> np.ndarray:
-    model = model if model is not None else load_model("flat")
-    data = mujoco.MjData(model)
+def leg_gravity_moments(
+    plan: TrotPlan, model: mujoco.MjModel | None = None, dt_s: float = REPLAY_DT_S
+) -> DiagonalMoments:
+    """The static leg-gravity part of eq. 37 along the plan: e_ij . (c - P_G) x m g_vec,
+    the moment of the robot's weight at its whole-body CoM c beyond that of the same
+    weight at the planner's point-mass CoG P_G (where the base is put). The legs'
+    masses sit away from the hips (knees back: the thigh and shank CoMs lie behind
+    the hip), so c is not P_G even at rest; the point-mass plan cannot see this part."""
+    t = np.arange(0.0, plan.timeline.duration_s, dt_s)
+    return _split(plan, t, _multibody(plan, t, model, static_legs_only=True))
+
+
+def _qpos(plan: TrotPlan, model: mujoco.MjModel, t: float) -> np.ndarray:
+    """The model's qpos of the plan at t (base at the planned CoG and attitude)."""
     _, qadr = actuator_and_qpos_indices(model)
     root = model.joint(ROOT_JOINT).qposadr[0]
+    q = np.zeros(model.nq)
+    p, rot = plan.base_pose(t)
+    q[root : root + 3] = p
+    mujoco.mju_mat2Quat(q[root + 3 : root + 7], rot.ravel())
+    q[qadr] = plan.joint_targets(t)
+    return q
+
+
+def _momentum(
+    model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray, qvel: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Whole-body CoM (3,) and angular momentum about it (3,) at (q, qvel)."""
     base = model.body(BASE_BODY).id
-    mass = float(model.body_subtreemass[base])
-    g = plan.gait.gravity_m_s2
-    n = t.size
-    qpos = np.zeros((n, model.nq))
-    for i, ti in enumerate(t):
-        p, rot = plan.base_pose(float(ti))
-        qpos[i, root : root + 3] = p
-        mujoco.mju_mat2Quat(qpos[i, root + 3 : root + 7], rot.ravel())
-        qpos[i, qadr] = plan.joint_targets(float(ti))
-    com = np.zeros((n, 3))
-    lin = np.zeros((n, 3))
-    ang = np.zeros((n, 3))
-    dt = float(t[1] - t[0]) if n > 1 else REPLAY_DT_S
-    for i in range(n):
-        j0, j1 = max(i - 1, 0), min(i + 1, n - 1)
-        data.qpos[:] = qpos[i]
-        mujoco.mj_differentiatePos(model, data.qvel, (j1 - j0) * dt, qpos[j0], qpos[j1])
-        mujoco.mj_kinematics(model, data)
-        mujoco.mj_comPos(model, data)
-        mujoco.mj_comVel(model, data)
-        mujoco.mj_subtreeVel(model, data)
-        com[i] = data.subtree_com[base]
-        lin[i] = data.subtree_linvel[base]
-        ang[i] = data.subtree_angmom[base]
-    acc = np.gradient(lin, dt, axis=0)
-    h_dot = np.gradient(ang, dt, axis=0)
-    out = np.full(n, np.nan)
+    data.qpos[:] = q
+    data.qvel[:] = qvel
+    mujoco.mj_kinematics(model, data)
+    mujoco.mj_comPos(model, data)
+    mujoco.mj_comVel(model, data)
+    mujoco.mj_subtreeVel(model, data)
+    return data.subtree_com[base].copy(), data.subtree_angmom[base].copy()
+
+
+def _multibody(
+    plan: TrotPlan,
+    t: np.ndarray,
+    model: mujoco.MjModel | None,
+    static_legs_only: bool = False,
+) -> np.ndarray:
+    """Eq. 37 at times t: M = e . [(c - P_a) x m (g_vec - c'') - H_c'] (or, with
+    static_legs_only, ``leg_gravity_moments``' part). Clean derivatives: c'' and H_c'
+    are central differences over +-DIFF_H_S of the plan evaluated exactly at those
+    times (qvel likewise from the plan's qpos), not of the sampled series, so no
+    sample spacing smooths or aliases them; samples within 2 DIFF_H_S of a step
+    switch (where the swing accelerations jump) take the one-sided side of their step."""
+    model = model if model is not None else load_model("flat")
+    data = mujoco.MjData(model)
+    mass = float(model.body_subtreemass[model.body(BASE_BODY).id])
+    g_vec = np.array([0.0, 0.0, -plan.gait.gravity_m_s2])
+    h = DIFF_H_S
+    out = np.full(t.size, np.nan)
     for i, ti in enumerate(t):
         sup = _support(plan, float(ti))
         if sup is None:
             continue
+        ti = float(np.clip(ti, *_step_interior(plan, float(ti))))
         e = diagonal_axis(*sup)
-        f = mass * (np.array([0.0, 0.0, -g]) - acc[i])
-        out[i] = float(e @ (np.cross(com[i] - sup[0], f) - h_dot[i]))
+        if static_legs_only:
+            c, _ = _momentum(model, data, _qpos(plan, model, ti), np.zeros(model.nv))
+            p_g, _, _ = plan.cog.state_at(ti)
+            out[i] = float(e @ np.cross(c - p_g, mass * g_vec))
+            continue
+        qs = [_qpos(plan, model, ti + j * h) for j in (-2, -1, 0, 1, 2)]
+        cs, hs = [], []
+        for j in (1, 2, 3):
+            qvel = np.zeros(model.nv)
+            mujoco.mj_differentiatePos(model, qvel, 2.0 * h, qs[j - 1], qs[j + 1])
+            c, hc = _momentum(model, data, qs[j], qvel)
+            cs.append(c)
+            hs.append(hc)
+        acc = (cs[2] - 2.0 * cs[1] + cs[0]) / (h * h)
+        h_dot = (hs[2] - hs[0]) / (2.0 * h)
+        out[i] = float(e @ (np.cross(cs[1] - sup[0], mass * (g_vec - acc)) - h_dot))
     return out
+
+
+def _step_interior(plan: TrotPlan, t: float) -> tuple[float, float]:
+    """The times within the step (or dwell) running at t at least 2 DIFF_H_S from its
+    ends, as (lo, hi)."""
+    tl = plan.timeline
+    k = tl.step_index(t)
+    if k == 0:
+        lo, hi = (0.0, tl.dwell_s) if t < tl.dwell_s else (tl.duration_s - tl.dwell_s, tl.duration_s)
+    else:
+        lo, hi = tl.step_start_s(k), tl.step_start_s(k) + tl.step_time_s
+    return lo + 2.0 * DIFF_H_S, hi - 2.0 * DIFF_H_S
 
 
 def roll_adjustment(

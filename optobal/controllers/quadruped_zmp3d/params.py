@@ -51,6 +51,8 @@ class RobotGeometry:
     # Not in the paper: a 2 cm foot sphere, small beside the 1 m leg; the shank length
     # runs from the knee axis to the sphere's centre.
     foot_radius_m: float = facts.FOOT_RADIUS_M
+    knee_fold_limit_rad: float = facts.KNEE_FOLD_LIMIT_RAD
+    reach_fraction: float = facts.REACH_FRACTION
 
     def __post_init__(self) -> None:
         for name in (
@@ -63,6 +65,8 @@ class RobotGeometry:
             "shank_length_m",
             "shank_mass_kg",
             "foot_radius_m",
+            "knee_fold_limit_rad",
+            "reach_fraction",
         ):
             _positive(name, getattr(self, name))
         if not 0.0 <= self.thigh_com_m <= self.thigh_length_m:
@@ -80,6 +84,17 @@ class RobotGeometry:
     def leg_length_m(self) -> float:
         """Hip-to-foot-centre length with the knee straight [m]."""
         return self.thigh_length_m + self.shank_length_m
+
+    @property
+    def reach_min_m(self) -> float:
+        """Nearest hip-to-foot-centre distance the knee's range allows [m] (full fold)."""
+        l1, l2 = self.thigh_length_m, self.shank_length_m
+        return float(np.sqrt(l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * np.cos(self.knee_fold_limit_rad)))
+
+    @property
+    def reach_max_m(self) -> float:
+        """Farthest hip-to-foot-centre distance a plan may use [m]."""
+        return self.reach_fraction * self.leg_length_m
 
     @property
     def total_mass_kg(self) -> float:

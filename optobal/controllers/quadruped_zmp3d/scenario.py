@@ -20,7 +20,8 @@ from optobal.runs.identity import ScenarioIdentity
 from .footholds import FootstepPlan, plan_trot_footholds
 from .moments import plan_with_roll_adjustment
 from .params import GaitParams, RobotGeometry
-from .terrain import make_terrain
+from .climb import plan_climb_footholds
+from .terrain import Terrain, make_terrain
 from .trot import TrotPlan, plan_trot
 
 ROBOT = facts.ROBOT
@@ -29,29 +30,43 @@ CONTROLLERS: dict[str, str] = {
     "zmp3d": "3D ZMP on the supporting diagonal (paper 002, eq. 12-28)",
     "zmp-ground": "ZMP on the ground plane z = 0, prescribed CoG height (Kalakrishnan et al.)",
 }
-#: Scenario terrain names -> terrain module names ("profile" = eq. 35, Fig. 6(a)).
-TERRAIN_NAMES: dict[str, str] = {
-    "profile": "eq35",
-    "rough": "rough",
-    "step": "step",
-    "flat": "flat",
+#: Scenario terrain names -> (terrain module name, its parameters): "profile" = eq. 35
+#: (Fig. 6(a)); "profile-scaled" = eq. 35 with its heights scaled by PROFILE_SCALE (the
+#: contact extension, beyond the paper).
+TERRAIN_NAMES: dict[str, tuple[str, dict[str, float]]] = {
+    "profile": ("eq35", {}),
+    "profile-scaled": ("eq35", {"height_scale": facts.PROFILE_SCALE}),
+    "rough": ("rough", {}),
+    "step": ("step", {}),
+    "flat": ("flat", {}),
 }
+#: Terrains planned by the foothold search (``climb.plan_climb_footholds``: the paper's
+#: "expert user") instead of the regular pattern.
+CLIMBS = ("profile", "profile-scaled")
 #: Table 2's tumbling-moment reductions ("none": the main method).
 REDUCTIONS = ("none", "double_step_time", "constant_velocity_swing", "roll_adjustment")
 MAX_STEPS = 40
-#: Foothold rule per terrain (ours; the paper's footholds for eq. 35 were chosen "by an
-#: expert user"): edge margin [m], steepest admissible ground within it [deg], how far
-#: a foothold may be moved [m], start of the body centre [m]. Default: 6 cm off edges
-#: (more than the ~3.5 mm/step open-loop lag accumulates over the step scenario), no
-#: slope rule. Profile (eq. 35): its flat-ish patches between the cosine ripples'
-#: 40-86 degree flanks are only 5-9 cm long, so the margin is the 2 cm foot radius;
-#: 25 degrees keeps the planned vertical load well inside the 1.2 friction cone
-#: (50 degrees) on ground sloping along x; they lie up to 0.3 m apart; and the front
-#: feet start at x = 0.3 m, off the sqrt cusp at x = 0.4 m where the slope is vertical.
+#: Default trot steps: the profile's whole climb (the paper's Fig. 8a runs 18 s: 40
+#: steps of 0.4 s and two 1 s dwells, the CoG from x = -0.1 m to 3.0 m, over the top of
+#: the hill at x = 3 m); 16 elsewhere.
+DEFAULT_STEPS: dict[str, int] = {"profile": 40, "profile-scaled": 40, "default": 16}
+#: Foothold rule per terrain (ours): edge margin [m], steepest admissible ground within
+#: it [deg], how far a foothold may be moved [m], start of the body centre [m]. Default:
+#: 6 cm off edges (more than the ~3.5 mm/step open-loop lag accumulates over the step
+#: scenario), no slope rule. The climbs use no edge or slope rule (footholds may sit
+#: on the risers: the paper assumes sufficient friction) and start with the front feet at
+#: x = 0.3 m, off the sqrt cusp at x = 0.4 m where the slope is vertical.
 FOOTHOLD_RULES: dict[str, tuple[float, float, float, float]] = {
     "default": (0.06, 90.0, 0.12, 0.0),
-    "profile": (0.02, 25.0, 0.30, -0.1),
+    "profile": (0.0, 90.0, 0.0, -0.1),
+    "profile-scaled": (0.0, 90.0, 0.0, -0.1),
 }
+
+
+def scenario_terrain(name: str) -> Terrain:
+    """The terrain of a scenario terrain name (``TERRAIN_NAMES``)."""
+    module_name, kwargs = TERRAIN_NAMES[name]
+    return make_terrain(module_name, **kwargs)
 
 
 @dataclass(frozen=True)
@@ -59,15 +74,18 @@ class TrotConfig(Disturbance, ScenarioIdentity):
     """One paper-002 trot (SI units). Frozen and validated; ``hash()`` is stable.
 
     controller: "zmp3d" or "zmp-ground" (``CONTROLLERS``).
-    terrain: "profile" (eq. 35), "rough", "step" or "flat".
-    n_steps: trot steps, [2, 40]. step_time_s: (0.1, 2] s (paper 0.4).
+    terrain: "profile" (eq. 35), "profile-scaled" (eq. 35 x PROFILE_SCALE in height),
+        "rough", "step" or "flat".
+    n_steps: trot steps, [2, 40] (None: ``DEFAULT_STEPS``). step_time_s: (0.1, 2] s
+        (paper 0.4).
     reduction: Table 2 method ("none", "double_step_time", "constant_velocity_swing",
         "roll_adjustment").
     edge_margin_m: footholds kept this far off edges, [0, 0.2] m (ours; None: the
         terrain's ``FOOTHOLD_RULES`` value).
     max_foothold_slope_deg: footholds kept off ground steeper than this within the edge
         margin, (0, 90] deg (90: no slope rule; None: ``FOOTHOLD_RULES``).
-    vertical_landing: last swing waypoint above the foothold (ours).
+    vertical_landing: last swing waypoint above the foothold (ours; None: off on
+        "profile", the paper's own evaluation with its swing of eq. 29-34, on elsewhere).
     sag_compensation: servo pre-deflection by the planned load (ours; default off: it
         removes the early touch-downs that also steady the diagonal stance, see docs).
     body_feedback_gain: beyond the paper, [0, 1]; 0 = the paper's feed-forward.
@@ -88,12 +106,12 @@ class TrotConfig(Disturbance, ScenarioIdentity):
     controller: str = "zmp3d"
     robot: str = ROBOT
     terrain: str = "step"
-    n_steps: int = 16
+    n_steps: int | None = None
     step_time_s: float = 0.4
     reduction: str = "none"
     edge_margin_m: float | None = None
     max_foothold_slope_deg: float | None = None
-    vertical_landing: bool = True
+    vertical_landing: bool | None = None
     sag_compensation: bool = False
     body_feedback_gain: float = 0.0
     seed: int = 0
@@ -115,6 +133,10 @@ class TrotConfig(Disturbance, ScenarioIdentity):
         if self.terrain not in TERRAIN_NAMES:
             allowed = f"allowed values are {', '.join(TERRAIN_NAMES)}"
             raise invalid("terrain", self.terrain, allowed)
+        if self.n_steps is None:
+            object.__setattr__(
+                self, "n_steps", DEFAULT_STEPS.get(self.terrain, DEFAULT_STEPS["default"])
+            )
         if isinstance(self.n_steps, bool) or not isinstance(self.n_steps, int):
             raise invalid("n_steps", self.n_steps, f"an integer in [2, {MAX_STEPS}]")
         if not 2 <= self.n_steps <= MAX_STEPS:
@@ -126,6 +148,8 @@ class TrotConfig(Disturbance, ScenarioIdentity):
                 "reduction", self.reduction, f"allowed values are {', '.join(REDUCTIONS)}"
             )
         self._resolve_foothold_rule()
+        if self.vertical_landing is None:
+            object.__setattr__(self, "vertical_landing", self.terrain != "profile")
         for name in ("vertical_landing", "sag_compensation"):
             if not isinstance(getattr(self, name), bool):
                 raise invalid(name, getattr(self, name), "must be True or False")
@@ -178,23 +202,26 @@ class TrotConfig(Disturbance, ScenarioIdentity):
         )
 
 
-def hand_footholds(config: TrotConfig, gait: GaitParams) -> FootstepPlan | None:
-    """Footholds for terrains whose start differs from the regular plan's (None: the
-    regular plan from x = 0): the profile starts at ``FOOTHOLD_RULES``' x."""
+def scenario_footholds(config: TrotConfig, gait: GaitParams) -> FootstepPlan | None:
+    """Footholds for terrains whose footholds are not the regular plan from x = 0 (None:
+    that plan): the climbs' foothold search, from ``FOOTHOLD_RULES``' start x."""
     start_x = FOOTHOLD_RULES.get(config.terrain, FOOTHOLD_RULES["default"])[3]
+    terrain = scenario_terrain(config.terrain)
+    if config.terrain in CLIMBS:
+        return plan_climb_footholds(terrain, RobotGeometry(), gait, start_x)
     if start_x == 0.0:
         return None
-    terrain = make_terrain(TERRAIN_NAMES[config.terrain])
     return plan_trot_footholds(terrain, RobotGeometry(), gait, start_xy_m=(start_x, 0.0))
 
 
-def make_plan(config: TrotConfig) -> TrotPlan:
-    """The trot plan of ``config`` (raises ValueError if infeasible)."""
-    terrain = make_terrain(TERRAIN_NAMES[config.terrain])
+def make_plan(config: TrotConfig, footsteps: FootstepPlan | None = None) -> TrotPlan:
+    """The trot plan of ``config`` (raises ValueError if infeasible). footsteps: given
+    footholds (Table 2's variants keep the main plan's), else ``scenario_footholds``."""
+    terrain = scenario_terrain(config.terrain)
     gait = config.gait()
-    plan = plan_trot(
-        terrain, gait=gait, footsteps=hand_footholds(config, gait), method=config.controller
-    )
+    if footsteps is None:
+        footsteps = scenario_footholds(config, gait)
+    plan = plan_trot(terrain, gait=gait, footsteps=footsteps, method=config.controller)
     if config.reduction == "roll_adjustment":
         plan = plan_with_roll_adjustment(plan)
     return plan

@@ -17,10 +17,10 @@ from scipy.interpolate import CubicSpline
 
 from .terrain import Terrain
 
-# Largest number of times the apex is raised to clear the terrain before giving up,
-# and the least raise per try [m] (so 100 tries span the 1 m apex limit).
-MAX_LIFT_ITERATIONS = 100
-LIFT_STEP_M = 0.01
+# Largest number of times a waypoint is raised to clear the terrain before giving up,
+# and the least raise per try [m] (300 tries span more than the 1 m apex limit).
+MAX_LIFT_ITERATIONS = 300
+LIFT_STEP_M = 0.005
 # Samples per swing used to check clearance (1 mm of travel per sample for a 0.16 m
 # swing; features finer than this are below the height field's 1 cm grid anyway).
 CLEARANCE_SAMPLES = 200
@@ -39,16 +39,18 @@ def swing_waypoints(
     p_end: np.ndarray,
     height_m: float,
     vertical_landing: bool = False,
-    lift_m: float = 0.0,
+    lift_m: float | np.ndarray = 0.0,
 ) -> np.ndarray:
     """The five waypoints [P_i, P_midi, P_mid, P_midf, P_f] (5, 3) of eq. 29-32.
 
-    P_mid = (P_i + P_f) / 2 + h n + lift_m z, n the unit normal of the chord in the
-    vertical plane containing it (eq. 30: n = (-sin theta_i, cos theta_i) in x-z,
-    theta_i the chord's angle of eq. 31); n = z for a vertical-plane-free (purely
-    vertical) chord. lift_m (ours, 0 in the paper) raises the apex straight up: on a
-    steep chord (eq. 35's risers, up to 60 degrees) a larger h along n would move the
-    apex backwards, behind the lift-off point, by h sin theta_i.
+    P_mid = (P_i + P_f) / 2 + h n, n the unit normal of the chord in the vertical plane
+    containing it (eq. 30: n = (-sin theta_i, cos theta_i) in x-z, theta_i the chord's
+    angle of eq. 31); n = z for a vertical-plane-free (purely vertical) chord; P_midi,
+    P_midf the midpoints of eq. 32. lift_m (ours, 0 in the paper: "the waypoints are
+    selected based on this [terrain] equation"), a number or one per interior waypoint
+    (3,), then raises P_midi, P_mid, P_midf straight up: on a steep chord (eq. 35's
+    risers, up to 60 degrees) a larger h along n would move the apex backwards, behind
+    the lift-off point, by h sin theta_i.
     """
     p0 = np.asarray(p_start, dtype=float)
     p1 = np.asarray(p_end, dtype=float)
@@ -62,13 +64,15 @@ def swing_waypoints(
         normal = ez - (ez @ u) * u
         nn = float(np.linalg.norm(normal))
         normal = ez if nn < 1e-9 else normal / nn
-    mid = 0.5 * (p0 + p1) + height_m * normal + lift_m * ez
+    mid = 0.5 * (p0 + p1) + height_m * normal
     mid_f = 0.5 * (mid + p1)
     if vertical_landing:
         # Ours (not the paper's): P_midf straight above P_f, so the last quarter of the
         # swing comes down nearly vertically and an early touch-down lands on target.
         mid_f[:2] = p1[:2]
-    return np.array([p0, 0.5 * (p0 + mid), mid, mid_f, p1])
+    wps = np.array([p0, 0.5 * (p0 + mid), mid, mid_f, p1])
+    wps[1:4, 2] += np.broadcast_to(np.asarray(lift_m, dtype=float), (3,))
+    return wps
 
 
 def constant_velocity_warp(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -99,7 +103,7 @@ class SwingPath:
     height_m: float
     spline: CubicSpline
     profile: str = "spline"
-    lift_m: float = 0.0  # extra vertical raise of the apex (``swing_waypoints``)
+    lift_m: float = 0.0  # largest extra vertical raise of a waypoint (``swing_waypoints``)
 
     @property
     def waypoint_times_s(self) -> np.ndarray:
@@ -146,10 +150,13 @@ def plan_swing(
     terrain by clearance_m x min(1, (phase / 0.25)^2), phase being the time from the
     nearer end as a fraction of the swing: full clearance between the quarter
     waypoints, shrinking quadratically (as the path does, leaving and meeting the
-    ground at rest) to zero at the ends. Where it does not, the apex is raised straight
-    up (``lift_m``) by twice the worst deficit (at least 1 cm) and the spline
-    recomputed (the paper picks waypoints "based on the terrain equation" without a
-    rule: this rule is ours).
+    ground at rest) to zero at the ends. Where it does not, the interior waypoint
+    nearest in time to the worst deficit is raised straight up (``lift_m``) by that
+    deficit (at least LIFT_STEP_M) and the spline recomputed, until it clears (the
+    paper picks waypoints "based on the terrain equation" without a rule: this rule is
+    ours; raising only the waypoint next to the obstacle keeps the rest of the path,
+    and the foot, low: on eq. 35 a raised apex brings the foot within the knee's full
+    fold of its hip).
     Heights are those of the terrain dilated by foot_radius_m (its highest point
     within that horizontal distance), so that a foot sphere travelling past a step
     edge does not catch it. Raises ValueError if no apex up to 1 m above the chord
@@ -165,17 +172,20 @@ def plan_swing(
         tr = t_start_s + s * (t_end_s - t_start_s)
     required = required_clearance_m(tr, t_start_s, t_end_s, clearance_m)
     h = swing_height_m
-    lift = 0.0
+    lift = np.zeros(3)
+    phase = (tr - t_start_s) / (t_end_s - t_start_s)
     for _ in range(MAX_LIFT_ITERATIONS):
         wps = swing_waypoints(p_start, p_end, h, vertical_landing, lift)
         spline = clamped_spline(times, wps)
-        path = SwingPath(t_start_s, t_end_s, wps, h, spline, profile, lift)(ts)
+        path = SwingPath(t_start_s, t_end_s, wps, h, spline, profile)(ts)
         gap = path[:, 2] - dilated_height_m(terrain, path[:, 0], path[:, 1], foot_radius_m)
-        deficit = float(np.max(required - gap))
-        if deficit <= 0.0:
-            return SwingPath(t_start_s, t_end_s, wps, h, spline, profile, lift)
-        lift += max(2.0 * deficit, LIFT_STEP_M)
-        if h + lift > 1.0:
+        short = required - gap
+        worst = int(np.argmax(short))
+        if short[worst] <= 0.0:
+            return SwingPath(t_start_s, t_end_s, wps, h, spline, profile, float(lift.max()))
+        nearest = int(np.clip(np.rint(4.0 * phase[worst]) - 1, 0, 2))
+        lift[nearest] += max(float(short[worst]), LIFT_STEP_M)
+        if h + lift.max() > 1.0:
             break
     raise ValueError(
         f"no swing path from {np.round(p_start, 3)} to {np.round(p_end, 3)} clears the "

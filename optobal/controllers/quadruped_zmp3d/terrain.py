@@ -92,13 +92,21 @@ class FlatTerrain(Terrain):
 
 @dataclass(frozen=True)
 class Eq35Terrain(Terrain):
+    """Eq. 35 extruded along y, its heights times height_scale (1: the paper's)."""
+
     name: str = "eq35"
+    height_scale: float = 1.0
     # Extruded along y: a coarser y spacing loses nothing, but MuJoCo's grid is
     # uniform per axis only, so the same spacing is kept for simplicity.
 
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not (math.isfinite(self.height_scale) and 0.0 < self.height_scale <= 1.0):
+            raise ValueError(f"height_scale must lie in (0, 1], got {self.height_scale}")
+
     def height(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
         x, _ = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        return eq35_height(x)
+        return self.height_scale * eq35_height(x)
 
 
 @dataclass(frozen=True)

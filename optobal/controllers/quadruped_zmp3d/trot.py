@@ -16,7 +16,7 @@ import numpy as np
 
 from .cog import CogPlan, _smoothstep5, plan_cog, plan_cog_ground
 from .footholds import FootstepPlan, plan_trot_footholds
-from .kinematics import rpy_to_matrix, whole_body_ik
+from .kinematics import feet_in_hip_frames, rpy_to_matrix, whole_body_ik, workspace_margin_m
 from .params import GaitParams, RobotGeometry
 from .swing import SwingPath, plan_swing
 from .terrain import Terrain
@@ -166,10 +166,39 @@ class TrotPlan:
         out[idx] = f.reshape(-1, 3)
         return out
 
+    def feet_in_hips_m(self, t: float) -> np.ndarray:
+        """Planned foot centres relative to their hips, in body axes (4, 3) [m] at t."""
+        p, rot = self.base_pose(t)
+        return feet_in_hip_frames(p, rot, self.foot_centres_m(t), self.geometry)
+
+    def workspace_margin_m(self, t: float) -> np.ndarray:
+        """How far inside its leg's workspace each planned foot is at t (4,) [m]
+        (``kinematics.workspace_margin_m``)."""
+        return workspace_margin_m(self.feet_in_hips_m(t), self.geometry)
+
     def joint_targets(self, t: float) -> np.ndarray:
         """Joint angles (12,) [rad] of the plan at t (legs in paper order)."""
         p, rot = self.base_pose(t)
         return whole_body_ik(p, rot, self.foot_centres_m(t), self.geometry)
+
+
+def check_plan(plan: TrotPlan, every_s: float = 0.01) -> None:
+    """Raise ValueError at the first sample (every_s apart) where a foot leaves its leg's
+    workspace (``TrotPlan.workspace_margin_m`` < 0) or the IK has no solution."""
+    for t in np.arange(0.0, plan.timeline.duration_s + 1e-9, every_s):
+        try:
+            margin = plan.workspace_margin_m(float(t))
+            leg = int(np.argmin(margin))
+            if margin[leg] < 0.0:
+                d = float(np.linalg.norm(plan.feet_in_hips_m(float(t))[leg]))
+                g = plan.geometry
+                raise ValueError(
+                    f"leg {leg + 1}: hip-foot distance {d:.3f} m outside the workspace "
+                    f"[{g.reach_min_m:.3f}, {g.reach_max_m:.3f}] m"
+                )
+            plan.joint_targets(float(t))
+        except ValueError as exc:
+            raise ValueError(f"infeasible footstep plan at t = {t:.2f} s: {exc}") from None
 
 
 def plan_trot(
@@ -187,7 +216,8 @@ def plan_trot(
     roll_rad: per-step body roll amplitudes (``TrotPlan.roll_rad``), or () for none.
 
     Raises ValueError if a step is longer than the leg reach, if no swing path clears
-    the terrain, or if any foot leaves the leg's workspace along the plan.
+    the terrain, or if any foot leaves the leg's workspace along the plan
+    (``check_plan``, every check_every_s; 0 skips the check).
     """
     geometry = geometry or RobotGeometry()
     gait = gait or GaitParams()
@@ -222,9 +252,6 @@ def plan_trot(
             }
         )
     plan = TrotPlan(terrain, geometry, gait, footsteps, cog, tuple(swings), method, tuple(roll_rad))
-    for t in np.arange(0.0, tl.duration_s + 1e-9, check_every_s):
-        try:
-            plan.joint_targets(float(t))
-        except ValueError as exc:
-            raise ValueError(f"infeasible footstep plan at t = {t:.2f} s: {exc}") from None
+    if check_every_s > 0.0:
+        check_plan(plan, check_every_s)
     return plan
