@@ -352,12 +352,20 @@ def test_swing_over_a_bump_raises_its_apex_above_the_table_height():
 
 
 def test_leg_inverse_kinematics_inverts_forward_kinematics_with_the_knee_bent_back():
+    # The IK's branch: knee back, foot below the hip (roll-first chain); a foot above
+    # its hip is refused, not solved on another branch.
     rng = np.random.default_rng(4)
+    solved = 0
     for _ in range(200):
         q = np.array([rng.uniform(-1.4, 2.4), rng.uniform(-0.7, 0.7), rng.uniform(-2.2, -0.05)])
-        np.testing.assert_allclose(
-            leg_inverse_kinematics(leg_forward_kinematics(q, GEOMETRY), GEOMETRY), q, atol=1e-9
-        )
+        p = leg_forward_kinematics(q, GEOMETRY)
+        if p[2] >= 0.0:
+            with pytest.raises(ValueError, match="not below its hip"):
+                leg_inverse_kinematics(p, GEOMETRY)
+            continue
+        np.testing.assert_allclose(leg_inverse_kinematics(p, GEOMETRY), q, atol=1e-9)
+        solved += 1
+    assert solved > 100
 
 
 def test_leg_kinematics_agrees_with_the_mujoco_foot_sites():

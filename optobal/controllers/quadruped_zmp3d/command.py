@@ -29,6 +29,7 @@ from optobal.viz.style import legend_outside, multi_panel_size, plt, save
 
 from .experiment import TrotResult, run_experiment
 from .moments import multibody_moments, point_mass_moments
+from .paper_eval import table2, table2_markdown, write_figures
 from .scenario import REDUCTIONS, ROBOT, TERRAIN_NAMES, TrotConfig, make_plan
 
 TROT_HELP = "a quadruped trot (--robot quadruped_zmp3d: paper 002's 3D ZMP over uneven terrain)"
@@ -85,13 +86,24 @@ def cmd_trot(args: argparse.Namespace) -> int:
             raise ConfigError(f"terrain={config.terrain!r}: no feasible trot plan: {exc}") from exc
         return run_experiment(config, plan, wall0)
 
-    summary = write_run(
-        out,
-        args.force,
-        run,
-        lambda result: {**result.summary(), "files": {"trot": "trot.png"}},
-        lambda result, folder: plot_run(result, folder / "trot.png"),
-    )
+    paper: dict = {}
+
+    def summarise(result: TrotResult) -> dict:
+        files = {"trot": "trot.png"}
+        if config.terrain == "profile":  # the paper's own evaluation of its eq. 35 plan
+            paper["table2"] = table2(config, result.plan)
+            files.update({"fig8a": "fig8a.png", "fig9": "fig9.png", "fig12": "fig12.png",
+                          "table2": "table2.md"})  # fmt: skip
+            return {**result.summary(), "table2": paper["table2"], "files": files}
+        return {**result.summary(), "files": files}
+
+    def plot(result: TrotResult, folder: Path) -> None:
+        plot_run(result, folder / "trot.png")
+        if "table2" in paper:
+            write_figures(result.plan, folder)
+            (folder / "table2.md").write_text(table2_markdown(paper["table2"]))
+
+    summary = write_run(out, args.force, run, summarise, plot)
     print(json_text(summary) if args.json else summary_block(summary, HEADLINE_METRIC, out))
     return 0
 

@@ -193,7 +193,8 @@ def _step_interior(plan: TrotPlan, t: float) -> tuple[float, float]:
     tl = plan.timeline
     k = tl.step_index(t)
     if k == 0:
-        lo, hi = (0.0, tl.dwell_s) if t < tl.dwell_s else (tl.duration_s - tl.dwell_s, tl.duration_s)
+        end = tl.duration_s
+        lo, hi = (0.0, tl.dwell_s) if t < tl.dwell_s else (end - tl.dwell_s, end)
     else:
         lo, hi = tl.step_start_s(k), tl.step_start_s(k) + tl.step_time_s
     return lo + 2.0 * DIFF_H_S, hi - 2.0 * DIFF_H_S

@@ -17,10 +17,10 @@ from optobal.robots import quadruped_zmp3d as facts
 from optobal.runs.disturbance import Disturbance
 from optobal.runs.identity import ScenarioIdentity
 
+from .climb import plan_climb_footholds
 from .footholds import FootstepPlan, plan_trot_footholds
 from .moments import plan_with_roll_adjustment
 from .params import GaitParams, RobotGeometry
-from .climb import plan_climb_footholds
 from .terrain import Terrain, make_terrain
 from .trot import TrotPlan, plan_trot
 
