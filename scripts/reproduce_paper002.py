@@ -44,7 +44,7 @@ from optobal.controllers.quadruped_zmp3d.params import RobotGeometry  # noqa: E4
 from optobal.controllers.quadruped_zmp3d.scenario import (  # noqa: E402
     FOOTHOLD_RULES,
     TrotConfig,
-    hand_footholds,
+    scenario_footholds,
     make_plan,
 )
 from optobal.controllers.quadruped_zmp3d.terrain import make_terrain  # noqa: E402
@@ -117,7 +117,7 @@ def run_terrains(n: int) -> dict[str, TrotResult]:
 def profile_status(n: int) -> dict:
     """The eq. 35 profile: the foothold rule's plan and where it becomes infeasible."""
     config = TrotConfig(terrain="profile", n_steps=n)
-    footholds = hand_footholds(config, config.gait())
+    footholds = scenario_footholds(config, config.gait())
     try:
         make_plan(config)
         error = ""
