@@ -21,7 +21,7 @@ NO_EPSILON = "efsm-oswbc-no-epsilon"
 
 
 def test_the_job_completes_a_scenario_flat_and_runs_it() -> None:
-    assert tuple(JOB.controllers) == ("efsm-oswbc", NO_EPSILON)
+    assert tuple(JOB.controllers) == ("efsm-oswbc", "efsm-oswbc-vision", NO_EPSILON)
     full = JOB.scenario({"controller": NO_EPSILON, "task": "push"})
     assert full["disturbance"] == "push" and full["steps"] == 14 and full["robot"] == "biped_efsm"
     assert full["push_force_n"] == 75.0 and full["onset_s"] == 2.5 and full["azimuth_deg"] == 90
@@ -50,7 +50,7 @@ def test_the_job_completes_a_scenario_flat_and_runs_it() -> None:
      ({"seed": -3}, "seed"), ({"duration_s": 0.0}, "duration_s"),
      ({"drop_height_m": 2.0}, "drop_height_m"), ({"r_m": 0.0}, "r_m"),
      ({"controller": "efsm_oswbc"}, "controller"), ({"robot": "coman"}, "robot"),
-     ({"ball_mass_kg": 0.0}, "ball_mass_kg"), ({"release_jitter": True}, "release_jitter"),
+     ({"ball_mass_kg": 0.0}, "ball_mass_kg"), ({"catch_ball": "yes"}, "catch_ball"),
      ({"task": "obstacle", "disturbance": "ball"}, "disturbance"),
      ({"task": "push", "push_force_n": 600.0}, "push_force_n"),
      ({"task": "push", "push_force_n": 75.0, "push_impulse_n_s": 30.0}, "push_impulse_n_s"),

@@ -173,6 +173,10 @@ class EfsmWalkingController:
         self.plan = plan or FootstepPlan()
         self.dyn = wbc.RobotDynamics()
         self.period: Telemetry | None = None
+        # Ours (issue 20, `lean.py`): task 2's CoM reference shifted from where the paper
+        # holds it (over the support sole): world position, velocity, acceleration (3,)
+        # each; zero for the paper's controllers.
+        self.com_shift: tuple[Array, Array, Array] = (np.zeros(3), np.zeros(3), np.zeros(3))
 
     # --- setup -------------------------------------------------------------------------
     def reset(self, state: BipedState, setup: BipedSetup) -> None:
@@ -285,8 +289,11 @@ class EfsmWalkingController:
         ey = fr.rotation[:, 1]
         com_rel = kin.com - fr.origin
         j2_rows = [ey @ kin.j_com, EZ @ kin.j_com, kin.j_ub[2]]
+        shift_p, shift_v, shift_a = self.com_shift
         a2_ref = [
-            p.kp * (0.0 - ey @ com_rel) - p.kv * (ey @ kin.com_vel),
+            p.kp * (ey @ shift_p - ey @ com_rel)
+            - p.kv * (ey @ kin.com_vel - ey @ shift_v)
+            + ey @ shift_a,
             p.kp * (self.z_m0 - com_rel[2]) - p.kv * kin.com_vel[2],
             p.kp * rot_err[2] - p.kv * kin.ub_omega[2],
         ]

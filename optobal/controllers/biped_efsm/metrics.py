@@ -146,6 +146,9 @@ def _contacts(s: Series) -> dict[str, float]:
         m[f"obstacle_force_{name}_median_n"] = float(np.median(f)) if f.size else 0.0
         m[f"obstacle_force_{name}_max_n"] = float(f.max()) if f.size else 0.0
     m["ball_force_max_n"] = float(s["ball_force_n"].max()) if t.size else 0.0
+    # the first ball-robot contact (issue 20): the period whose physics step made it
+    hit = np.flatnonzero(s["ball_force_n"] > 0.0)
+    m["impact_time_s"] = float(t[hit[0]]) if hit.size else NAN
     m["right_foot_max_x_m"] = float(s["sole_r"][:, 0].max()) if t.size else NAN
     m["com_final_x_m"] = float(s["com"][-1, 0]) if t.size else NAN
     return m

@@ -42,6 +42,8 @@ from optobal.runs.identity import ScenarioIdentity
 #: state-transition parameter epsilon (sec. IV-B), and without it (sec. VI-D-1).
 CONTROLLERS = {
     "efsm-oswbc": "paper 001: E-FSM + capture point + 3-priority OS-WBC, with epsilon",
+    "efsm-oswbc-vision": "efsm-oswbc plus ours (issue 20): a seen ball moves the capture "
+    "point toward it before the impact, by a CoM shift of the OS-WBC's CoM task",
     "efsm-oswbc-no-epsilon": "the same without the state-transition parameter epsilon",
 }
 #: Whether each controller uses epsilon (`EfsmParams.use_epsilon`).
@@ -70,6 +72,9 @@ PUSH_RAMP_UP_S = 0.2
 PUSH_RAMP_DOWN_S = 0.4
 #: Largest push force accepted [N] (about 0.6 body weights; Experiment #3: 75 N).
 MAX_PUSH_FORCE_N = 500.0
+#: Our vision-triggered variants (issue 20, `vision.py`) -> the paper controller each
+#: extends: everything but the reaction to a seen ball is that controller's.
+VISION_BASE = {"efsm-oswbc-vision": "efsm-oswbc"}
 
 
 @dataclass(frozen=True)
@@ -87,6 +92,9 @@ class WalkScenario(Disturbance, ScenarioIdentity):
     #: How its world puts the ball in (`optobal.runs.disturbance`).
     BALL_RELEASES: ClassVar[tuple[str, ...]] = ("swing",)
     ball_release: str = field(default="swing", kw_only=True)
+    #: The cross-robot protocol's catch (`swing.py`): the pendulum parked
+    #: `BALL_WITHDRAW_S` after its arrival; False: it swings on, as in paper 001's runs.
+    catch_ball: bool = field(default=False, kw_only=True)
 
     controller: str = "efsm-oswbc"
     robot: str = ROBOT
@@ -151,9 +159,8 @@ class WalkScenario(Disturbance, ScenarioIdentity):
                 "initial_perturbation_rad", self.initial_perturbation_rad,
                 "allowed range [0, 0.05] rad",
             )  # fmt: skip
-        if self.release_jitter:
-            raise invalid("release_jitter", self.release_jitter, "this robot's ball is released "
-                          "exactly: false")  # fmt: skip
+        if not isinstance(self.catch_ball, bool):
+            raise invalid("catch_ball", self.catch_ball, "true or false")
         if self.disturbance == "ball" and self.task == "obstacle":
             raise invalid("disturbance", self.disturbance, "the obstacle task has no ball "
                           "pendulum (its scene has none): push or none")  # fmt: skip
@@ -168,7 +175,12 @@ class WalkScenario(Disturbance, ScenarioIdentity):
     @property
     def use_epsilon(self) -> bool:
         """Whether the controller uses the state-transition parameter epsilon."""
-        return USES_EPSILON[self.controller]
+        return USES_EPSILON[self.paper_controller]
+
+    @property
+    def paper_controller(self) -> str:
+        """The paper controller this one is or extends (`VISION_BASE`)."""
+        return VISION_BASE.get(self.controller, self.controller)
 
     @property
     def step_length_m(self) -> float:

@@ -38,6 +38,7 @@ from optobal.controllers.biped_efsm.metrics import walk_metrics
 from optobal.controllers.biped_efsm.params import EfsmParams, WbcParams
 from optobal.controllers.biped_efsm.scenario import WalkScenario
 from optobal.controllers.biped_efsm.state import BipedState
+from optobal.controllers.biped_efsm.vision import reaction_for
 from optobal.controllers.biped_efsm.world import WalkWorld
 from optobal.robots.biped_efsm import SIDES
 from optobal.runs.disturbance import azimuth_direction
@@ -86,6 +87,7 @@ class _Walk:
 
     def __init__(self, scenario: WalkScenario, world: WalkWorld, ctrl: EfsmWalkingController):
         self.s, self.world, self.ctrl = scenario, world, ctrl
+        self.reaction = reaction_for(scenario, world, ctrl)  # a vision variant's (vision.py)
         self.z_ref = world.upper_body_height_m()
         self.push_direction = azimuth_direction(scenario.azimuth_deg)
         self.rec: dict[str, list] = {k: [] for k in SERIES}
@@ -101,11 +103,15 @@ class _Walk:
         self.sim_time_s = float(world.data.time)
 
     # --- hooks ---------------------------------------------------------------------
+    def sense(self, i: int) -> None:
+        """A vision variant's camera, trigger and lean (`vision.py`); else nothing."""
+        self.reaction.sense(i)
+
     def disturbance(self, i: int) -> None:
         s, world = self.s, self.world
         t = float(world.data.time)
-        if s.disturbance == "ball" and t < s.onset_s:
-            world.hold_ball()
+        if s.disturbance == "ball":
+            world.pendulum(t)
         # Experiment #3: the push starts at the first SSA on the right foot from onset_s
         # on, against the CoM's motion toward the left swing foot (by default from the
         # robot's left, i.e. along -x of O_w, world -y), and blocks it.
@@ -227,12 +233,15 @@ def run_walk(
     ctrl = EfsmWalkingController(efsm, wbc_params or WbcParams(), plan, scenario.controller)
     ctrl.reset(world.state(), world.setup())
     walk = _Walk(scenario, world, ctrl)
-    run_episode(
-        walk,
-        dt=float(world.model.opt.timestep),
-        duration_s=scenario.duration_s,
-        after_fall_s=STOP_AFTER_VERDICT_S,
-    )
+    try:
+        run_episode(
+            walk,
+            dt=float(world.model.opt.timestep),
+            duration_s=scenario.duration_s,
+            after_fall_s=STOP_AFTER_VERDICT_S,
+        )
+    finally:
+        walk.reaction.close()
     walk.finish()
     series = {k: np.array(v) for k, v in walk.rec.items()}
     verdict = walk.verdict_of
@@ -243,7 +252,10 @@ def run_walk(
         scenario=scenario,
         outcome=outcome,
         reason=reason,
-        metrics=walk_metrics(scenario, series, walk.landings, walk.physics_s),
+        metrics={
+            **walk_metrics(scenario, series, walk.landings, walk.physics_s),
+            **walk.reaction.metrics(),
+        },
         series=series,
         landings=walk.landings,
         wall_time_s=time.perf_counter() - wall0,

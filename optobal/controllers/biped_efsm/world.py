@@ -13,10 +13,12 @@ import numpy as np
 
 from optobal.controllers.biped_efsm.scenario import WalkScenario
 from optobal.controllers.biped_efsm.state import Array, BipedSetup, BipedState
+from optobal.controllers.biped_efsm.swing import SwingRelease, swing_release
 from optobal.controllers.biped_efsm.wbc import cross3
 from optobal.errors import SceneError
 from optobal.robots import biped_efsm as facts
 from optobal.runs.disturbance import azimuth_direction
+from optobal.sim.scene import BALL_PARK_M
 
 #: Vertical force above which a foot counts as loaded for the measured CoP [N].
 CONTACT_FORCE_N = 50.0
@@ -99,12 +101,15 @@ class WalkWorld:
         )
         self.ball_q = self.ball_v = None
         self.release_angle_rad = 0.0
+        self.release: SwingRelease | None = None
+        self.ball_parked = False
         if scenario.disturbance == "ball":
             j = model.joint(facts.PENDULUM_JOINT)
             self.ball_q, self.ball_v = j.qposadr[0], j.dofadr[0]
-            # the ball is released on the side it comes from (a negative hinge angle)
-            cos = 1.0 - scenario.drop_height_m / scenario.rod_length_m
-            self.release_angle_rad = -math.acos(cos)
+            # the realised release (jitter, catch: swing.py); the ball is released on the
+            # side it comes from (a negative hinge angle)
+            self.release = swing_release(scenario)
+            self.release_angle_rad = self.release.angle_rad
             data.qpos[self.ball_q] = self.release_angle_rad
         mujoco.mj_forward(model, data)
         self.ub = model.body(facts.UPPER_BODY).id
@@ -159,6 +164,17 @@ class WalkWorld:
     def hold_ball(self) -> None:
         """Keep the ball at its release angle, at rest (before the onset)."""
         self.data.qpos[self.ball_q], self.data.qvel[self.ball_v] = self.release_angle_rad, 0.0
+
+    def pendulum(self, t_s: float) -> None:
+        """The ball at `t_s`: held at its release angle until the release, then parked
+        far away once the protocol's catch is due (`SwingRelease`)."""
+        if self.release.held(t_s):
+            self.hold_ball()
+        elif self.release.due_for_withdrawal(t_s) and not self.ball_parked:
+            pivot = self.model.body(facts.PENDULUM_PIVOT_BODY).id
+            self.model.body_pos[pivot] = BALL_PARK_M  # a fixed body: its place is the model's
+            self.data.qpos[self.ball_q], self.data.qvel[self.ball_v] = 0.0, 0.0
+            self.ball_parked = True
 
     def push_upper_body(self, force_n: Array) -> None:
         """A force (3,) [N] on the upper body's CoM, nothing else (xfrc_applied)."""
