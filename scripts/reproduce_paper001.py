@@ -1,12 +1,16 @@
 #!/usr/bin/env python
 """Reproduce paper 001 section VI on the DYROS-RED-like biped; write docs/results_paper001.md
-and small figures under docs/figures/paper001/ (like the paper's Fig. 7, 8, 12, 14, 15).
+(with its side-by-side table against the paper) and small figures under
+docs/figures/paper001/ (like the paper's Fig. 7, 8, 10, 12, 14, 15).
 
     .venv/bin/python scripts/reproduce_paper001.py [--quick] [--no-drop-height] [--out DIR]
 
---quick bounds the runs (3 steps, no push / ball / drop-height search) for a smoke
-test; --no-drop-height skips the ball drop-height bisection (~2-4 min); --out writes the
-document and the figures into DIR instead (DIR/results_paper001.md, DIR/figures/paper001/).
+Runs: Experiment #1 (forward walking, and its variants), Experiment #2 (the obstacle,
+the paper's controller and the held-swing variant, seeds 0-4), Experiment #3 (the
+blocking human, seeds 0-9; and the open-loop 75 N push, seeds 0-9), the epsilon ablation
+of sec. VI-D-1 through a grid of joint torque loops, and the cross-robot ball pendulum.
+--quick bounds every run (a smoke test); --no-drop-height skips the ball drop-height
+bisection; --out writes DIR/results_paper001.md and DIR/figures/paper001/ instead.
 """
 
 from __future__ import annotations
@@ -15,34 +19,51 @@ import argparse
 import dataclasses
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from optobal.controllers.biped_efsm.params import R_M, WbcParams  # noqa: E402
-from optobal.controllers.biped_efsm.scenario import WalkScenario  # noqa: E402
-from optobal.controllers.biped_efsm.walk import (  # noqa: E402
+from optobal.controllers.biped_efsm import figures
+from optobal.controllers.biped_efsm.actuator import step_overshoot
+from optobal.controllers.biped_efsm.params import (
+    BLOCK_FORCE_PAPER_N,
+    BLOCK_STIFFNESS_N_M,
+    COP_ERROR_PAPER_M,
+    NO_EPSILON_FALL_PAPER_S,
+    OBSTACLE_FORCE_PAPER_N,
+    R_M,
+    WALK_SPEED_PAPER_M_S,
+    WbcParams,
+)
+from optobal.controllers.biped_efsm.scenario import WalkScenario
+from optobal.controllers.biped_efsm.walk import (
     BALL_WATCH_S,
     SETTLE_AFTER_STAND_S,
     WalkResult,
     run_walk,
 )
-from optobal.experiments.report import MAJORITY_NEEDED, MAJORITY_RUNS  # noqa: E402
-from optobal.robots.biped_efsm import (  # noqa: E402
-    DEFAULT_BALL_MASS_KG,
-    DEFAULT_ROD_LENGTH_M,
-    JOINTS,
-)
+from optobal.experiments.report import MAJORITY_NEEDED, MAJORITY_RUNS
+from optobal.robots.biped_efsm import DEFAULT_BALL_MASS_KG, DEFAULT_ROD_LENGTH_M
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = ROOT / "docs" / "results_paper001.md"
 FIG = ROOT / "docs" / "figures" / "paper001"
-#: obstacle face: 0.13 m in front of the right toe (scenes/biped_efsm/scene_obstacle.xml)
-OBSTACLE_FACE_X_M = 0.28
-#: The ablation: paper 001's controller without the state-transition parameter epsilon.
 NO_EPSILON = "efsm-oswbc-no-epsilon"
+HOLD_SWING = "efsm-oswbc-hold-swing"
+#: "approximately X" in the paper (0.11 m/s, ~32 N, ~75 N) read as X +- 20 %: the numbers
+#: are read off plots of one hardware run and rounded to two digits.
+APPROX_REL = 0.20
+#: "mostly between 0 and 0.02 m" (Fig. 15) read as: more than half the samples.
+MOSTLY = 0.5
+#: Seeds per disturbance experiment (the issue: the block at seeds 0-9).
+BLOCK_SEEDS = tuple(range(10))
+OBSTACLE_SEEDS = tuple(range(5))
+#: The epsilon ablation (sec. VI-D-1, "a scenario identical to that of Experiment #1"):
+#: forward walking, the paper's f_c^cor split (appendix C as printed: there epsilon is
+#: what unloads the foot), watched ABLATION_S (the paper's robot fell after ~1 s);
+#: torque loops: ideal (None), then natural frequencies [Hz] x damping ratios.
+ABLATION_S = 4.0
+ABLATION_BANDWIDTHS_HZ = (50.0, 30.0, 20.0, 15.0, 10.0)
+ABLATION_DAMPING = (0.3, 0.1)
+ABLATION_SEEDS = (0, 1, 2)
 #: drop-height bisection (ball pendulum, cross-robot comparison): the bracket [m] (0.05
 #: survived and 0.13 fell standing in the first measurements) and the resolution [m]
 DROP_BRACKET_M = (0.05, 0.13)
@@ -50,156 +71,6 @@ DROP_RESOLUTION_M = 0.01
 #: walking: the five runs per height release the ball this much later each (seed k:
 #: 1.0 + k x 0.14 s), spreading the impact over one step cycle (~0.7 s)
 WALK_RELEASE_STEP_S = 0.14
-
-
-def fsm_code(r: WalkResult) -> np.ndarray:
-    """Fig. 8 coding: -1 right support (left swing), 0 DS, 1 left support (right swing)."""
-    s = r.series
-    single = np.isin(s["state"], ["SSD", "SSA", "STOP"])
-    sign = np.where(s["support"] == "left", 1, -1)
-    return np.where(single, sign, 0)
-
-
-def fig_forward(r: WalkResult, fig_dir: Path) -> None:
-    s = r.series
-    t = s["t"]
-    fig, ax = plt.subplots(3, 1, figsize=(7, 6), sharex=True)
-    ax[0].plot(t, s["com"][:, 0], label="CoM x")
-    ax[0].plot(t, s["sole_r"][:, 0], label="right sole x")
-    ax[0].plot(t, s["sole_l"][:, 0], label="left sole x")
-    ax[0].plot(t, s["swing_target"][:, 0], "k:", label="swing ref x")
-    ax[0].set_ylabel("x_g [m]")
-    ax[1].plot(t, s["com"][:, 1], label="CoM y")
-    ax[1].plot(t, s["cop_desired"][:, 1], label="desired CoP y")
-    ax[1].plot(t, s["sole_r"][:, 1], label="right sole y")
-    ax[1].plot(t, s["sole_l"][:, 1], label="left sole y")
-    ax[1].set_ylabel("y_g [m]")
-    ax[2].plot(t, s["sole_r"][:, 2], label="right sole z")
-    ax[2].plot(t, s["sole_l"][:, 2], label="left sole z")
-    ax[2].plot(t, s["swing_target"][:, 2], "k:", label="swing ref z")
-    ax[2].set_ylabel("z [m]")
-    ax[2].set_xlabel("t [s]")
-    for a in ax:
-        a.legend(fontsize=6, loc="upper left")
-        a.grid(alpha=0.3)
-    fig.suptitle("Forward walking, CoM and feet (cf. paper Fig. 7)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(fig_dir / "fig07_forward_com_feet.png", dpi=80)
-    plt.close(fig)
-
-    fig, ax = plt.subplots(figsize=(7, 2.2))
-    ax.step(t, fsm_code(r), where="post")
-    ax.set_yticks([-1, 0, 1])
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("E-FSM state")
-    ax.set_title("-1 right support, 0 DS, 1 left support (cf. Fig. 8)", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(fig_dir / "fig08_states.png", dpi=80)
-    plt.close(fig)
-
-    fig, ax = plt.subplots(2, 1, figsize=(7, 4), sharex=True)
-    for i, name in enumerate(("x", "y")):
-        ax[i].plot(t, s["cop_expected"][:, i], label="expected (eq. 18, 22)")
-        ax[i].plot(t, s["cop_measured"][:, i], label="measured (ankle F/T)", alpha=0.7)
-        ax[i].set_ylabel(f"CoP {name}_g [m]")
-        ax[i].legend(fontsize=6)
-        ax[i].grid(alpha=0.3)
-    ax[1].set_xlabel("t [s]")
-    fig.suptitle("Expected vs measured CoP (cf. Fig. 15)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(fig_dir / "fig15_cop.png", dpi=80)
-    plt.close(fig)
-
-
-def fig_epsilon(with_eps: WalkResult, without: WalkResult, fig_dir: Path) -> None:
-    """Fig. 14 with the paper's f_c^cor objective (appendix C as printed), where epsilon
-    is what unloads the foot before the contact switch."""
-    left = [i for i, n in enumerate(JOINTS) if n.startswith("left")]
-    fig, ax = plt.subplots(4, 1, figsize=(7, 7.5), sharex=True)
-    for a, r, title in ((ax[0], without, "without epsilon"), (ax[1], with_eps, "with epsilon")):
-        s = r.series
-        for i in left:
-            a.plot(s["t"], s["torque"][:, i], lw=0.8, label=JOINTS[i])
-        a.set_ylabel("torque [N m]")
-        a.set_ylim(-320, 320)
-        a.set_title(title + ", paper f_c^cor", fontsize=8)
-    ax[0].legend(fontsize=5, ncol=3)
-    for r, name in ((without, "without epsilon"), (with_eps, "with epsilon")):
-        ax[2].plot(r.series["t"], r.series["unloading_force_n"], lw=0.8, label=name)
-    ax[2].set_ylabel("|f| unloading foot [N]")
-    ax[2].set_ylim(0, 100)  # the DS starts at ~900 N; what epsilon changes is near 0
-    ax[2].legend(fontsize=6)
-    ax[3].plot(with_eps.series["t"], with_eps.series["epsilon"])
-    ax[3].set_ylabel("epsilon")
-    ax[3].set_xlabel("t [s]")
-    for a in ax:
-        a.set_xlim(0, 2.5)
-        a.grid(alpha=0.3)
-    fig.suptitle("Left-leg reference torques (cf. Fig. 14)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(fig_dir / "fig14_epsilon_torque.png", dpi=80)
-    plt.close(fig)
-
-
-def fig_obstacle(r: WalkResult, fig_dir: Path) -> None:
-    """Like Fig. 10: the right foot and its reference in front of the obstacle."""
-    s = r.series
-    t = s["t"]
-    right_swing = np.isin(s["state"], ["SSD", "SSA"]) & (s["support"] == "left")
-    ref = np.where(right_swing[:, None], s["swing_target"], np.nan)
-    fig, ax = plt.subplots(4, 1, figsize=(7, 7), sharex=True)
-    ax[0].plot(t, s["sole_r"][:, 0], label="right sole x")
-    ax[0].plot(t, ref[:, 0], "k:", label="reference x (right swing)")
-    ax[0].plot(t, s["sole_r"][:, 0] + 0.15, lw=0.6, label="right toe x")
-    ax[0].axhline(OBSTACLE_FACE_X_M, color="r", lw=0.8, label="obstacle face")
-    ax[0].set_ylabel("x_g [m]")
-    ax[0].legend(fontsize=6, loc="lower right")
-    ax[1].plot(t, s["sole_r"][:, 2], label="right sole z")
-    ax[1].plot(t, ref[:, 2], "k:", label="reference z")
-    ax[1].set_ylabel("z [m]")
-    ax[1].legend(fontsize=6)
-    ax[2].plot(t, np.degrees(s["tilt_r"]), label="right sole tilt")
-    ax[2].set_ylabel("tilt [deg]")
-    ax[2].fill_between(t, 0, np.where(s["swing_blocked"], 10.0, 0.0), color="0.85",
-                       label="blocked (reference held)")  # fmt: skip
-    ax[2].legend(fontsize=6)
-    ax[3].plot(t, s["obstacle_force_n"], lw=0.7)
-    ax[3].set_ylabel("foot-obstacle |f| [N]")
-    ax[3].set_yscale("symlog", linthresh=50)
-    ax[3].set_xlabel("t [s]")
-    for a in ax:
-        a.grid(alpha=0.3)
-    fig.suptitle("Obstacle in front of the right foot (cf. Fig. 10)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(fig_dir / "fig10_obstacle.png", dpi=80)
-    plt.close(fig)
-
-
-def fig_push(r: WalkResult, fig_dir: Path) -> None:
-    s = r.series
-    t = s["t"]
-    fig, ax = plt.subplots(4, 1, figsize=(7, 7), sharex=True)
-    ax[0].step(t, fsm_code(r), where="post")
-    ax[0].set_ylabel("state")
-    ax[1].plot(t, s["x_cp"], label="x_CP (O_w)")
-    ax[1].plot(t, s["x_s"] - r.scenario.r_m, "k:", label="x_s - r")
-    ax[1].set_ylabel("[m]")
-    ax[1].legend(fontsize=6)
-    ax[2].plot(t, s["com"][:, 1], label="CoM y")
-    ax[2].plot(t, s["sole_r"][:, 1], label="right sole y")
-    ax[2].plot(t, s["sole_l"][:, 1], label="left sole y")
-    ax[2].legend(fontsize=6)
-    ax[2].set_ylabel("y_g [m]")
-    ax[3].plot(t, s["xd_m"], label="CoM x velocity in O_w")
-    ax[3].plot(t, s["push_n"] / 100.0, "r", label="push / 100 [N]")
-    ax[3].legend(fontsize=6)
-    ax[3].set_xlabel("t [s]")
-    for a in ax:
-        a.grid(alpha=0.3)
-    fig.suptitle("75 N push on the upper body while walking in place (cf. Fig. 12)", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(fig_dir / "fig12_push.png", dpi=80)
-    plt.close(fig)
 
 
 def fmt(x: float, digits: int = 3) -> str:
@@ -269,165 +140,341 @@ def max_drop_height(walking: bool) -> tuple[float | None, float | None, list[str
     return lo, hi, log
 
 
-def run_plan(quick: bool) -> list[tuple[str, WalkScenario]]:
-    """The named runs of the document (bounded with --quick)."""
+def forward_plan(quick: bool) -> dict[str, tuple[WalkScenario, WbcParams | None]]:
+    """Experiment #1 and its variants (bounded with --quick)."""
     steps = 3 if quick else None
     base = WalkScenario(task="forward", steps=steps)
-    plan = [
-        ("forward, epsilon", base),
-        ("forward, no epsilon", dataclasses.replace(base, controller=NO_EPSILON)),
-        ("forward 5 steps, epsilon", dataclasses.replace(base, steps=steps or 5)),
-        ("forward, paper r = 0.08 m", dataclasses.replace(base, r_m=R_M)),
-        ("forward, paper f_c^cor split, epsilon", base),
-        ("forward, paper f_c^cor split, no epsilon",
-         dataclasses.replace(base, controller=NO_EPSILON)),
-        ("obstacle", WalkScenario(task="obstacle", steps=steps)),
-        ("obstacle, paper (reference kept ahead)", WalkScenario(task="obstacle", steps=steps)),
-    ]
-    if not quick:
-        plan += [
-            ("push 75 N, 2 s (in place)", WalkScenario(task="push")),
-            ("pendulum dh 0.05 m, standing", WalkScenario(
-                task="stand", disturbance="ball", drop_height_m=0.05, duration_s=4.0)),
-            ("pendulum dh 0.13 m, standing", WalkScenario(
-                task="stand", disturbance="ball", drop_height_m=0.13, duration_s=4.0)),
-            ("pendulum dh 0.05 m, walking in place", WalkScenario(
-                task="in_place", disturbance="ball", drop_height_m=0.05, onset_s=1.0)),
-        ]  # fmt: skip
-    return plan
+    paper_split = WbcParams(ds_distribution="paper")
+    return {
+        "forward, epsilon": (base, None),
+        "forward, no epsilon": (dataclasses.replace(base, controller=NO_EPSILON), None),
+        "forward 5 steps, epsilon": (dataclasses.replace(base, steps=steps or 5), None),
+        "forward, paper r = 0.08 m": (dataclasses.replace(base, r_m=R_M), None),
+        "forward, paper f_c^cor split, epsilon": (base, paper_split),
+        "forward, paper f_c^cor split, no epsilon":
+            (dataclasses.replace(base, controller=NO_EPSILON), paper_split),
+    }  # fmt: skip
 
 
-def run_all(plan: list[tuple[str, WalkScenario]]) -> dict[str, WalkResult]:
-    """Run the plan; the f_c^cor and reference-kept-ahead runs with their WBC variants."""
-    runs: dict[str, WalkResult] = {}
-    overrides = {
-        "f_c^cor": WbcParams(ds_distribution="paper"),
-        "reference kept ahead": WbcParams(hold_blocked_swing=False),
-    }
-    for name, cfg in plan:
-        wbc = next((v for k, v in overrides.items() if k in name), None)
+def run_named(plan: dict[str, tuple[WalkScenario, WbcParams | None]]) -> dict[str, WalkResult]:
+    runs = {}
+    for name, (cfg, wbc) in plan.items():
         runs[name] = run_walk(cfg, wbc_params=wbc)
         print(name, runs[name].outcome, runs[name].reason, flush=True)
     return runs
 
 
-def obstacle_lines(runs: dict[str, WalkResult]) -> list[str]:
-    """The document's obstacle paragraph (Experiment #2, fig10_obstacle.png)."""
-    lines: list[str] = []
-    o = runs["obstacle"].metrics
-    op = runs["obstacle, paper (reference kept ahead)"]
-    lines += [
-        f"Obstacle (fig10_obstacle.png): the right sole reached x = "
-        f"{fmt(o['right_foot_max_x_m'])} m (toe at the face, {OBSTACLE_FACE_X_M} m); "
-        f"{o['blocked_swings']:.0f} swings were blocked and held (ours), the robot walked "
-        f"in place ({fmt(o['walk_distance_m'])} m of CoM travel in {o['steps_landed']:.0f} "
-        f"steps) and stood at the end. Force on the blocked swing foot: median "
-        f"{fmt(o['obstacle_force_swing_median_n'], 0)} N while touching, max "
-        f"{fmt(o['obstacle_force_swing_max_n'], 0)} N (the impact when the foot meets the "
-        "face, then the 60 N swing bound until the block is detected; paper: ~32 N max when "
-        f"blocked). In DS the landed right foot rests against the face (max "
-        f"{fmt(o['obstacle_force_ds_max_n'], 0)} N, the WBC's internal force between the "
-        "feet). With the paper's reference kept ahead of the blocked foot: "
-        f"{op.outcome} ({op.reason}) after {op.metrics['steps_landed']:.0f} steps, landing "
-        f"tilt up to {fmt(op.metrics['landing_tilt_max_rad'], 2)} rad.",
+def run_seeds(base: WalkScenario, seeds: tuple[int, ...], label: str) -> list[WalkResult]:
+    out = []
+    for k in seeds:
+        out.append(run_walk(dataclasses.replace(base, seed=k)))
+        r = out[-1]
+        print(label, "seed", k, r.outcome, r.reason, f"{r.sim_time_s:.2f} s", flush=True)
+    return out
+
+
+def experiments(quick: bool) -> dict[str, list[WalkResult]]:
+    """Experiments #2 and #3 over seeds: the paper's controller and the variants."""
+    seeds = (0,) if quick else None
+    short = {"steps": 5, "onset_s": 0.0} if quick else {}
+    block = WalkScenario(task="block", **short)
+    return {
+        "block": run_seeds(block, seeds or BLOCK_SEEDS, "block"),
+        "push": run_seeds(WalkScenario(task="push", **short), seeds or BLOCK_SEEDS, "push"),
+        "obstacle": run_seeds(WalkScenario(task="obstacle", steps=3 if quick else None),
+                              seeds or OBSTACLE_SEEDS, "obstacle"),
+        "obstacle, held swing": run_seeds(
+            WalkScenario(task="obstacle", controller=HOLD_SWING, steps=3 if quick else None),
+            seeds or OBSTACLE_SEEDS, "obstacle held"),
+    }  # fmt: skip
+
+
+def ablation(quick: bool) -> dict[tuple, dict[str, list[WalkResult]]]:
+    """The epsilon ablation: (bandwidth, damping) -> controller -> runs over the seeds."""
+    cells: list[tuple[float | None, float | None]] = [(None, None)]
+    bands = ABLATION_BANDWIDTHS_HZ[2:3] if quick else ABLATION_BANDWIDTHS_HZ
+    cells += [(f, z) for z in ABLATION_DAMPING[: 1 if quick else None] for f in bands]
+    seeds = ABLATION_SEEDS[:1] if quick else ABLATION_SEEDS
+    wbc = WbcParams(ds_distribution="paper")
+    out: dict[tuple, dict[str, list[WalkResult]]] = {}
+    for f, z in cells:
+        loop = {} if f is None else {"torque_bandwidth_hz": f, "torque_damping_ratio": z}
+        out[(f, z)] = {}
+        for c in ("efsm-oswbc", NO_EPSILON):
+            runs = []
+            for k in seeds:
+                cfg = WalkScenario(task="forward", controller=c, seed=k,
+                                   duration_s=2.0 if quick else ABLATION_S, **loop)  # fmt: skip
+                runs.append(run_walk(cfg, wbc_params=wbc))
+            out[(f, z)][c] = runs
+            print("ablation", f, z, c, [str(r.outcome) for r in runs], flush=True)
+    return out
+
+
+def survived(runs: list[WalkResult]) -> int:
+    return sum(str(r.outcome) == "survived" for r in runs)
+
+
+def med(runs: list[WalkResult], key: str) -> float:
+    vals = [r.metrics.get(key, float("nan")) for r in runs]
+    vals = [v for v in vals if np.isfinite(v)]
+    return float(np.median(vals)) if vals else float("nan")
+
+
+def within(ours: float, paper: float, rel: float) -> bool:
+    return bool(np.isfinite(ours) and abs(ours - paper) <= rel * paper)
+
+
+def yes(ok: bool) -> str:
+    return "yes" if ok else "**no**"
+
+
+def decisive_cells(abl: dict) -> list[tuple]:
+    """Torque loops where epsilon decides the outcome as in the paper: every run with
+    epsilon survives and every run without it falls."""
+    return [cell for cell, by in abl.items()
+            if survived(by["efsm-oswbc"]) == len(by["efsm-oswbc"])
+            and survived(by[NO_EPSILON]) == 0]  # fmt: skip
+
+
+def paper_table(fwd: dict[str, WalkResult], ex: dict[str, list[WalkResult]], abl: dict):
+    """The side-by-side rows: (what, paper, ours, reproduced)."""
+    f = fwd["forward, epsilon"].metrics
+    planned = fwd["forward, epsilon"].scenario.steps
+    block, obst = ex["block"], ex["obstacle"]
+    n, no = len(block), len(obst)
+    force = med(block, "block_force_median_n")
+    held = sum(r.metrics.get("block_ssa_fraction", 0.0) == 1.0 for r in block)
+    resumed = sum(str(r.outcome) == "survived" and r.metrics.get("steps_after_release", 0) >= 2
+                  for r in block)  # fmt: skip
+    ob_force = med(obst, "obstacle_force_swing_median_n")
+    need = (no // 2) + 1
+    ideal = abl[(None, None)]
+    cells = decisive_cells(abl)
+    loops = "; ".join(f"{c[0]:g} Hz, zeta {c[1]:g}" for c in cells if c[0] is not None)
+    return [
+        (f"#1 forward walking, {planned} steps of 0.1 m", "walks (11 steps)",
+         f"{fwd['forward, epsilon'].outcome}, {f['steps_landed']:.0f} steps",
+         yes(str(fwd["forward, epsilon"].outcome) == "survived"
+             and f["steps_landed"] == planned)),
+        ("#1 walking speed [m/s]", f"~{WALK_SPEED_PAPER_M_S:g}", fmt(f["walk_speed_m_s"]),
+         yes(within(f["walk_speed_m_s"], WALK_SPEED_PAPER_M_S, APPROX_REL))),
+        ("#1 the SSD after the first DS is omitted (Fig. 8)", "yes",
+         f"{f['ssd_omitted']:.0f} omitted", yes(f["ssd_omitted"] >= 1)),
+        ("#1 expected vs measured CoP error (Fig. 15)", f"mostly <= {COP_ERROR_PAPER_M:g} m",
+         f"{fmt(f['cop_error_within_0_02_fraction'], 2)} of samples <= {COP_ERROR_PAPER_M:g} m",
+         yes(f["cop_error_within_0_02_fraction"] > MOSTLY)),
+        ("#2 obstacle, reference kept ahead: walks in place", "walks",
+         f"{survived(obst)} of {no} seeds survive", yes(survived(obst) >= need)),
+        ("#2 force on the blocked swing foot [N]", f"~{OBSTACLE_FORCE_PAPER_N:g} (max)",
+         f"{fmt(ob_force, 0)} (median while touching, median of seeds)",
+         yes(within(ob_force, OBSTACLE_FORCE_PAPER_N, APPROX_REL))),
+        ("#3 blocked: the SSA cannot terminate", "holds ~2 s",
+         f"held in {held} of {n} seeds", yes(held == n)),
+        ("#3 blocking force along x of O_w [N]", f"~{BLOCK_FORCE_PAPER_N:g}",
+         f"{fmt(force, 1)} (median of {n} seeds)",
+         yes(within(force, BLOCK_FORCE_PAPER_N, APPROX_REL))),
+        ("#3 after the release walking resumes", "resumes",
+         f"{resumed} of {n} seeds (>= 2 steps, then standing)", yes(resumed == n)),
+        ("VI-D-1 without epsilon the robot falls, with it walks (ideal torques)",
+         f"falls after ~{NO_EPSILON_FALL_PAPER_S:g} s",
+         f"without: {survived(ideal[NO_EPSILON])} of {len(ideal[NO_EPSILON])} survive; with: "
+         f"{survived(ideal['efsm-oswbc'])} of {len(ideal['efsm-oswbc'])}",
+         yes((None, None) in cells)),
+        ("VI-D-1 the same through a torque loop (grid below)",
+         f"falls after ~{NO_EPSILON_FALL_PAPER_S:g} s",
+         f"{len(cells) - ((None, None) in cells)} of {len(abl) - 1} loops: {loops or 'none'}",
+         yes(bool(loops))),
+    ]  # fmt: skip
+
+
+def table_lines(rows: list[tuple[str, ...]], header: tuple[str, ...]) -> list[str]:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    return lines + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+
+
+def block_lines(ex: dict[str, list[WalkResult]]) -> list[str]:
+    """Experiment #3: the blocking hand per seed, and the open-loop push beside it."""
+    rows = []
+    for r, p in zip(ex["block"], ex["push"], strict=True):
+        m = r.metrics
+        rows.append((
+            r.scenario.seed, f"{r.outcome}", fmt(m.get("block_force_median_n"), 1),
+            fmt(m.get("block_force_max_n"), 1), fmt(m.get("block_force_lipm_median_n"), 1),
+            fmt(m.get("block_pull_max_n"), 1), fmt(m.get("block_ssa_fraction"), 2),
+            fmt(m.get("block_com_speed_max_m_s"), 4), f"{m.get('steps_after_release', 0):.0f}",
+            f"{p.outcome} ({p.reason}, {p.sim_time_s:.1f} s)",
+        ))  # fmt: skip
+    b = ex["block"][0].scenario
+    return [
+        "## Experiment #3: a human blocks the upper body", "",
+        f"Walking in place; at the first right-foot SSA from {b.onset_s:g} s a hand is "
+        "anchored where the upper body's CoM is and holds it horizontally (a spring-damper "
+        f"of {BLOCK_STIFFNESS_N_M:g} N/m, critically damped) for {b.push_duration_s:g} s, "
+        "its gains ramped in 0.2 s and out in 0.4 s (the person reducing the force). "
+        "Force: the hand's force against x of O_w while fully engaged; LIPM: "
+        "m g (x_m - x_p^des) / z, the force that eq. 1 says balances the SSA's CoP with the "
+        "CoM at rest. Last column: the same seed with the open-loop 75 N push instead "
+        "(the previous reading of Experiment #3, task `push`).", "",
+        *table_lines(rows, ("seed", "outcome", "force median [N]", "force max [N]",
+                            "LIPM [N]", "hand pulled max [N]", "SSA fraction held",
+                            "CoM speed max [m/s]", "steps after release",
+                            "open-loop 75 N push")),
+        "", f"Open-loop push: {survived(ex['push'])} of {len(ex['push'])} seeds survive; the "
+        f"blocking hand: {survived(ex['block'])} of {len(ex['block'])}.", "",
+    ]  # fmt: skip
+
+
+def obstacle_lines(ex: dict[str, list[WalkResult]]) -> list[str]:
+    """Experiment #2 per seed: the paper's reference kept ahead, and the held variant."""
+    rows = []
+    for name in ("obstacle", "obstacle, held swing"):
+        for r in ex[name]:
+            m = r.metrics
+            right = [ld for ld in r.landings if ld["foot"] == "right"]
+            worst = max(right, key=lambda ld: ld["tilt_rad"]) if right else None
+            rows.append((
+                r.scenario.controller, r.scenario.seed, f"{r.outcome} ({r.reason})",
+                f"{m['steps_landed']:.0f}", fmt(m["right_foot_max_x_m"]),
+                fmt(worst["tilt_rad"] if worst else float("nan"), 3),
+                fmt(worst["position"][2] if worst else float("nan"), 3),
+                fmt(m["obstacle_force_swing_median_n"], 0), fmt(m["obstacle_force_swing_max_n"], 0),
+                f"{m['blocked_swings']:.0f}",
+            ))  # fmt: skip
+    return [
+        "## Experiment #2: the obstacle", "",
+        f"The obstacle's face is {figures.OBSTACLE_FACE_X_M} m from the start (0.13 m in "
+        "front of the right toe). `efsm-oswbc` keeps the blocked foot's reference ahead, "
+        f"as the paper; `{HOLD_SWING}` holds it where the foot was blocked (ours). Worst "
+        "right landing: the right foot's landing with the largest sole tilt, its tilt and "
+        "its sole height above the floor when SSA ended.", "",
+        *table_lines(rows, ("controller", "seed", "outcome", "steps", "right sole max x [m]",
+                            "worst right landing tilt [rad]", "its sole height [m]",
+                            "swing force median [N]", "swing force max [N]",
+                            "blocked swings held")),
         "",
-    ]
-    return lines
+    ]  # fmt: skip
 
 
-def document(runs: dict[str, WalkResult], drops: dict, quick: bool) -> list[str]:
+def ablation_lines(abl: dict) -> list[str]:
+    rows = []
+    for (f, z), by in abl.items():
+        loop = "ideal" if f is None else f"{f:g} Hz, zeta {z:g} ({step_overshoot(z):.0%})"
+        cells = [loop]
+        for c in ("efsm-oswbc", NO_EPSILON):
+            runs = by[c]
+            falls = [r.sim_time_s for r in runs if str(r.outcome) != "survived"]
+            cells += [f"{survived(runs)}/{len(runs)}",
+                      fmt(float(np.median(falls)), 2) if falls else "-",
+                      f"{fmt(med(runs, 'ds_to_ssd_torque_jump_max_n_m'), 0)} / "
+                      f"{fmt(med(runs, 'ssa_to_ds_torque_jump_max_n_m'), 0)}",
+                      fmt(med(runs, "unloading_force_at_switch_max_n"), 1)]  # fmt: skip
+        rows.append(tuple(cells))
+    return [
+        "## The epsilon ablation through a joint torque loop (sec. VI-D-1)", "",
+        "Forward walking (Experiment #1), the paper's f_c^cor split, each run watched "
+        f"{ABLATION_S:g} s, seeds {', '.join(map(str, ABLATION_SEEDS))}. Torque loop "
+        "(`optobal/controllers/biped_efsm/actuator.py`): the reference delayed one 1 kHz "
+        "period, then a second-order loop of the natural frequency and damping ratio "
+        "given (its step overshoot in brackets). Jumps: the largest joint-torque change "
+        "of the reference in the period of a DS->SSD / SSA->DS switch (median of seeds).", "",
+        *table_lines(rows, ("torque loop", "eps: survived", "eps: fall [s]",
+                            "eps: jump DS->SSD / SSA->DS [N m]", "eps: unloading force [N]",
+                            "no eps: survived", "no eps: fall [s]",
+                            "no eps: jump DS->SSD / SSA->DS [N m]",
+                            "no eps: unloading force [N]")),
+        "",
+    ]  # fmt: skip
+
+
+def document(fwd: dict, ex: dict, abl: dict, drops: dict, quick: bool) -> list[str]:
     """The lines of docs/results_paper001.md."""
     lines = [
-        "# Paper 001 results: E-FSM walking with the OS-WBC (DYROS-RED-like biped)",
-        "",
-        "Generated by `scripts/reproduce_paper001.py`"
-        + (" --quick (bounded runs)" if quick else "")
-        + ". Simulation and control at 1 kHz (the paper: 2 kHz);",
-        "the paper's E-FSM and WBC parameters except r (0.06 m for this model, see",
-        "docs/controllers/biped_efsm.md). Seed 0. Metrics as in",
-        "`optobal/controllers/biped_efsm/metrics.py`. Walks end with DS -> STOP -> STAND (ours)",
-        f"and stop {SETTLE_AFTER_STAND_S:g} s after STAND begins (column 'stand').",
-        "",
+        "# Paper 001 results: E-FSM walking with the OS-WBC (DYROS-RED-like biped)", "",
+        "Generated by `scripts/reproduce_paper001.py`" + (" --quick (bounded runs)" if quick
+                                                          else "")
+        + ". Simulation and control at 1 kHz (the paper: 2 kHz); the paper's E-FSM and WBC "
+        "parameters except r (0.06 m for this model, see docs/controllers/biped_efsm.md). "
+        "Metrics: `optobal/controllers/biped_efsm/metrics.py`. Walks end with DS -> STOP -> "
+        f"STAND (ours) and stop {SETTLE_AFTER_STAND_S:g} s after STAND begins.", "",
+        "## Paper against ours", "",
+        f"'Approximately X' in the paper counts as reproduced within +-{APPROX_REL:.0%}; "
+        f"'mostly' as more than {MOSTLY:.0%} of the samples; a seeded claim needs every seed "
+        "(the obstacle: a majority).", "",
+        *table_lines(paper_table(fwd, ex, abl), ("paper 001", "paper", "ours", "reproduced")),
+        "", "## Experiment #1 and its variants (seed 0)", "",
         "| run | outcome | sim [s] | steps | stand [s] | CoM distance [m] | speed [m/s] "
         "| SSD / SSA / DS mean [s] | SSD omitted | landing error [m] | landing tilt max [rad] "
         "| CoP err median / p90 [m] / frac <= 0.02 "
         "| torque jump at DS->SSD / SSA->DS [N m] | unloading-foot force at the switch [N] |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
-    lines += [row(name, r) for name, r in runs.items()]
-    lines += ["", "Reasons: " + "; ".join(f"{n}: {r.reason}" for n, r in runs.items()), ""]
-    lines += [
-        "Transition torques (Fig. 14, fig14_epsilon_torque.png) use the paper's f_c^cor "
-        "objective: there epsilon is what drives the unloading foot's wrench to zero "
-        "before the contact switch (column 'unloading-foot force'); with the default "
-        "per-normal-force split the foot is already unloaded without epsilon.",
-        "",
-    ]
-    if "push 75 N, 2 s (in place)" in runs:
-        m = runs["push 75 N, 2 s (in place)"].metrics
-        lines += [
-            "Push: longest SSA overlapping the push "
-            f"{fmt(m.get('push_ssa_max_s', float('nan')), 2)} s"
-            f" (paper: the SSA could not end for ~2 s); minimum |CoM x velocity| in O_w while"
-            f" pushed {fmt(m.get('push_com_speed_min_m_s', float('nan')), 4)} m/s.",
-            "",
-        ]
-    lines += obstacle_lines(runs)
+        *[row(name, r) for name, r in fwd.items()], "",
+    ]  # fmt: skip
+    lines += block_lines(ex) + obstacle_lines(ex) + ablation_lines(abl)
     if drops:
         lines += [
-            "Pendulum ball (cross-robot comparison, scenes/biped_efsm/scene_pendulum.xml: "
-            f"{DEFAULT_BALL_MASS_KG:g} kg, rod {DEFAULT_ROD_LENGTH_M:.1f} m, hitting the front): "
-            "largest survivable drop height by "
-            f"bisection on [{DROP_BRACKET_M[0]}, {DROP_BRACKET_M[1]}] m to "
+            "## Pendulum ball (cross-robot comparison)", "",
+            f"scenes/biped_efsm/scene_pendulum.xml: {DEFAULT_BALL_MASS_KG:g} kg, rod "
+            f"{DEFAULT_ROD_LENGTH_M:.1f} m, hitting the front. Largest survivable drop height "
+            f"by bisection on [{DROP_BRACKET_M[0]}, {DROP_BRACKET_M[1]}] m to "
             f"{DROP_RESOLUTION_M} m; a height counts as survived when {MAJORITY_NEEDED} of "
-            f"{MAJORITY_RUNS} runs survive (seeds 0-4, stopped once decided; walking in "
-            f"place also releases the ball {WALK_RELEASE_STEP_S} s later per seed, spreading "
-            f"the impact over a step cycle); each run is watched {BALL_WATCH_S:g} s after the "
-            "release.",
-            "",
+            f"{MAJORITY_RUNS} runs survive (seeds 0-4, stopped once decided; walking in place "
+            f"also releases the ball {WALK_RELEASE_STEP_S} s later per seed); each run is "
+            f"watched {BALL_WATCH_S:g} s after the release.", "",
             "| condition | highest survived [m] | lowest fallen [m] | tested |",
             "|---|---|---|---|",
-        ]
+        ]  # fmt: skip
         for cond, (ok, bad, log) in drops.items():
             lines.append(f"| {cond} | {fmt(ok, 3)} | {fmt(bad, 3)} | {'; '.join(log)} |")
         lines.append("")
     lines += [
-        "Figures: fig07_forward_com_feet.png, fig08_states.png, fig10_obstacle.png,"
-        " fig14_epsilon_torque.png, fig15_cop.png"
-        + (", fig12_push.png" if "push 75 N, 2 s (in place)" in runs else "")
-        + " in docs/figures/paper001/.",
-        "",
-    ]
+        "Figures (docs/figures/paper001/): fig07_forward_com_feet.png, fig08_states.png, "
+        "fig15_cop.png (forward, seed 0); fig10_obstacle.png (paper controller, seed 0), "
+        "fig10_obstacle_held.png (held swing, seed 0); fig12_block.png, fig12_push.png "
+        "(seed 0); fig14_epsilon_torque.png (the applied torques of the ablation's "
+        f"{ABLATION_BANDWIDTHS_HZ[2]:g} Hz, zeta {ABLATION_DAMPING[0]:g} loop, seed 0).", "",
+    ]  # fmt: skip
     return lines
+
+
+def write_figures(fwd: dict, ex: dict, abl: dict, fig_dir: Path, quick: bool) -> None:
+    figures.fig_forward(fwd["forward, epsilon"], fig_dir)
+    cell = (ABLATION_BANDWIDTHS_HZ[2], ABLATION_DAMPING[0])
+    note = f"{cell[0]:g} Hz loop, zeta {cell[1]:g}, paper f_c^cor"
+    figures.fig_epsilon(abl[cell]["efsm-oswbc"][0], abl[cell][NO_EPSILON][0], fig_dir, note)
+    figures.fig_obstacle(ex["obstacle"][0], fig_dir / "fig10_obstacle.png",
+                         "Obstacle, reference kept ahead (paper)")  # fmt: skip
+    figures.fig_obstacle(ex["obstacle, held swing"][0], fig_dir / "fig10_obstacle_held.png",
+                         "Obstacle, blocked swing held (ours)")  # fmt: skip
+    figures.fig_held(ex["block"][0], fig_dir / "fig12_block.png",
+                     "A hand blocks the upper body while walking in place")  # fmt: skip
+    figures.fig_held(ex["push"][0], fig_dir / "fig12_push.png",
+                     "Open-loop 75 N push while walking in place")  # fmt: skip
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--quick", action="store_true", help="3 steps, no push or ball")
+    ap.add_argument("--quick", action="store_true", help="bounded runs, one seed each")
     ap.add_argument("--no-drop-height", action="store_true", help="skip the bisection")
-    ap.add_argument("--out", type=Path, metavar="DIR",
-                    help="write DIR/results_paper001.md and DIR/figures/paper001/ instead")
+    ap.add_argument(
+        "--out",
+        type=Path,
+        metavar="DIR",
+        help="write DIR/results_paper001.md and DIR/figures/paper001/ instead",
+    )
     args = ap.parse_args()
     doc = DOC if args.out is None else args.out / DOC.name
     fig_dir = FIG if args.out is None else args.out / "figures" / FIG.name
     fig_dir.mkdir(parents=True, exist_ok=True)
-    runs = run_all(run_plan(args.quick))
-    fig_forward(runs["forward, epsilon"], fig_dir)
-    fig_epsilon(
-        runs["forward, paper f_c^cor split, epsilon"],
-        runs["forward, paper f_c^cor split, no epsilon"],
-        fig_dir,
-    )
-    fig_obstacle(runs["obstacle"], fig_dir)
-    if "push 75 N, 2 s (in place)" in runs:
-        fig_push(runs["push 75 N, 2 s (in place)"], fig_dir)
+    fwd = run_named(forward_plan(args.quick))
+    ex = experiments(args.quick)
+    abl = ablation(args.quick)
+    write_figures(fwd, ex, abl, fig_dir, args.quick)
     drops = {}
     if not (args.quick or args.no_drop_height):
         for walking in (False, True):
             drops["walking in place" if walking else "standing"] = max_drop_height(walking)
-
-    lines = document(runs, drops, args.quick)
-    doc.write_text("\n".join(lines))
+    doc.write_text("\n".join(document(fwd, ex, abl, drops, args.quick)))
     print("wrote", doc)
     return 0
 

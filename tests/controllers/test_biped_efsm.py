@@ -426,17 +426,29 @@ def test_a_swing_foot_counts_as_blocked_only_when_stopped_short_of_its_target() 
     assert swing_foot_blocked(e, np.array([0.0, 0.3]), 0.2, p)  # only sideways
 
 
-def test_a_blocked_swing_foot_lands_flat_in_front_of_the_obstacle() -> None:
-    """Experiment #2: the right foot meets the face at its second swing. Its reference is
-    then held where it is (ours): it lands flat (the paper's forward reference tipped it
-    0.23 rad toe-down at this landing and the run fell at the 7th step)."""
-    r = run_walk(WalkScenario(task="obstacle", steps=3, seed=1, duration_s=2.2))
+def test_a_blocked_swing_foot_held_by_the_variant_lands_flat_in_front_of_the_obstacle() -> None:
+    """Experiment #2: the right foot meets the face at its second swing. The variant
+    efsm-oswbc-hold-swing (ours) then holds its reference where it is: it lands flat (a
+    landing tilt of a few hundredths of a radian, as a free step's)."""
+    r = run_walk(WalkScenario(task="obstacle", controller="efsm-oswbc-hold-swing", steps=3,
+                              seed=1, duration_s=2.2))  # fmt: skip
     assert str(r.outcome) == "survived", r.reason
     assert r.metrics["blocked_swings"] == 1
     right = [ld for ld in r.landings if ld["foot"] == "right"]
     assert len(right) == 2 and right[1]["position"][0] < 0.28 - facts.FOOT_LENGTH_M / 2 + 0.005
     assert r.metrics["landing_tilt_max_rad"] < 0.05
     assert r.metrics["obstacle_force_swing_max_n"] > 20.0  # it did touch the face
+
+
+def test_the_papers_controller_keeps_the_blocked_swing_reference_ahead() -> None:
+    """Fig. 10: "the right foot still has a reference position to move forward"."""
+    r = run_walk(WalkScenario(task="obstacle", steps=3, seed=1, duration_s=2.2))
+    s = r.series
+    right_swing = np.isin(s["state"], ["SSD", "SSA"]) & (s["support"] == "left")
+    touching = right_swing & (s["obstacle_force_n"] > 1.0)
+    assert touching.any() and r.metrics["blocked_swings"] == 0
+    ahead = s["swing_target"][touching, 0] - s["sole_r"][touching, 0]
+    assert np.all(ahead > 0.05)  # the reference stays in front of the blocked foot
 
 
 def test_expected_cop_follows_the_measured_one_mostly_within_2_cm(five_steps) -> None:
@@ -461,7 +473,7 @@ def test_summary_has_the_shared_row_shape(five_steps) -> None:
         "robot", "controller", "scenario", "scenario_hash", "outcome", "reason", "metrics",
         "wall_time_s", "sim_time_s",
     }  # fmt: skip
-    assert row["robot"] == "biped_efsm" and row["outcome"] in {"survived", "fell", "diverged"}
+    assert row["robot"] == "biped_efsm" and row["outcome"] == str(five_steps.outcome)
     assert row["controller"] == "efsm-oswbc" == row["scenario"]["controller"]
     assert len(row["scenario_hash"]) == 16
     assert all(isinstance(v, float) for v in row["metrics"].values())

@@ -21,7 +21,7 @@ NO_EPSILON = "efsm-oswbc-no-epsilon"
 
 
 def test_the_job_completes_a_scenario_flat_and_runs_it() -> None:
-    assert tuple(JOB.controllers) == ("efsm-oswbc", NO_EPSILON)
+    assert tuple(JOB.controllers) == ("efsm-oswbc", NO_EPSILON, "efsm-oswbc-hold-swing")
     full = JOB.scenario({"controller": NO_EPSILON, "task": "push"})
     assert full["disturbance"] == "push" and full["steps"] == 14 and full["robot"] == "biped_efsm"
     assert full["push_force_n"] == 75.0 and full["onset_s"] == 2.5 and full["azimuth_deg"] == 90
@@ -72,6 +72,9 @@ def test_defaults_resolve_per_task_and_kind_and_the_hash_is_stable() -> None:
     assert WalkScenario().disturbance == "none" and WalkScenario().scene == "flat"
     assert WalkScenario().hash() == WalkScenario(task="forward", disturbance="none").hash()
     assert WalkScenario(task="push", disturbance="none").disturbance == "none"
+    block = WalkScenario(task="block")
+    assert block.disturbance == "block" and block.held and block.onset_s == 2.5
+    assert block.steps == 14 and block.step_length_m == 0.0 and block.scene == "flat"
     with pytest.raises(ConfigError, match=r"unknown parameter\(s\) \[.speed.\]"):
         WalkScenario.from_dict({"speed": 1.0})
 

@@ -10,6 +10,8 @@ import numpy as np
 
 from optobal.controllers.biped_efsm.efsm import WalkState
 from optobal.controllers.biped_efsm.scenario import WalkScenario
+from optobal.robots.biped_efsm import ROBOT_MASS_KG
+from optobal.runs.units import GRAVITY_M_S2
 
 #: The metric `compare` and `report` show first: the largest joint-torque jump within
 #: `TRANSITION_WINDOW_S` of an E-FSM transition, the continuity the state-transition
@@ -151,11 +153,12 @@ def _contacts(s: Series) -> dict[str, float]:
     return m
 
 
-def _push(scenario: WalkScenario, s: Series, runs: list) -> dict[str, float]:
-    """Experiment #3: the CoM's slowest speed and the longest SSA while pushed."""
+def _push(s: Series, runs: list) -> dict[str, float]:
+    """Experiment #3 (push or hand): the CoM's slowest speed and the longest SSA while
+    the push or the hand is at least half on."""
     m: dict[str, float] = {}
     t = s["t"]
-    pushing = s["push_n"] > 0.5 * scenario.peak_push_force_n
+    pushing = s["hold"] >= 0.5
     if pushing.any():
         m["push_com_speed_min_m_s"] = float(np.min(np.abs(s["xd_m"][pushing])))
         m["push_ssa_max_s"] = max(
@@ -163,6 +166,32 @@ def _push(scenario: WalkScenario, s: Series, runs: list) -> dict[str, float]:
              and r[1] + r[2] > t[pushing][0]),
             default=NAN,
         )  # fmt: skip
+    return m
+
+
+def _block(s: Series, landings: list[dict], gravity_m_s2: float) -> dict[str, float]:
+    """Experiment #3 with the hand: the blocking force against the CoM's motion along
+    x of O_w while fully engaged (the paper's ~75 N), its LIPM equilibrium
+    m g (x_m - x_p^des) / z (eq. 1 with the CoM at rest), whether the SSA held, the
+    CoM's speed, whether the hand ever pulled, and the steps after the release."""
+    m: dict[str, float] = {}
+    t, hold = s["t"], s["hold"]
+    full = hold >= 1.0
+    if not full.any():
+        return m
+    against = -s["hand_force_x_w"][full]  # > 0: against the CoM's motion to the swing foot
+    m["block_force_median_n"] = float(np.median(against))
+    m["block_force_max_n"] = float(np.max(against))
+    m["block_pull_max_n"] = float(max(0.0, -np.min(against)))
+    sole_z = np.where(s["support"] == "right", s["sole_r"][:, 2], s["sole_l"][:, 2])
+    height = (s["com"][:, 2] - sole_z)[full]
+    lipm = ROBOT_MASS_KG * gravity_m_s2 * (s["x_m"][full] - s["x_p_des"][full]) / height
+    m["block_force_lipm_median_n"] = float(np.median(lipm))
+    m["block_ssa_fraction"] = float(np.mean(s["state"][full] == "SSA"))
+    m["block_com_speed_max_m_s"] = float(np.max(np.abs(s["xd_m"][full])))
+    m["block_engaged_s"] = float(t[hold > 0.0][-1] - t[hold > 0.0][0])
+    release = float(t[hold > 0.0][-1])
+    m["steps_after_release"] = float(sum(1 for ld in landings if ld["t"] > release))
     return m
 
 
@@ -177,6 +206,8 @@ def walk_metrics(
     m.update(_torques(s))
     m.update(_switches(s, physics_s))
     m.update(_contacts(s))
-    if scenario.disturbance == "push":
-        m.update(_push(scenario, s, runs))
+    if scenario.held:
+        m.update(_push(s, runs))
+    if scenario.disturbance == "block":
+        m.update(_block(s, landings, GRAVITY_M_S2))
     return m

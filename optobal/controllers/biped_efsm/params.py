@@ -10,6 +10,7 @@ import dataclasses
 import math
 
 from optobal.errors import invalid
+from optobal.robots.biped_efsm import ROBOT_MASS_KG
 from optobal.runs.units import GRAVITY_M_S2
 
 # --- paper constants (section V-B unless stated) -------------------------------------
@@ -26,6 +27,30 @@ STEP_LENGTH_M = 0.1  # Experiment #1 step length [m]
 FORWARD_STEPS = 11  # Experiment #1 number of footsteps
 PUSH_FORCE_N = 75.0  # Experiment #3: the push force in equilibrium with the CoM force [N]
 PUSH_DURATION_S = 2.0  # Experiment #3: the push blocks the motion for about 2 s [s]
+BLOCK_FORCE_PAPER_N = 75.0  # Experiment #3: the measured force of the blocking human [N]
+WALK_SPEED_PAPER_M_S = 0.11  # Experiment #1: "approximately 0.11 m/s during the 11 steps"
+OBSTACLE_FORCE_PAPER_N = 32.0  # Experiment #2: max force on the blocked swing foot [N]
+NO_EPSILON_FALL_PAPER_S = 1.0  # sec. VI-D-1: without epsilon "the robot falls after ~1.0 s"
+COP_ERROR_PAPER_M = 0.02  # sec. VI-D-2: CoP errors "mostly between 0 and 0.02 m"
+
+# --- the blocking human (Experiment #3 as a constraint; ours, the paper gives no model) --
+#: Horizontal stiffness of the hand [N/m]: 75 N deflects it 1.5 mm, 2 % of the ~0.08 m
+#: the CoM travels in a single support, so the trunk is blocked ("the CoM's velocity
+#: reduces to approximately zero", sec. VI-C) while the force stays a measured output.
+BLOCK_STIFFNESS_N_M = 5.0e4
+#: Its damping [N s/m]: critical for the whole robot's mass on that spring,
+#: 2 sqrt(k m) (explicit at 1 kHz: d dt / m_upper_body = 0.07, stable).
+BLOCK_DAMPING_N_S_M = 2.0 * math.sqrt(BLOCK_STIFFNESS_N_M * ROBOT_MASS_KG)
+
+# --- the joint torque loop (ours: the paper's drives are Elmo current loops through a
+# 100:1 harmonic gear at 2 kHz, sec. V-A; it gives no bandwidth) ---------------------
+#: Damping ratio of the second-order torque loop: 0.3, an underdamped loop that rings
+#: (~37 % overshoot to a step), as "the discontinuous reference torque ... generates
+#: torque oscillation" (sec. VI-D-1) implies.
+TORQUE_DAMPING_RATIO = 0.3
+#: Pure delay before the loop [s]: one 1 kHz period, the EtherCAT command-to-drive
+#: round trip of a 2 kHz bus (sec. V-A) at our control rate.
+TORQUE_DELAY_S = 0.001
 
 DS_DISTRIBUTIONS = ("paper", "friction")
 
@@ -103,8 +128,9 @@ class WbcParams:
     # docs); "friction" (ours, default) = per unit of each foot's normal force, which
     # unloads the foot by itself. STAND always uses "friction".
     ds_distribution: str = "friction"
-    # Ours (the paper keeps the reference of a blocked swing foot ahead, Fig. 10): once
-    # the swing foot is blocked (controller.swing_foot_blocked) its horizontal reference
+    # Ours, off by default (the paper keeps the reference of a blocked swing foot ahead,
+    # Fig. 10; the controller efsm-oswbc-hold-swing turns it on): once the swing foot
+    # is blocked (controller.swing_foot_blocked) its horizontal reference
     # is held where it is for the rest of that single support. Pushing on toward an
     # unreachable reference tips the foot toe-down (the coupling moment of the commanded,
     # unrealised x acceleration, Lambda_rl x''*, is not clipped with the x force) and
@@ -113,7 +139,7 @@ class WbcParams:
     # blocked_error_m: 2 cm from the target (the landing errors of free steps are
     # ~1.4 cm); blocked_speed_m_s: 2 cm/s toward it (free swings move at 0.3-0.6 m/s);
     # blocked_after_s: 0.1 s into the single support (the foot starts at rest).
-    hold_blocked_swing: bool = True
+    hold_blocked_swing: bool = False
     blocked_error_m: float = 0.02
     blocked_speed_m_s: float = 0.02
     blocked_after_s: float = 0.1

@@ -3,17 +3,23 @@
 Tasks (the walking pattern and the scene, paper 001 sec. VI):
 - ``forward``: Experiment #1, 0.1 m steps, 11 footsteps, flat floor;
 - ``obstacle``: Experiment #2, 0.1 m steps toward a heavy obstacle in front of the right foot;
-- ``push``: Experiment #3, walking in place, 75 N on the upper body for 2 s;
+- ``block``: Experiment #3 as the paper ran it, walking in place while a human blocks the
+  upper body for 2 s (a stiff horizontal spring anchored where the trunk was when the hand
+  came; its force is measured, the paper's ~75 N is that force);
+- ``push``: Experiment #3 read as an open-loop force, 75 N on the upper body for 2 s;
 - ``in_place``: walking in place (step length 0); ``stand``: double support, no steps.
 
-Disturbances (`optobal.runs.disturbance`): ``none``; ``push``, the Experiment #3 push
-(its profile: `push_profile_n`); ``ball``, the cross-robot ball pendulum (DESIGN.md), its
+Disturbances (`optobal.runs.disturbance`): ``none``; ``push``, the open-loop push (its
+profile: `push_profile_n`); ``block`` (this robot's kind, beside the shared ones), the
+blocking hand, engaged for ``push_duration_s`` with the same ramps (`hold_fraction`);
+``ball``, the cross-robot ball pendulum (DESIGN.md), its
 ball by default the humanoid's scaled to this robot's body mass
 (`optobal.robots.biped_efsm.DEFAULT_BALL_MASS_KG`). By default (`FROM_TASK`) the
-disturbance comes from the task (the push for ``push``, else none); left as None, its onset
-and azimuth come from the kind (`DEFAULT_ONSET_S`, `DEFAULT_AZIMUTH_DEG`) and a push's force
-is Experiment #3's 75 N. `disturbance` is a plain ``str`` field, not ``str | None``: the
-text "none" (``--param disturbance=none``) is then the kind none, never "the default".
+disturbance comes from the task (the push for ``push``, the block for ``block``, else
+none); left as None, its onset and azimuth come from the kind (`DEFAULT_ONSET_S`,
+`DEFAULT_AZIMUTH_DEG`) and a push's force is Experiment #3's 75 N. `disturbance` is a
+plain ``str`` field, not ``str | None``: the text "none" (``--param disturbance=none``)
+is then the kind none, never "the default".
 """
 
 from __future__ import annotations
@@ -27,6 +33,8 @@ from optobal.controllers.biped_efsm.params import (
     PUSH_DURATION_S,
     PUSH_FORCE_N,
     STEP_LENGTH_M,
+    TORQUE_DAMPING_RATIO,
+    TORQUE_DELAY_S,
 )
 from optobal.errors import invalid
 from optobal.robots.biped_efsm import (
@@ -43,29 +51,38 @@ from optobal.runs.identity import ScenarioIdentity
 CONTROLLERS = {
     "efsm-oswbc": "paper 001: E-FSM + capture point + 3-priority OS-WBC, with epsilon",
     "efsm-oswbc-no-epsilon": "the same without the state-transition parameter epsilon",
+    "efsm-oswbc-hold-swing": "paper 001 plus ours: a blocked swing foot's reference is held",
 }
 #: Whether each controller uses epsilon (`EfsmParams.use_epsilon`).
-USES_EPSILON = {"efsm-oswbc": True, "efsm-oswbc-no-epsilon": False}
-TASKS = ("forward", "obstacle", "push", "in_place", "stand")
+USES_EPSILON = {"efsm-oswbc": True, "efsm-oswbc-no-epsilon": False, "efsm-oswbc-hold-swing": True}
+#: Whether each controller holds a blocked swing foot's reference (`WbcParams.
+#: hold_blocked_swing`; the paper keeps it ahead, Fig. 10).
+HOLDS_BLOCKED_SWING = {"efsm-oswbc": False, "efsm-oswbc-no-epsilon": False,
+                       "efsm-oswbc-hold-swing": True}  # fmt: skip
+TASKS = ("forward", "obstacle", "block", "push", "in_place", "stand")
 #: The default `disturbance`: the task's own (push for the push task, else none).
 FROM_TASK = "task"
 #: Footsteps per task when `steps` is not given.
-DEFAULT_STEPS = {"forward": FORWARD_STEPS, "obstacle": 14, "push": 14, "in_place": 10, "stand": 0}
+DEFAULT_STEPS = {"forward": FORWARD_STEPS, "obstacle": 14, "block": 14, "push": 14,
+                 "in_place": 10, "stand": 0}  # fmt: skip
 #: Step length per task [m].
-STEP_LENGTH = {"forward": STEP_LENGTH_M, "obstacle": STEP_LENGTH_M, "push": 0.0,
-               "in_place": 0.0, "stand": 0.0}  # fmt: skip
+STEP_LENGTH = {"forward": STEP_LENGTH_M, "obstacle": STEP_LENGTH_M, "block": 0.0,
+               "push": 0.0, "in_place": 0.0, "stand": 0.0}  # fmt: skip
+#: The task's own disturbance (`FROM_TASK`).
+TASK_DISTURBANCE = {"push": "push", "block": "block"}
 #: Table I's r for this model [m] (paper: 0.08 m for DYROS RED; docs).
 R_MODEL_M = 0.06
-#: When each disturbance starts by default [s]: the push looks for its first right-foot
-#: SSA from 2.5 s on (Experiment #3 pushes a walking robot); the ball is released after
-#: 1 s of standing or walking.
-DEFAULT_ONSET_S = {"push": 2.5, "ball": 1.0, "none": 0.0}
+#: When each disturbance starts by default [s]: the push and the hand look for their first
+#: right-foot SSA from 2.5 s on (Experiment #3 disturbs a walking robot); the ball is
+#: released after 1 s of standing or walking.
+DEFAULT_ONSET_S = {"push": 2.5, "block": 2.5, "ball": 1.0, "none": 0.0}
 #: Where each disturbance comes from by default [deg]: Experiment #3's hand on the
 #: robot's left side (90: it pushes toward -y, against the CoM's motion toward the left
 #: swing foot); the ball from ahead (0).
-DEFAULT_AZIMUTH_DEG = {"push": 90.0, "ball": 0.0, "none": 0.0}
-#: The push profile (ours; Experiment #3 gives the force and the duration): a 0.2 s ramp
-#: up, a hold, a 0.4 s ramp down (a hand easing off), each at most half the duration.
+DEFAULT_AZIMUTH_DEG = {"push": 90.0, "block": 90.0, "ball": 0.0, "none": 0.0}
+#: The push's and the hand's profile (ours; Experiment #3 gives the duration, and "the
+#: person reduces the pushing force" at the release): a 0.2 s ramp up, a hold, a 0.4 s
+#: ramp down (a hand easing off), each at most half the duration.
 PUSH_RAMP_UP_S = 0.2
 PUSH_RAMP_DOWN_S = 0.4
 #: Largest push force accepted [N] (about 0.6 body weights; Experiment #3: 75 N).
@@ -83,7 +100,7 @@ class WalkScenario(Disturbance, ScenarioIdentity):
     I's margin r. The disturbance fields come from `Disturbance` (module docstring).
     """
 
-    DISTURBANCES: ClassVar[tuple[str, ...]] = ("push", "ball", "none")
+    DISTURBANCES: ClassVar[tuple[str, ...]] = ("push", "block", "ball", "none")
 
     controller: str = "efsm-oswbc"
     robot: str = ROBOT
@@ -104,6 +121,12 @@ class WalkScenario(Disturbance, ScenarioIdentity):
     rod_length_m: float = field(default=DEFAULT_ROD_LENGTH_M, kw_only=True)
     push_force_n: float | None = field(default=None, kw_only=True)
     push_duration_s: float = field(default=PUSH_DURATION_S, kw_only=True)
+    # The joint torque loop between the controller and the joints (`actuator.TorqueLoop`):
+    # None = ideal torques (every run before issue 19); else a second-order loop with
+    # this natural frequency [Hz] and damping ratio, after a pure delay [s].
+    torque_bandwidth_hz: float | None = None
+    torque_damping_ratio: float = TORQUE_DAMPING_RATIO
+    torque_delay_s: float = TORQUE_DELAY_S
 
     def __post_init__(self) -> None:
         if self.controller not in CONTROLLERS:
@@ -122,7 +145,7 @@ class WalkScenario(Disturbance, ScenarioIdentity):
         """Defaults from the task (disturbance, steps) and the kind (onset, azimuth,
         Experiment #3's 75 N when a push is given neither a force nor an impulse)."""
         if self.disturbance == FROM_TASK:
-            object.__setattr__(self, "disturbance", "push" if self.task == "push" else "none")
+            object.__setattr__(self, "disturbance", TASK_DISTURBANCE.get(self.task, "none"))
         kind = self.disturbance
         if self.onset_s is None and kind in DEFAULT_ONSET_S:
             object.__setattr__(self, "onset_s", DEFAULT_ONSET_S[kind])
@@ -151,9 +174,19 @@ class WalkScenario(Disturbance, ScenarioIdentity):
         if self.release_jitter:
             raise invalid("release_jitter", self.release_jitter, "this robot's ball is released "
                           "exactly: false")  # fmt: skip
-        if self.disturbance == "ball" and self.task == "obstacle":
-            raise invalid("disturbance", self.disturbance, "the obstacle task has no ball "
-                          "pendulum (its scene has none): push or none")  # fmt: skip
+        if self.torque_bandwidth_hz is not None and not (
+            math.isfinite(self.torque_bandwidth_hz) and 0.0 < self.torque_bandwidth_hz <= 500.0
+        ):
+            raise invalid("torque_bandwidth_hz", self.torque_bandwidth_hz,
+                          "None (ideal torques) or in (0, 500] Hz")  # fmt: skip
+        zeta = self.torque_damping_ratio
+        if not (math.isfinite(zeta) and 0.0 < zeta <= 2.0):
+            raise invalid("torque_damping_ratio", self.torque_damping_ratio, "in (0, 2]")
+        if not (math.isfinite(self.torque_delay_s) and 0.0 <= self.torque_delay_s <= 0.05):
+            raise invalid("torque_delay_s", self.torque_delay_s, "in [0, 0.05] s")
+        if self.disturbance in ("ball", "block") and self.task == "obstacle":
+            raise invalid("disturbance", self.disturbance, "the obstacle task takes a push or "
+                          "none")  # fmt: skip
         if self.disturbance == "push" and self.peak_push_force_n > MAX_PUSH_FORCE_N:
             name = "push_force_n" if self.push_force_n is not None else "push_impulse_n_s"
             raise invalid(
@@ -168,8 +201,18 @@ class WalkScenario(Disturbance, ScenarioIdentity):
         return USES_EPSILON[self.controller]
 
     @property
+    def holds_blocked_swing(self) -> bool:
+        """Whether the controller holds a blocked swing foot's reference (ours)."""
+        return HOLDS_BLOCKED_SWING[self.controller]
+
+    @property
     def step_length_m(self) -> float:
         return STEP_LENGTH[self.task]
+
+    @property
+    def held(self) -> bool:
+        """Whether the disturbance is one that holds on for push_duration_s."""
+        return self.disturbance in ("push", "block")
 
     @property
     def scene(self) -> str:
@@ -191,11 +234,16 @@ class WalkScenario(Disturbance, ScenarioIdentity):
         up, down = self._ramps_s()
         return float(self.push_impulse_n_s or 0.0) / (self.push_duration_s - up / 2 - down / 2)
 
-    def push_profile_n(self, t: float, onset_s: float | None) -> float:
-        """The push's magnitude at time t [N] for a push that began at onset_s (None:
-        not begun): ramp up, hold at the peak, ramp down (`PUSH_RAMP_UP_S`, ...)."""
-        dur, f = self.push_duration_s, self.peak_push_force_n
+    def hold_fraction(self, t: float, onset_s: float | None) -> float:
+        """The push's or the hand's profile at time t, in [0, 1], for one that began at
+        onset_s (None: not begun): ramp up, hold at 1, ramp down (`PUSH_RAMP_UP_S`, ...)."""
+        dur = self.push_duration_s
         if onset_s is None or not (onset_s <= t < onset_s + dur) or dur <= 0.0:
             return 0.0
         up, down = self._ramps_s()
-        return f * min(1.0, (t - onset_s) / up, (onset_s + dur - t) / down)
+        return min(1.0, (t - onset_s) / up, (onset_s + dur - t) / down)
+
+    def push_profile_n(self, t: float, onset_s: float | None) -> float:
+        """The push's magnitude at time t [N] for a push that began at onset_s:
+        the peak times `hold_fraction`."""
+        return self.peak_push_force_n * self.hold_fraction(t, onset_s)

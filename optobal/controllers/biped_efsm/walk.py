@@ -5,8 +5,9 @@ robot's run returns (`optobal.runs.row.run_summary`). The loop is
 `optobal.control.episode.run_episode` at 1 kHz (physics and control), with these hooks
 per step i:
 
-1. ``disturbance``: the ball held at its release angle until the onset; the push
-   (Experiment #3) begins at the first right-foot SSA from the onset on;
+1. ``disturbance``: the ball held at its release angle until the onset; the push and the
+   blocking hand (Experiment #3) begin at the first right-foot SSA from the onset on (the
+   hand anchored where the upper body's CoM is then);
 2. ``tick``: the robot's state is read (`WalkWorld.state`);
 3. ``record`` and ``verdict`` of the *previous* period i - 1, whose physics step has just
    completed: its telemetry, the ankle F/T CoP, contact forces, soles, then the outcome
@@ -60,7 +61,7 @@ SERIES = (
     "cop_expected", "cop_measured", "cop_desired", "torque", "torque_swing",
     "unloading_force_n", "sole_r", "sole_l", "tilt_r", "tilt_l",
     "swing_target", "swing_blocked", "balancing", "wbc_s", "push_n", "obstacle_force_n",
-    "ball_force_n",
+    "ball_force_n", "hold", "hand_force", "hand_force_x_w", "torque_applied",
 )  # fmt: skip
 
 
@@ -94,9 +95,12 @@ class _Walk:
         self.stand_since: float | None = None
         self.prev_state: str | None = None
         self.push_onset: float | None = None
-        self.push_n = 0.0  # the push of the step being set up
+        self.anchor_xy: np.ndarray | None = None  # the blocking hand's anchor (world xy)
+        self.hold = 0.0  # the push's or the hand's profile, 0..1, of the step being set up
+        self.hand_force = np.zeros(3)  # the push's or the hand's force on the upper body
         self.state: BipedState | None = None
-        self.period: tuple[float, float] | None = None  # (t, push) of the last actuated step
+        # (t, hold, hand force) of the last actuated step
+        self.period: tuple[float, float, np.ndarray] | None = None
         self.physics_s = 0.0
         self.sim_time_s = float(world.data.time)
 
@@ -106,17 +110,23 @@ class _Walk:
         t = float(world.data.time)
         if s.disturbance == "ball" and t < s.onset_s:
             world.hold_ball()
-        # Experiment #3: the push starts at the first SSA on the right foot from onset_s
-        # on, against the CoM's motion toward the left swing foot (by default from the
-        # robot's left, i.e. along -x of O_w, world -y), and blocks it.
+        # Experiment #3: the push or the hand starts at the first SSA on the right foot
+        # from onset_s on, against the CoM's motion toward the left swing foot (the push
+        # by default from the robot's left, i.e. along -x of O_w, world -y); the hand is
+        # anchored where the upper body's CoM is then and blocks every horizontal motion.
         tl = self.ctrl.period
         if (
-            s.disturbance == "push" and self.push_onset is None and t >= s.onset_s
+            s.held and self.push_onset is None and t >= s.onset_s
             and tl is not None and tl.state == "SSA" and tl.support == "right"
         ):  # fmt: skip
             self.push_onset = t
-        self.push_n = s.push_profile_n(t, self.push_onset) if s.disturbance == "push" else 0.0
-        world.push_upper_body(-self.push_n * self.push_direction)
+            self.anchor_xy = world.upper_body_com()[0][:2]
+        self.hold = s.hold_fraction(t, self.push_onset) if s.held else 0.0
+        if s.disturbance == "push":
+            self.hand_force = -s.peak_push_force_n * self.hold * self.push_direction
+        elif s.disturbance == "block" and self.anchor_xy is not None:
+            self.hand_force = world.blocking_force(self.anchor_xy, self.hold)
+        world.push_upper_body(self.hand_force)
 
     def tick(self, i: int) -> None:
         self.state = self.world.state()
@@ -135,7 +145,7 @@ class _Walk:
         if self.verdict_of is not None:
             return
         self.world.actuate(self.ctrl.step(self.state))
-        self.period = (self.state.time_s, self.push_n)
+        self.period = (self.state.time_s, self.hold, self.hand_force.copy())
 
     def physics(self) -> None:
         if self.verdict_of is not None:
@@ -155,8 +165,12 @@ class _Walk:
     # --- one period, after its physics step ------------------------------------------
     def _record_period(self) -> None:
         world, rec, tl = self.world, self.rec, self.ctrl.period
-        t, push = self.period
+        t, hold, hand = self.period
         cop_meas = world.measured_cop()
+        # O_w's x axis (sec. III-A): from the support sole toward the other foot
+        other = world.sole_position(SIDES[1 - SIDES.index(tl.support)])[:2]
+        ex = other - world.sole_position(tl.support)[:2]
+        ex /= max(float(np.hypot(*ex)), 1e-9)
         obstacle_f, ball_f = world.contact_forces_n()
         if self.prev_state == "SSA" and tl.state in ("DS", "STAND"):
             foot = [s for s in SIDES if s != tl.support][0]
@@ -176,8 +190,10 @@ class _Walk:
             ("tilt_r", world.sole_tilt_rad("right")), ("tilt_l", world.sole_tilt_rad("left")),
             ("swing_target", tl.swing_target), ("swing_blocked", tl.swing_blocked),
             ("balancing", tl.balancing),
-            ("wbc_s", tl.wbc_time_s), ("push_n", push), ("obstacle_force_n", obstacle_f),
-            ("ball_force_n", ball_f),
+            ("wbc_s", tl.wbc_time_s), ("push_n", float(np.linalg.norm(hand)) if hold else 0.0),
+            ("obstacle_force_n", obstacle_f), ("ball_force_n", ball_f), ("hold", hold),
+            ("hand_force", hand), ("hand_force_x_w", float(ex @ hand[:2])),
+            ("torque_applied", world.applied_torque.copy()),
         ):  # fmt: skip
             rec[key].append(val)
         self.sim_time_s = float(world.data.time)
@@ -196,7 +212,7 @@ class _Walk:
         )
         if reason is not None:
             return Verdict(Outcome.FELL, reason, t)
-        if s.disturbance == "push":
+        if s.held:
             done_at = np.inf if self.push_onset is None else self.push_onset + s.push_duration_s
         elif s.disturbance == "ball":
             done_at = s.onset_s + BALL_WATCH_S
@@ -217,14 +233,17 @@ def run_walk(
     """Simulate one scenario at 1 kHz (physics and control) and score it.
 
     wbc_params / efsm_params override the paper defaults (for studies; the scenario's
-    controller and `r_m` still decide epsilon and r)."""
+    controller and `r_m` still decide epsilon, the blocked-swing rule and r)."""
     wall0 = time.perf_counter()
     world = WalkWorld(scenario)
     plan = FootstepPlan(n_steps=scenario.steps, step_length_m=scenario.step_length_m)
     efsm = dataclasses.replace(
         efsm_params or EfsmParams(), use_epsilon=scenario.use_epsilon, r_m=scenario.r_m
     )
-    ctrl = EfsmWalkingController(efsm, wbc_params or WbcParams(), plan, scenario.controller)
+    wbc = dataclasses.replace(
+        wbc_params or WbcParams(), hold_blocked_swing=scenario.holds_blocked_swing
+    )
+    ctrl = EfsmWalkingController(efsm, wbc, plan, scenario.controller)
     ctrl.reset(world.state(), world.setup())
     walk = _Walk(scenario, world, ctrl)
     run_episode(

@@ -11,6 +11,8 @@ import math
 import mujoco
 import numpy as np
 
+from optobal.controllers.biped_efsm.actuator import TorqueLoop
+from optobal.controllers.biped_efsm.params import BLOCK_DAMPING_N_S_M, BLOCK_STIFFNESS_N_M
 from optobal.controllers.biped_efsm.scenario import WalkScenario
 from optobal.controllers.biped_efsm.state import Array, BipedSetup, BipedState
 from optobal.controllers.biped_efsm.wbc import cross3
@@ -129,6 +131,14 @@ class WalkWorld:
             side: float(model.body_subtreemass[self._sensor[side][4]]) for side in facts.SIDES
         }
         self._contact_force = np.zeros(6)
+        self.torque_loop = None
+        if scenario.torque_bandwidth_hz is not None:
+            self.torque_loop = TorqueLoop(
+                len(facts.JOINTS), scenario.torque_bandwidth_hz, scenario.torque_damping_ratio,
+                scenario.torque_delay_s, float(model.opt.timestep),
+            )  # fmt: skip
+        self._loop_started = False
+        self.applied_torque = np.zeros(len(facts.JOINTS))
 
     # --- what the controller reads ------------------------------------------------------
     def setup(self) -> BipedSetup:
@@ -152,7 +162,15 @@ class WalkWorld:
         )
 
     def actuate(self, torque_n_m: Array) -> None:
-        """The controller's joint torques (12,), `JOINTS` order, to the actuators."""
+        """The controller's joint torques (12,), `JOINTS` order, to the actuators: as
+        they are (ideal), or through the scenario's torque loop (started at rest at the
+        first reference)."""
+        if self.torque_loop is not None:
+            if not self._loop_started:
+                self.torque_loop.reset(torque_n_m)
+                self._loop_started = True
+            torque_n_m = self.torque_loop.step(torque_n_m)
+        self.applied_torque = np.asarray(torque_n_m, dtype=float).copy()
         self.data.ctrl[self.act_ids] = torque_n_m
 
     # --- disturbances ---------------------------------------------------------------
@@ -164,6 +182,26 @@ class WalkWorld:
         """A force (3,) [N] on the upper body's CoM, nothing else (xfrc_applied)."""
         self.data.xfrc_applied[self.ub, :] = 0.0
         self.data.xfrc_applied[self.ub, :3] = force_n
+
+    def upper_body_com(self) -> tuple[Array, Array]:
+        """The upper body's CoM position and its velocity, world (3,), (3,) [m, m/s]:
+        the free joint's origin velocity plus omega x (CoM - origin)."""
+        data, rv = self.data, self.root_v
+        com = data.xipos[self.ub].copy()
+        omega = data.xmat[self.ub].reshape(3, 3) @ data.qvel[rv + 3 : rv + 6]
+        vel = data.qvel[rv : rv + 3] + cross3(omega, com - data.xpos[self.ub])
+        return com, vel
+
+    def blocking_force(self, anchor_xy: Array, fraction: float) -> Array:
+        """The blocking hand's force on the upper body's CoM, world (3,) [N]: a horizontal
+        spring-damper (`BLOCK_STIFFNESS_N_M`, `BLOCK_DAMPING_N_S_M`) toward `anchor_xy`,
+        its gains scaled by `fraction` (the hand's profile, 0..1)."""
+        com, vel = self.upper_body_com()
+        force = np.zeros(3)
+        force[:2] = fraction * (
+            BLOCK_STIFFNESS_N_M * (anchor_xy - com[:2]) - BLOCK_DAMPING_N_S_M * vel[:2]
+        )
+        return force
 
     # --- measurements (after a physics step) -----------------------------------------
     def foot_wrenches(self) -> dict[str, Array]:
