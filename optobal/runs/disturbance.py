@@ -16,6 +16,9 @@ Kinds:
 - ``push``: a force on the trunk for ``push_duration_s``, given as an impulse
   ``push_impulse_n_s`` [N s] (a constant force impulse / duration) or as a force
   ``push_force_n`` [N] (the robot's runner states its profile); exactly one of the two.
+- ``block``: a hand holds the trunk where it is for ``push_duration_s`` (a constraint,
+  not a given force: its force is measured; the robot's runner states its model). Paper
+  001's Experiment #3; a robot that does not model it leaves it out of `DISTURBANCES`.
 - ``none``.
 
 ``azimuth_deg`` is where the disturbance comes from, in the world frame: 0 = ahead
@@ -37,7 +40,7 @@ from optobal.errors import invalid
 from optobal.runs.units import GRAVITY_M_S2
 
 #: Every disturbance kind a scenario can name.
-DISTURBANCE_KINDS = ("ball", "push", "none")
+DISTURBANCE_KINDS = ("ball", "push", "block", "none")
 
 
 def _finite_at_least(name: str, value: object, low: float, unit: str) -> None:

@@ -7,6 +7,7 @@ import json
 
 from optobal.cli import main
 from optobal.experiments.jobs import jobs
+from optobal.runs.disturbance import DISTURBANCE_KINDS
 
 ROBOTS = {"coman", "quadruped_decoupling", "quadruped_zmp3d", "biped_efsm",
           "biped_force_distribution"}  # fmt: skip
@@ -21,7 +22,7 @@ def test_robots_json_lists_the_five_robots_with_their_controllers(capsys):
         assert entry["controllers"] == dict(job.controllers) and len(entry["controllers"]) >= 2
         assert set(entry["parameters"]) == set(job.parameters())
         assert "controller" in entry["parameters"]
-        assert entry["disturbances"] and set(entry["disturbances"]) <= {"ball", "push", "none"}
+        assert entry["disturbances"] and set(entry["disturbances"]) <= set(DISTURBANCE_KINDS)
         assert entry["headline_metric"]
 
 
