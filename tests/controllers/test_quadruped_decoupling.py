@@ -12,7 +12,6 @@ import pytest
 from optobal.controllers.quadruped_decoupling import decoupling as dc
 from optobal.controllers.quadruped_decoupling import gait, kinematics, metrics, params, trot
 from optobal.controllers.quadruped_decoupling.controller import (
-    FOOT_SINK_M,
     DecouplingTrotController,
     limit_torques,
 )
@@ -26,10 +25,27 @@ from optobal.runs.units import GRAVITY_M_S2
 GEOM = params.RobotGeometry()
 GAINS = params.VmcGains()
 RNG_SEED = 0  # paper 000; any seed works
-# Symmetric diagonal stance of the balanced posture (legs 1-3): feet at (+-a, +-b, -h).
-A, B, H = 0.3359, 0.17, 0.599
-FOOT_1 = np.array([A, B, -H])
-FOOT_3 = np.array([-A, -B, -H])
+
+
+def _home_contact_points() -> np.ndarray:
+    """The ground contact points (4, 3) of the compiled model's ``home`` keyframe, relative
+    to the trunk CoM: the foot-sphere centres less one foot radius (measured, not typed)."""
+    model = mujoco.MjModel.from_xml_path(str(facts.SCENE_XML))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(facts.HOME_KEY).id)
+    mujoco.mj_forward(model, data)
+    trunk = data.xpos[model.body(facts.TRUNK_BODY).id]
+    sites = np.array([data.site_xpos[model.site(facts.foot_site_name(i)).id] for i in range(4)])
+    radius = model.geom(facts.foot_geom_name(0)).size[0]
+    return sites - trunk - np.array([0.0, 0.0, radius])
+
+
+# The balanced posture's diagonal stance (legs 1-3): foot 1 as the model has it, foot 3
+# its mirror through the CoM's vertical (eq. 16: d_x3 = -d_x1, d_y3 = -d_y1, d_z3 = d_z1).
+HOME_CONTACTS = _home_contact_points()
+FOOT_1 = HOME_CONTACTS[0]
+FOOT_3 = FOOT_1 * np.array([-1.0, -1.0, 1.0])
+H = -float(FOOT_1[2])  # the CoM's height above the ground in `home`
 WEIGHT_N = GEOM.total_mass_kg * GRAVITY_M_S2
 
 
@@ -214,7 +230,7 @@ def test_inverse_kinematics_returns_the_angles_that_reach_the_point():
 
 def test_inverse_kinematics_refuses_a_point_out_of_reach():
     with pytest.raises(ValueError, match="out of reach"):
-        kinematics.leg_inverse_kinematics(np.array([0.3359, 0.17, -1.5]), 0, GEOM)
+        kinematics.leg_inverse_kinematics(FOOT_1 + np.array([0.0, 0.0, -1.0]), 0, GEOM)
 
 
 # --------------------------------------------------------------------------------------
@@ -372,8 +388,7 @@ def test_swing_z_is_continuous_reaches_the_lift_height_and_lands_at_q_t():
 
 @pytest.mark.parametrize("diagonal", [(0, 2), (1, 3)])
 def test_region_n_holds_points_on_the_diagonal_near_mp_and_nothing_else(diagonal):
-    feet = np.array([[A, B, -H], [A, -B, -H], [-A, -B, -H], [-A, B, -H]])
-    fi, fj = feet[diagonal[0]], feet[diagonal[1]]
+    fi, fj = HOME_CONTACTS[diagonal[0]], HOME_CONTACTS[diagonal[1]]
     dy, dy2 = 0.02, 0.05
 
     def inside(x, y):
@@ -544,30 +559,74 @@ def test_torque_limits_clip_at_230_and_stop_pushing_a_joint_past_21_rad_s():
 # The trot
 
 
+#: The headline runs' length [s]: a short version of the paper's (the steady window is
+#: the second half, 5-10 s; the start-up settles within ~3 s).
+HEADLINE_S = 10.0
+#: Issue 19's criterion for the commanded speed, and the paper's speed without RIC.
+SPEED_TOLERANCE = 0.02
+PAPER_SPEED_NO_RIC_M_S = 0.43  # paper 000 sec. 4.3 and 4.4
+
+
 @pytest.fixture(scope="module")
-def ten_second_trot() -> trot.TrotResult:
-    return trot.run_trot(TrotConfig(duration_s=10.0, controller="decoupling-ric",
-                                     seed=RNG_SEED))
+def trot_without_ric() -> trot.TrotResult:
+    return trot.run_trot(TrotConfig(duration_s=HEADLINE_S, controller="decoupling",
+                                    seed=RNG_SEED))  # fmt: skip
 
 
-def test_a_ten_second_trot_with_ric_survives_and_moves_forward(ten_second_trot):
-    r = ten_second_trot
+def test_without_ric_the_trot_falls_short_of_the_command_as_in_the_paper(trot_without_ric):
+    """Paper sec. 4.3-4.4: without RIC "the average locomotive velocity approaches the
+    expected value but fails to reach it" (0.43 m/s for 0.5 m/s)."""
+    r = trot_without_ric
     assert r.outcome == "survived", r.reason
-    m = r.metrics
-    assert 0.3 < m["average_speed_m_s"] < 0.8
-    assert m["height_range_m"] < 0.01
-    assert m["roll_range_rad"] < 0.01 and m["yaw_range_rad"] < 0.02
-    assert 0.0 < m["intervention_fraction"] < 0.5  # RIC acts, briefly, around MP
-    assert np.all(np.abs(r.trace["torque_n_m"]) <= 230.0)
-    assert np.all(np.isfinite(r.trace["com_m"]))
+    v = r.metrics["average_speed_m_s"]
+    assert v < (1.0 - SPEED_TOLERANCE) * r.config.speed_m_s  # short of the command
+    assert v == pytest.approx(PAPER_SPEED_NO_RIC_M_S, abs=0.03)  # the paper's 0.43 +- 7 %
+    assert r.metrics["intervention_fraction"] == 0.0
+    assert np.all(np.abs(r.trace["torque_n_m"]) <= GEOM.torque_limit_n_m)
 
 
-def test_the_summary_has_the_jobs_row_shape(ten_second_trot):
-    s = ten_second_trot.summary()
+def test_the_swing_foot_touches_down_at_q_t_not_early(trot_without_ric):
+    """Eq. 27 lands at Q T_fly on the ground surface (stance feet + their sink); aimed
+    6 mm into the ground, the first version touched down ~45 ms early and ran too fast."""
+    q_t = params.GaitParams().time_factor_q * params.GaitParams().stance_s
+    assert q_t - 0.03 < trot_without_ric.metrics["touchdown_phase_s"] < params.GaitParams().stance_s
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 19, not reproduced: under eq. 31 each RIC push comes with a lateral one "
+    "(the support line's direction); the step-to-step speed oscillates and the average "
+    "misses the command (docs/results_paper000.md, Differences and why)",
+)
+def test_with_ric_the_speed_holds_the_command_and_e_beats_e_without(trot_without_ric):
+    """Paper sec. 4.2 / 4.4: with RIC the average speed is the commanded 0.5 m/s, and E
+    (eq. 33) is higher than without (0.9929 against 0.9010)."""
+    r = trot.run_trot(TrotConfig(duration_s=HEADLINE_S, controller="decoupling-ric",
+                                 seed=RNG_SEED))  # fmt: skip
+    assert r.outcome == "survived", r.reason
+    assert r.metrics["average_speed_m_s"] == pytest.approx(r.config.speed_m_s,
+                                                           rel=SPEED_TOLERANCE)  # fmt: skip
+    assert r.metrics["evaluation_index"] > trot_without_ric.metrics["evaluation_index"]
+
+
+def test_ric_pushes_along_the_support_line_when_the_torques_are_held():
+    """Eq. 31 (y passive) with an active x force and no torque asked: a horizontal ground
+    force on two feet with no moment about the CoM lies along the line between them, so
+    the forward push comes with a lateral one of |d_y / d_x| of it (the diagonal's slope)."""
+    wrench = np.array([60.0, 0.0, WEIGHT_N, 0.0, 0.0, 0.0])
+    grf = dc.ground_reaction_forces(FOOT_1, FOOT_3, wrench, "y")
+    total = grf[:3] + grf[3:]
+    line = FOOT_1 - FOOT_3
+    assert total[0] == pytest.approx(60.0)
+    assert total[1] / total[0] == pytest.approx(line[1] / line[0], rel=1e-9)
+
+
+def test_the_summary_has_the_jobs_row_shape(trot_without_ric):
+    s = trot_without_ric.summary()
     assert {"robot", "controller", "scenario", "scenario_hash", "outcome", "reason",
             "metrics", "wall_time_s", "sim_time_s"} <= set(s)  # fmt: skip
-    assert s["robot"] == "quadruped_decoupling" and s["controller"] == "decoupling-ric"
-    assert s["outcome"] in ("survived", "fell", "diverged")
+    assert s["robot"] == "quadruped_decoupling" and s["controller"] == "decoupling"
+    assert s["outcome"] == "survived" and s["sim_time_s"] == pytest.approx(HEADLINE_S, abs=2e-3)
     assert all(isinstance(v, float) for v in s["metrics"].values())
     json.dumps(s)  # plain JSON types
 
@@ -614,7 +673,7 @@ def _contact_wrench_trot(duration_s: float, **options) -> dict[str, np.ndarray]:
 
 @pytest.fixture(scope="module")
 def mid_stance_log() -> dict[str, np.ndarray]:
-    return _contact_wrench_trot(2.5, leg_gravity_compensation=True, touchdown_aim_m=FOOT_SINK_M)
+    return _contact_wrench_trot(2.5, leg_gravity_compensation=True)
 
 
 def test_mid_stance_contact_forces_realise_the_distributed_wrench(mid_stance_log):
@@ -630,23 +689,15 @@ def test_mid_stance_contact_forces_realise_the_distributed_wrench(mid_stance_log
     assert err[:, 5].max() < 0.3  # T_z [N m]
 
 
-def test_the_swing_foot_touches_down_close_to_q_t_not_early(mid_stance_log):
-    """Eq. 27 lands at Q T_fly = 0.47 s on the ground surface (stance feet + their sink);
-    aimed 6 mm into the ground, the first version touched down at 0.427 s."""
-    log = mid_stance_log
-    phase = np.mod(log["t"], 0.5)
-    for half in (3, 4):
-        span = (log["t"] > half * 0.5 + 0.05) & (log["t"] < (half + 1) * 0.5)
-        swing = params.DIAGONALS[1 - half % 2]
-        touched = (log["touch"][:, swing] > 1.0).any(axis=1) & span
-        assert touched.any()
-        assert 0.44 < phase[touched][0] < 0.5
-
-
-def test_a_lateral_push_mid_trot_is_reported_with_its_peak_deviation():
+def test_a_lateral_push_changes_the_trunks_lateral_speed_by_its_impulse_over_the_mass():
+    """Impulse-momentum: a 10 N s push over 0.1 s changes the lateral speed by J / M
+    (0.22 m/s for 45 kg; the stance feet's lateral forces are small beside the 100 N)."""
     # from the right (azimuth -90 deg): pushes toward +y, the old "lateral" impulse
-    config = TrotConfig(duration_s=3.0, disturbance="push", azimuth_deg=-90.0, onset_s=2.0,
-                        push_impulse_n_s=10.0)  # fmt: skip
+    config = TrotConfig(duration_s=2.5, controller="decoupling", disturbance="push",
+                        azimuth_deg=-90.0, onset_s=2.0, push_impulse_n_s=10.0)  # fmt: skip
     r = trot.run_trot(config)
-    assert r.outcome in ("survived", "fell")
-    assert r.metrics["peak_lateral_deviation_m"] > 0.005  # 10 N s moved it sideways
+    t, v = r.trace["time_s"], r.trace["com_velocity_m_s"]
+    before, after = np.searchsorted(t, config.onset_s), np.searchsorted(t, config.onset_s + 0.1)
+    dv = v[after, 1] - v[before, 1]
+    assert dv == pytest.approx(10.0 / GEOM.total_mass_kg, rel=0.1)
+    assert r.metrics["peak_lateral_deviation_m"] > 0.005

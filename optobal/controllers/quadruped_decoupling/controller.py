@@ -46,18 +46,17 @@ def limit_torques(
 
 
 #: How far a loaded stance foot sinks into the ground [m]: the soft foot contact
-#: (robot.xml solref 0.005) penetrates 1.5 mm under 110 N (measured on the home pose),
-#: ~3 mm under the ~220 N of a trot stance foot. The ground surface is this far above the
-#: stance-foot centres (minus the radius), and the swing foot aims there: eq. 27 lands
-#: it at Q T with zero velocity on the surface. The first version aimed 3 mm *below* the
-#: stance feet (6 mm into the ground): the foot touched down at 0.427 s instead of
-#: Q T = 0.47 s, hit the ground still descending and bounced until the switch.
+#: (robot.xml solref 0.005) penetrates about 1.5 mm under 110 N on the home pose, about
+#: 3 mm under the ~220 N of a trot stance foot. The ground surface is this far above the
+#: stance-foot centres (minus the radius), and the swing foot aims there by default:
+#: eq. 27 lands it at Q T_fly with zero velocity *on* the surface.
 FOOT_SINK_M = 0.003
-#: Default touch-down aim: 3 mm *below* the stance feet (the first version's), kept as
-#: the default because the RIC trot needs it: aimed at the surface (FOOT_SINK_M) the
-#: touch-down moves to 0.447-0.468 s and the bounce goes, but with RIC the lateral drift
-#: grows and the 20 s trot falls (docs/controllers/quadruped_decoupling.md, Results).
-TOUCHDOWN_PRESS_M = 0.003
+#: The first version's touch-down aim, FOOT_SINK_M *below* the stance feet (6 mm into the
+#: ground), kept for the ablation of scripts/reproduce_paper000.py only: the foot then
+#: touches down well before Q T_fly, still descending, and is dragged over the ground by
+#: its eq. 28 spring until the switch; that trot runs faster than commanded
+#: (docs/results_paper000.md, "Differences and why", measures both aims).
+FIRST_VERSION_AIM_M = -FOOT_SINK_M
 
 
 @dataclass(frozen=True)
@@ -98,7 +97,7 @@ class DecouplingTrotController:
         gait_params: GaitParams | None = None,
         contact_point_jacobian: bool = True,
         leg_gravity_compensation: bool = False,
-        touchdown_aim_m: float = -TOUCHDOWN_PRESS_M,
+        touchdown_aim_m: float = FOOT_SINK_M,
     ) -> None:
         """Args:
         speed_m_s: commanded average speed V_exp [m/s], in [0, 1.5].
@@ -117,7 +116,8 @@ class DecouplingTrotController:
             not ask for, opposite in the two diagonal feet: a ~1 N m yaw moment
             each stance (the yaw swing), and the swing foot sags off its trajectory.
         touchdown_aim_m: how far above the stance-foot contact points the swing
-            foot aims to land [m] (the ground surface; see FOOT_SINK_M).
+            foot aims to land [m]: the ground surface, FOOT_SINK_M (default);
+            FIRST_VERSION_AIM_M is the first version's aim (ablation only).
         """
         if not (np.isfinite(speed_m_s) and 0.0 <= speed_m_s <= 1.5):
             raise ValueError(f"speed_m_s must be in [0, 1.5] m/s, got {speed_m_s!r}")

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from .params import DIAGONALS
 from .scenario import TrotConfig
 
 #: Start of the steady-state window [s] (paper sec. 4.2: "only the steady condition is
@@ -36,18 +37,70 @@ def evaluation_index(
     return 1.0 - num / denom
 
 
+#: A foot counts as down when its touch sensor reads more than this [N] (its lower leg
+#: weighs 1.3 N; a loaded stance foot carries ~220 N).
+TOUCH_THRESHOLD_N = 1.0
+#: A swing foot's touch-down is looked for after this much of its swing [s]: the lift-off
+#: itself (a foot still unloading) is not a touch-down.
+TOUCHDOWN_SEARCH_FROM_S = 0.1
+
+
+def gait_metrics(trace: dict[str, np.ndarray], w: np.ndarray) -> dict[str, float]:
+    """What sets the speed, per half period (one diagonal's stance) starting in window `w`:
+
+    - ``touchdown_phase_s``: mean time into the half period at which a swing foot first
+      touches down (eq. 27 puts it at Q T_fly = 0.47 s);
+    - ``switch_speed_m_s`` and ``switch_speed_spread_m_s``: mean and standard deviation
+      of the x speed at the switches (a steady trot repeats it; a step-to-step
+      oscillation does not);
+    - ``switch_lateral_speed_m_s``: mean |y speed| at the switches;
+    - ``ric_lateral_ratio``: realised y impulse over x impulse while RIC acts (eq. 31 with
+      a passive y: the horizontal force of a diagonal stance with no moment about the CoM
+      lies along the support line, whose slope here is ~0.5); NaN without RIC;
+    - ``ric_speed_m_s``: mean x speed while RIC acts (what eq. 3's B_px (V_d - V) acts
+      on: the mid-stance speed); NaN without RIC.
+    """
+    t, stance = trace["time_s"], trace["stance"]
+    vel, touch = trace["com_velocity_m_s"], trace["foot_touch_n"]
+    starts = np.flatnonzero(w & np.r_[False, np.diff(stance) != 0])
+    ends = np.r_[starts[1:], len(t)] if len(starts) else starts
+    phases = []
+    for a, b in zip(starts, ends, strict=True):
+        swing = list(DIAGONALS[1 - int(stance[a])])
+        late = (t[a:b] - t[a]) > TOUCHDOWN_SEARCH_FROM_S
+        down = np.flatnonzero(late & (touch[a:b, swing] > TOUCH_THRESHOLD_N).any(axis=1))
+        if len(down):
+            phases.append(t[a + down[0]] - t[a])
+    ric = w & trace["intervening"].astype(bool)
+    wrench = trace["wrench_realised"]
+    jx, jy = float(wrench[ric, 0].sum()), float(wrench[ric, 1].sum())
+    nan = float("nan")
+    return {
+        "touchdown_phase_s": float(np.mean(phases)) if phases else nan,
+        "switch_speed_m_s": float(np.mean(vel[starts, 0])) if len(starts) else nan,
+        "switch_speed_spread_m_s": float(np.std(vel[starts, 0])) if len(starts) else nan,
+        "switch_lateral_speed_m_s": float(np.mean(np.abs(vel[starts, 1]))) if len(starts) else nan,
+        "ric_lateral_ratio": abs(jy / jx) if ric.any() and jx != 0.0 else nan,
+        "ric_speed_m_s": float(vel[ric, 0].mean()) if ric.any() else nan,
+    }
+
+
 def steady_window(duration_s: float) -> tuple[float, float]:
     """The steady-state window [start, end] of a run of ``duration_s`` [s]."""
     start = STEADY_START_S if duration_s >= 2 * STEADY_START_S else duration_s / 2.0
     return start, duration_s
 
 
-def trot_metrics(trace: dict[str, np.ndarray], config: TrotConfig) -> dict[str, float]:
+def trot_metrics(
+    trace: dict[str, np.ndarray], config: TrotConfig, fell_at_s: float | None = None
+) -> dict[str, float]:
     """Paper 000 sec. 4 quantities over the steady window, plus run-wide peaks.
 
     Ranges are max - min over the window. ``lateral_max_m`` is max |y - y_0| (P_Ymax of
     eq. 33, y_0 the start). For a disturbed run the steady window is taken before the
-    disturbance when it ends there; the disturbance metrics are run-wide after it.
+    disturbance when it ends there; the disturbance metrics are run-wide after it. For a
+    run that fell or diverged (``fell_at_s``) the window ends there: it describes the trot,
+    not the fall.
     """
     t = trace["time_s"]
     nan = float("nan")
@@ -55,6 +108,8 @@ def trot_metrics(trace: dict[str, np.ndarray], config: TrotConfig) -> dict[str, 
     start, end = steady_window(config.duration_s)
     if config.disturbance != "none" and config.onset_s > start:
         end = config.onset_s
+    if fell_at_s is not None:
+        end = min(end, fell_at_s)
     w = (t >= start) & (t <= end)
     com, vel = trace["com_m"], trace["com_velocity_m_s"]
     ang, omega = trace["angles_rad"], trace["angular_velocity_rad_s"]
@@ -84,6 +139,7 @@ def trot_metrics(trace: dict[str, np.ndarray], config: TrotConfig) -> dict[str, 
             intervention_fraction=float(np.mean(trace["intervening"][w])),
             steady_window_s=span,
         )
+        out.update(gait_metrics(trace, w))
         if config.speed_m_s > 0:
             out["evaluation_index"] = evaluation_index(v_ave, float(lat.max()), config.speed_m_s)
         else:

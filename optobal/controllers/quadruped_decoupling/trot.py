@@ -57,12 +57,13 @@ BALL_GAP_M = CONTACT_GAP_M
 #: Outcome of a run that neither fell nor diverged.
 SURVIVED_REASON = "trotting at the end"
 #: The trace's arrays, one row per control period: the controller's `TrotTelemetry`
-#: fields (the record hook) and the trunk tilt after the physics step (the physics hook).
+#: fields (the record hook), and after the physics step (the physics hook) the trunk tilt
+#: and the four foot touch sensors [N] (paper leg order: when a swing foot touches down).
 TELEMETRY_KEYS = (
     "time_s", "com_m", "com_velocity_m_s", "angles_rad", "angular_velocity_rad_s",
     "wrench_desired", "wrench_realised", "intervening", "stance", "torque_n_m",
 )  # fmt: skip
-TRACE_KEYS = (*TELEMETRY_KEYS, "tilt_rad")
+TRACE_KEYS = (*TELEMETRY_KEYS, "tilt_rad", "foot_touch_n")
 
 
 @dataclass
@@ -128,10 +129,12 @@ def _tilt(rotation: np.ndarray) -> float:
     return float(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0)))
 
 
-class _TrotRun:
+class TrotRun:
     """One run's world, controller and trace, and the episode's hooks (module docstring)."""
 
-    def __init__(self, config: TrotConfig) -> None:
+    def __init__(
+        self, config: TrotConfig, controller_options: dict[str, Any] | None = None
+    ) -> None:
         self.config = config
         model = self.model = load_model(config)
         data = self.data = mujoco.MjData(model)
@@ -142,7 +145,9 @@ class _TrotRun:
         mujoco.mj_forward(model, data)
         self.reader = StateReader(model)
         ric = RIC_BY_CONTROLLER[config.controller]
-        self.controller = DecouplingTrotController(config.speed_m_s, ric=ric)
+        self.controller = DecouplingTrotController(
+            config.speed_m_s, ric=ric, **(controller_options or {})
+        )
         self.controller.reset(self.reader.read(data), self.reader.home_joint_angles(model))
         self.trunk = self.reader.trunk
         self.z0 = float(data.xpos[self.trunk, 2])
@@ -153,6 +158,8 @@ class _TrotRun:
             if config.disturbance == "ball" else None
         )  # fmt: skip
         self.push = push_force(config) if config.disturbance == "push" else None
+        self.touch = np.array([model.sensor(facts.touch_sensor_name(leg)).adr[0]
+                               for leg in range(4)])  # fmt: skip
         self.rows: dict[str, list] = {k: [] for k in TRACE_KEYS}
         self.torques = np.zeros(len(facts.JOINT_NAMES))
         #: The first outcome a physics step ended in (None: none yet).
@@ -209,6 +216,7 @@ class _TrotRun:
         # The row's tilt as MuJoCo holds it after the step: the tick state's, unless the
         # step reset a bad acceleration (then the reset state's, as the run always had).
         self.rows["tilt_rad"].append(_tilt(self.data.xmat[self.trunk].reshape(3, 3)))
+        self.rows["foot_touch_n"].append(self.data.sensordata[self.touch].copy())
         if self.outcome is None:
             self.outcome = self._outcome()
             self.halted = self.outcome is not None and self.outcome.outcome is Outcome.DIVERGED
@@ -233,10 +241,19 @@ class _TrotRun:
         return {k: np.asarray(v) for k, v in self.rows.items()}
 
 
-def run_trot(config: TrotConfig) -> TrotResult:
-    """Simulate ``config`` to its end (or shortly after a fall). Deterministic per seed."""
+def run_trot(
+    config: TrotConfig,
+    controller_options: dict[str, Any] | None = None,
+    run_class: type[TrotRun] = TrotRun,
+) -> TrotResult:
+    """Simulate ``config`` to its end (or shortly after a fall). Deterministic per seed.
+
+    ``controller_options`` (keywords of `DecouplingTrotController`) and ``run_class`` (a
+    subclass of the run whose hooks add to the world) serve the ablations of
+    scripts/reproduce_paper000.py only; the job and the command never pass them.
+    """
     wall0 = time.perf_counter()
-    run = _TrotRun(config)
+    run = run_class(config, controller_options)
     end = run_episode(
         run,
         dt=run.model.opt.timestep,
@@ -247,12 +264,13 @@ def run_trot(config: TrotConfig) -> TrotResult:
     if verdict is None:
         verdict = Verdict(Outcome.SURVIVED, SURVIVED_REASON, config.duration_s)
     trace = run.trace()
+    survived = verdict.outcome is Outcome.SURVIVED
     return TrotResult(
         config=config,
         outcome=str(verdict.outcome),
         reason=verdict.reason,
         outcome_time_s=verdict.time_s,
         trace=trace,
-        metrics=trot_metrics(trace, config),
+        metrics=trot_metrics(trace, config, None if survived else verdict.time_s),
         wall_time_s=time.perf_counter() - wall0,
     )
