@@ -102,7 +102,7 @@ ABLATION_LABELS = {
     "switch_speed_m_s": "x speed at the switches, mean [m/s]",
     "switch_speed_spread_m_s": "x speed at the switches, std [m/s]",
     "switch_lateral_speed_m_s": "mean abs y speed at the switches [m/s]",
-    "ric_lateral_ratio": "RIC y impulse / x impulse",
+    "ric_lateral_ratio": "while RIC acts: sum abs F_y / sum abs F_x",
     "pitch_range_rad": "pitch range [rad]",
     "evaluation_index": "E (eq. 33)",
 }
@@ -290,7 +290,7 @@ def differences(ric: TrotResult, noric: TrotResult, ab: dict[str, TrotResult]) -
         f" average {m['average_speed_m_s']:.3f} m/s). Under eq. 31 the y force is passive: on"
         " a diagonal stance a horizontal ground force with no moment about the CoM lies along"
         f" the support line (slope {DIAGONAL_SLOPE:.2f}), so every forward push comes with a"
-        f" lateral one (realised y impulse / x impulse while RIC acts:"
+        f" lateral one (realised sum |F_y| / sum |F_x| while RIC acts:"
         f" {m['ric_lateral_ratio']:.2f}). It is a lateral velocity at the next switch (mean"
         f" {m['switch_lateral_speed_m_s']:.3f} m/s, against {n['switch_lateral_speed_m_s']:.4f}"
         " m/s without RIC) that, across the other diagonal, tips the body over its support"

@@ -54,7 +54,7 @@ def gait_metrics(trace: dict[str, np.ndarray], w: np.ndarray) -> dict[str, float
       of the x speed at the switches (a steady trot repeats it; a step-to-step
       oscillation does not);
     - ``switch_lateral_speed_m_s``: mean |y speed| at the switches;
-    - ``ric_lateral_ratio``: realised y impulse over x impulse while RIC acts (eq. 31 with
+    - ``ric_lateral_ratio``: realised sum |F_y| over sum |F_x| while RIC acts (eq. 31 with
       a passive y: the horizontal force of a diagonal stance with no moment about the CoM
       lies along the support line, whose slope here is ~0.5); NaN without RIC;
     - ``ric_speed_m_s``: mean x speed while RIC acts (what eq. 3's B_px (V_d - V) acts
@@ -73,14 +73,15 @@ def gait_metrics(trace: dict[str, np.ndarray], w: np.ndarray) -> dict[str, float
             phases.append(t[a + down[0]] - t[a])
     ric = w & trace["intervening"].astype(bool)
     wrench = trace["wrench_realised"]
-    jx, jy = float(wrench[ric, 0].sum()), float(wrench[ric, 1].sum())
+    # Unsigned: the lateral pushes of the two diagonals point opposite ways.
+    jx, jy = float(np.abs(wrench[ric, 0]).sum()), float(np.abs(wrench[ric, 1]).sum())
     nan = float("nan")
     return {
         "touchdown_phase_s": float(np.mean(phases)) if phases else nan,
         "switch_speed_m_s": float(np.mean(vel[starts, 0])) if len(starts) else nan,
         "switch_speed_spread_m_s": float(np.std(vel[starts, 0])) if len(starts) else nan,
         "switch_lateral_speed_m_s": float(np.mean(np.abs(vel[starts, 1]))) if len(starts) else nan,
-        "ric_lateral_ratio": abs(jy / jx) if ric.any() and jx != 0.0 else nan,
+        "ric_lateral_ratio": jy / jx if ric.any() and jx != 0.0 else nan,
         "ric_speed_m_s": float(vel[ric, 0].mean()) if ric.any() else nan,
     }
 
