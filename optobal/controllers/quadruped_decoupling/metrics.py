@@ -121,8 +121,14 @@ def trot_metrics(
         span = float(tw[-1] - tw[0])
         v_ave = float((com[w][-1, 0] - com[w][0, 0]) / span) if span > 0 else nan
         lat = np.abs(com[w, 1] - y0)
-        out.update(
+        e_index = (
+            evaluation_index(v_ave, float(lat.max()), config.speed_m_s)
+            if config.speed_m_s > 0
+            else nan
+        )
+        out.update(  # the headline and E first: the run's summary block shows the first few
             average_speed_m_s=v_ave,
+            evaluation_index=e_index,
             speed_range_m_s=float(np.ptp(vel[w, 0])),
             lateral_range_m=float(np.ptp(com[w, 1])),
             lateral_max_m=float(lat.max()),
@@ -141,10 +147,6 @@ def trot_metrics(
             steady_window_s=span,
         )
         out.update(gait_metrics(trace, w))
-        if config.speed_m_s > 0:
-            out["evaluation_index"] = evaluation_index(v_ave, float(lat.max()), config.speed_m_s)
-        else:
-            out["evaluation_index"] = nan
     torque = trace["torque_n_m"]
     out["peak_torque_n_m"] = float(np.abs(torque).max()) if len(t) else nan
     out["distance_m"] = float(com[-1, 0] - com[0, 0]) if len(t) else nan
