@@ -59,12 +59,13 @@ BALL_GAP_M = CONTACT_GAP_M
 #: Outcome of a run that neither fell nor diverged.
 SURVIVED_REASON = "trotting at the end"
 #: The trace's arrays, one row per control period: the controller's `TrotTelemetry`
-#: fields (the record hook) and the trunk tilt after the physics step (the physics hook).
+#: fields (the record hook), and after the physics step (the physics hook) the trunk tilt
+#: and the four foot touch sensors [N] (paper leg order: when a swing foot touches down).
 TELEMETRY_KEYS = (
     "time_s", "com_m", "com_velocity_m_s", "angles_rad", "angular_velocity_rad_s",
     "wrench_desired", "wrench_realised", "intervening", "stance", "torque_n_m",
 )  # fmt: skip
-TRACE_KEYS = (*TELEMETRY_KEYS, "tilt_rad")
+TRACE_KEYS = (*TELEMETRY_KEYS, "tilt_rad", "foot_touch_n")
 
 
 @dataclass
@@ -130,10 +131,12 @@ def _tilt(rotation: np.ndarray) -> float:
     return float(np.arccos(np.clip(rotation[2, 2], -1.0, 1.0)))
 
 
-class _TrotRun:
+class TrotRun:
     """One run's world, controller and trace, and the episode's hooks (module docstring)."""
 
-    def __init__(self, config: TrotConfig) -> None:
+    def __init__(
+        self, config: TrotConfig, controller_options: dict[str, Any] | None = None
+    ) -> None:
         self.config = config
         model = self.model = load_model(config)
         data = self.data = mujoco.MjData(model)
@@ -144,7 +147,9 @@ class _TrotRun:
         mujoco.mj_forward(model, data)
         self.reader = StateReader(model)
         ric = RIC_BY_CONTROLLER[config.controller]
-        self.controller = DecouplingTrotController(config.speed_m_s, ric=ric)
+        self.controller = DecouplingTrotController(
+            config.speed_m_s, ric=ric, **(controller_options or {})
+        )
         self.controller.reset(self.reader.read(data), self.reader.home_joint_angles(model))
         self.trunk = self.reader.trunk
         self.z0 = float(data.xpos[self.trunk, 2])
@@ -162,6 +167,8 @@ class _TrotRun:
             self.ball = self.swing.ball
         #: The ball's first contact with the robot [s], and its speed then [m/s] (NaN: none).
         self.impact_time_s = self.impact_speed_m_s = math.nan
+        self.touch = np.array([model.sensor(facts.touch_sensor_name(leg)).adr[0]
+                               for leg in range(4)])  # fmt: skip
         self.rows: dict[str, list] = {k: [] for k in TRACE_KEYS}
         self.torques = np.zeros(len(facts.JOINT_NAMES))
         #: The first outcome a physics step ended in (None: none yet).
@@ -225,6 +232,7 @@ class _TrotRun:
         # The row's tilt as MuJoCo holds it after the step: the tick state's, unless the
         # step reset a bad acceleration (then the reset state's, as the run always had).
         self.rows["tilt_rad"].append(_tilt(self.data.xmat[self.trunk].reshape(3, 3)))
+        self.rows["foot_touch_n"].append(self.data.sensordata[self.touch].copy())
         if self.outcome is None:
             self.outcome = self._outcome()
             self.halted = self.outcome is not None and self.outcome.outcome is Outcome.DIVERGED
@@ -264,15 +272,25 @@ class _TrotRun:
         """Free what the run holds beyond its arrays (nothing here; a camera: vision)."""
 
 
-#: Controller name -> its run, where not `_TrotRun` (`vision` registers
+#: Controller name -> its run, where not `TrotRun` (`vision` registers
 #: ``decoupling-ric-vision``: it subclasses the run, so this module cannot import it).
-RUN_CLASSES: dict[str, type[_TrotRun]] = {}
+RUN_CLASSES: dict[str, type[TrotRun]] = {}
 
 
-def run_trot(config: TrotConfig) -> TrotResult:
-    """Simulate ``config`` to its end (or shortly after a fall). Deterministic per seed."""
+def run_trot(
+    config: TrotConfig,
+    controller_options: dict[str, Any] | None = None,
+    run_class: type[TrotRun] = TrotRun,
+) -> TrotResult:
+    """Simulate ``config`` to its end (or shortly after a fall). Deterministic per seed.
+
+    ``controller_options`` (keywords of `DecouplingTrotController`) and ``run_class`` (a
+    subclass of the run whose hooks add to the world) serve the ablations of
+    scripts/reproduce_paper000.py only; the job and the command never pass them.
+    """
     wall0 = time.perf_counter()
-    run = RUN_CLASSES.get(config.controller, _TrotRun)(config)
+    registered = RUN_CLASSES.get(config.controller)
+    run = registered(config) if registered else run_class(config, controller_options)
     try:
         end = run_episode(
             run,
@@ -286,12 +304,16 @@ def run_trot(config: TrotConfig) -> TrotResult:
     if verdict is None:
         verdict = Verdict(Outcome.SURVIVED, SURVIVED_REASON, config.duration_s)
     trace = run.trace()
+    survived = verdict.outcome is Outcome.SURVIVED
     return TrotResult(
         config=config,
         outcome=str(verdict.outcome),
         reason=verdict.reason,
         outcome_time_s=verdict.time_s,
         trace=trace,
-        metrics={**trot_metrics(trace, config), **run.ball_metrics()},
+        metrics={
+            **trot_metrics(trace, config, None if survived else verdict.time_s),
+            **run.ball_metrics(),
+        },
         wall_time_s=time.perf_counter() - wall0,
     )

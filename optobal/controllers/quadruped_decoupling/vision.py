@@ -49,7 +49,7 @@ from .scenario import (
     TrotConfig,
 )
 from .swing import protocol_streams
-from .trot import RUN_CLASSES, _TrotRun
+from .trot import RUN_CLASSES, TrotRun
 
 #: eq. 12's K_s: the soft contact the ball meets on the trunk box (MuJoCo's default
 #: solref: time constant 0.02 s, damping ratio 1, impedance 0.95), k = m / (0.95 0.02)^2
@@ -88,7 +88,7 @@ class LeaningTrotController(DecouplingTrotController):
             self._land_x[leg] -= self.lean_m
 
 
-class _LeaningRun(_TrotRun):
+class _LeaningRun(TrotRun):
     """A trot with `LeaningTrotController` (the vision run and the calibration)."""
 
     def __init__(self, config: TrotConfig) -> None:
