@@ -25,6 +25,7 @@ from pathlib import Path
 from optobal.errors import OptobalError
 from optobal.experiments.cross_robot.document import FIG, FIGURE, render
 from optobal.experiments.cross_robot.figure import plot_survival
+from optobal.experiments.cross_robot.protocol import REFERENCE_ROBOT
 from optobal.experiments.cross_robot.runs import (
     bisect,
     cross_robots,
@@ -60,9 +61,9 @@ def parse_args(argv=None) -> argparse.Namespace:
 
 
 def _robots(text: str | None) -> list[str]:
-    known = cross_robots()
+    known = sorted(cross_robots(), key=lambda r: (r != REFERENCE_ROBOT, r))
     if text is None:
-        return list(known)
+        return known
     robots = [r.strip() for r in text.split(",")]
     unknown = [r for r in robots if r not in known]
     if unknown:

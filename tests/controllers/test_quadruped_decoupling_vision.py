@@ -28,6 +28,10 @@ def _ball(level: str):
     return ball_for(measure_size(CROSS.robot_xml, CROSS.standing_key), level_severities()[level])
 
 
+#: How far from the bottom of its swing the ball may meet the trotting trunk [s] (above).
+ARRIVAL_TOLERANCE_S = 0.05
+
+
 def _config(controller: str, level: str = "moderate", **over) -> TrotConfig:
     fields = {**CROSS.scenario, **_ball(level).fields(), "seed": 0, "controller": controller}
     fields.update(duration_s=SHORT_DURATION_S, **over)
@@ -49,7 +53,11 @@ def test_swing_release_arrives_at_the_quarter_swing_at_its_speed(blind) -> None:
     drop, rod = m["release_drop_height_m"], blind.config.rod_length_m
     assert m["release_time_s"] - blind.config.onset_s >= MIN_HOLD_S  # held, in view
     arrival = m["release_time_s"] + quarter_swing_s(drop, rod)
-    assert abs(m["impact_time_s"] - arrival) < 0.010
+    # The trunk's arrival is predicted from its mean velocity over a gait period (the
+    # trot's speed swings within a stride): the ball meets it near the bottom of its
+    # swing, not at it. 50 ms from the bottom the ball is ~0.04 rad up its swing (v t / L),
+    # where its speed is within 1 % of sqrt(2 g dh) at these drops: checked next.
+    assert abs(m["impact_time_s"] - arrival) < ARRIVAL_TOLERANCE_S
     assert m["impact_ball_speed_m_s"] == pytest.approx(math.sqrt(2 * GRAVITY_M_S2 * drop), rel=0.03)
     assert math.isnan(m["trigger_time_s"])  # blind: no camera, no trigger
 

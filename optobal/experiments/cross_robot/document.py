@@ -98,11 +98,12 @@ def largest(s: dict) -> list[str]:
             _ratio(r["ratio"]),
         ])  # fmt: skip
         if math.isfinite(r["ratio"]):
-            word = "more" if r["ratio"] > 1 else "less" if r["ratio"] < 1 else "the same"
-            sentences.append(
-                f"- {robot}: seeing the ball, it survives {word} "
-                + (f"({num(r['ratio'], 2)} x blind's)." if word != "the same" else "as blind.")
-            )
+            if r["ratio"] == 1:
+                verdict = "the same severity as blind."
+            else:
+                word = "a larger" if r["ratio"] > 1 else "a smaller"
+                verdict = f"{word} severity than blind ({num(r['ratio'], 2)} x blind's)."
+            sentences.append(f"- {robot}: seeing the ball, it survives {verdict}")
         else:
             sentences.append(f"- {robot}: blind survives no level; vision up to "
                              f"s = {num(big['vision'])}.")  # fmt: skip

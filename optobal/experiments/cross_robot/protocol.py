@@ -37,6 +37,8 @@ from optobal.sim.robot_size import RobotSize, measure_size
 #: The reference robot and its paper scenario: the humanoid standing at `zero` (the
 #: paper's pose for the scheme and fixed gains, sec. V-A) and the paper pendulum preset.
 REFERENCE_STANCE = "zero"
+#: The reference robot's registry name (listed first in the document).
+REFERENCE_ROBOT = "coman"
 _PAPER = PENDULUM_PRESETS["paper"]
 
 

@@ -102,7 +102,8 @@ def run_scenarios(
 ) -> SweepResult:
     """`run_sweep` over robots: prepared per robot, each run by its robot's job."""
     _prepare(scenarios)
-    return run_sweep(scenarios, out, workers=workers, run=run_any, stream=stream)
+    # the bar also when stderr is a log file: the comparison runs for tens of minutes
+    return run_sweep(scenarios, out, workers=workers, run=run_any, stream=stream, progress=True)
 
 
 def level_scenarios(robots: Iterable[str], seeds: int) -> list[dict]:
