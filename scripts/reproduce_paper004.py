@@ -1,11 +1,15 @@
 #!/usr/bin/env python
 """Reproduce paper 004 (biped posture control with optimal force distribution).
 
-Runs quiet standing, the front and back disturbances of the paper's Fig. 7 (an impulse
-and the pendulum ball scaled to body mass), a side push (Fig. 8b) and the controller
-without its foot force layer, then finds the largest survivable ball drop height and
-impulse from the front and the back by bisection (majority of seeds per step), and
-writes docs/results_paper004.md with small figures like Fig. 5-7 in docs/figures/paper004/.
+Runs quiet standing, the front and back pushes of the paper's Fig. 7 and the side push of
+Fig. 8b at the paper's push as we read it (`scenario.PAPER_PUSH_IMPULSE_N_S`: the largest
+push within the paper's +-0.03 m / +-0.04 rad bound), the same pushes 10 % harder, the
+pendulum ball scaled to body mass, and the controller without its foot force layer; then
+bisects the largest push within the bound (and within the bound with the ZMP inside the
+support domain) and the largest survivable ball and push (majority of seeds per step),
+and writes docs/results_paper004.md, with its side-by-side table against the paper
+(`optobal.controllers.biped_force_distribution.paper`) and small figures like Fig. 5-7 in
+docs/figures/paper004/.
 
     python scripts/reproduce_paper004.py [--seeds 3] [--quick]
 
@@ -26,18 +30,23 @@ from pathlib import Path
 
 import mujoco
 
+from optobal.controllers.biped_force_distribution import paper
 from optobal.controllers.biped_force_distribution.figures import plot_stand
 from optobal.controllers.biped_force_distribution.metrics import (
     PAPER_ANGLE_BOUND_RAD,
     PAPER_COM_BOUND_M,
     SETTLE_BAND_M,
 )
-from optobal.controllers.biped_force_distribution.scenario import StandConfig
+from optobal.controllers.biped_force_distribution.params import ForceDistributionParams
+from optobal.controllers.biped_force_distribution.scenario import (
+    PAPER_PUSH_IMPULSE_N_S,
+    PAPER_PUSH_RESOLUTION_N_S,
+    StandConfig,
+)
 from optobal.controllers.biped_force_distribution.stand import StandResult, run_stand
 from optobal.robots import biped_force_distribution as facts
+from optobal.runs import outcome
 from optobal.runs.units import GRAVITY_M_S2
-
-BALL_MASS_KG = facts.DEFAULT_BALL_MASS_KG
 
 REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "results_paper004.md"
@@ -47,45 +56,55 @@ FIG_DIR = REPO / "docs" / "figures" / "paper004"
 PAPER_TIMES_S = {"front": 5.0, "back": 4.0, "side": 4.0}
 #: Where the paper's disturbances came from, as azimuths [deg]: front +x, back -x, side +y.
 AZIMUTH_DEG = {"front": 0.0, "back": 180.0, "side": 90.0}
+#: Which figure of the paper shows each direction.
+PAPER_FIGURE = {"front": "Fig. 7a", "back": "Fig. 7b", "side": "Fig. 8b"}
 #: The bisection's two kinds: the scenario's disturbance and the field it varies.
-KIND_FIELDS = {"ball": ("ball", "drop_height_m"), "impulse": ("push", "push_impulse_n_s")}
-RUN_S = 8.0
-#: Bisection: onset and watch time of each trial [s]; a fall shows within ~1 s of the hit.
+KIND_FIELDS = {"ball": ("ball", "drop_height_m"), "push": ("push", "push_impulse_n_s")}
+#: "Above the limit": the stated push this much harder must break the bound (the peak
+#: errors grow at least in proportion to the push; faster once the soles start to roll).
+ABOVE_FACTOR = 1.1
+#: Bisection: onset and watch time of each trial [s]; the peak errors come ~0.3 s after a
+#: push, and a fall shows within ~1 s of the hit.
 TRIAL_ONSET_S = 0.5
 TRIAL_S = 3.0
 BALL_BRACKET_M = (0.0, 1.0)  # drop height: 0 to the rod length
 BALL_TOL_M = 0.005
 IMPULSE_BRACKET_N_S = (0.0, 20.0)
 IMPULSE_TOL_N_S = 0.05
+Limits = dict[tuple[str, str, str], tuple[float, float, int]]
 
 
 def _progress(text: str) -> None:
     print(text, file=sys.stderr, flush=True)
 
 
-def _fmt(value: float, digits: int = 4) -> str:
+def _fmt(value: float | None, digits: int = 4) -> str:
     return "n/a" if value is None or not math.isfinite(value) else f"{value:.{digits}f}"
 
 
+def _push(direction: str, duration_s: float, impulse_n_s: float, **more) -> StandConfig:
+    onset = min(PAPER_TIMES_S[direction], duration_s / 2)
+    return StandConfig(disturbance="push", azimuth_deg=AZIMUTH_DEG[direction], onset_s=onset,
+                       duration_s=duration_s, push_impulse_n_s=impulse_n_s, **more)  # fmt: skip
+
+
 def run_cases(duration_s: float) -> list[tuple[str, str, StandResult]]:
-    """(name, figure file, result) of each headline run."""
-
-    def at(d: str) -> float:
-        return min(PAPER_TIMES_S[d], duration_s / 2)
-
-    def case(kind: str, d: str, **more) -> StandConfig:
-        return StandConfig(disturbance=kind, azimuth_deg=AZIMUTH_DEG[d], onset_s=at(d),
-                           duration_s=duration_s, **more)  # fmt: skip
-
+    """(name, figure file, result) of each headline run, on the paper's timing."""
+    p, harder = PAPER_PUSH_IMPULSE_N_S, ABOVE_FACTOR * PAPER_PUSH_IMPULSE_N_S
+    front = min(PAPER_TIMES_S["front"], duration_s / 2)
+    ball = {"disturbance": "ball", "duration_s": duration_s}
     cases = [
         ("quiet standing", "quiet.png", StandConfig(duration_s=duration_s)),
-        ("front impulse", "front_impulse.png", case("push", "front")),
-        ("back impulse", "back_impulse.png", case("push", "back")),
-        ("front ball", "front_ball.png", case("ball", "front")),
-        ("back ball", "back_ball.png", case("ball", "back")),
-        ("side impulse", "side_impulse.png", case("push", "side")),
-        ("front impulse, no foot force control", "",
-         case("push", "front", controller="force-distribution-no-admittance")),
+        ("front push", "front_push.png", _push("front", duration_s, p)),
+        ("back push", "back_push.png", _push("back", duration_s, p)),
+        ("side push", "side_push.png", _push("side", duration_s, p)),
+        ("front push, 10 % harder", "", _push("front", duration_s, harder)),
+        ("back push, 10 % harder", "", _push("back", duration_s, harder)),
+        ("front ball", "front_ball.png", StandConfig(**ball, azimuth_deg=0.0, onset_s=front)),
+        ("back ball", "back_ball.png",
+         StandConfig(**ball, azimuth_deg=180.0, onset_s=min(4.0, duration_s / 2))),
+        ("front push, no foot force control", "",
+         _push("front", duration_s, p, controller="force-distribution-no-admittance")),
     ]  # fmt: skip
     out = []
     for name, fig, config in cases:
@@ -104,11 +123,19 @@ def _within_bounds(result: StandResult) -> bool:
     return _survived(result) and result.metrics["within_paper_bounds"] == 1.0
 
 
-#: Criteria of the bisection: standing at the end, or also within the paper's bounds.
-CRITERIA: dict[str, Callable[[StandResult], bool]] = {
-    "survived": _survived,
-    "within the paper's bounds": _within_bounds,
-}
+def _within_bounds_zmp_inside(result: StandResult) -> bool:
+    return _within_bounds(result) and result.metrics["zmp_inside_fraction"] == 1.0
+
+
+#: Criteria of the bisection, and the (kind, direction) pairs each is bisected for.
+CRITERIA: dict[str, tuple[Callable[[StandResult], bool], tuple[tuple[str, str], ...]]] = {
+    "within the bound": (_within_bounds, (("push", "front"), ("push", "back"),
+                                          ("push", "side"), ("ball", "front"), ("ball", "back"))),
+    "within the bound, ZMP inside": (_within_bounds_zmp_inside,
+                                     (("push", "front"), ("push", "back"))),
+    "survived": (_survived, (("push", "front"), ("push", "back"), ("ball", "front"),
+                             ("ball", "back"))),
+}  # fmt: skip
 
 
 def survives(
@@ -152,16 +179,17 @@ def bisect(
     return lo, hi, steps
 
 
-def run_limits(seeds: int, quick: bool) -> dict[tuple[str, str, str], tuple[float, float, int]]:
+def run_limits(seeds: int, quick: bool) -> Limits:
+    """(criterion, direction, kind) -> (passed, failed, steps) of every bisection."""
+    coarse = 8 if quick else 1
+    brackets = {"ball": (BALL_BRACKET_M, BALL_TOL_M * coarse),
+                "push": (IMPULSE_BRACKET_N_S, IMPULSE_TOL_N_S * coarse)}  # fmt: skip
     limits = {}
-    for criterion, passes in CRITERIA.items():
-        for kind, bracket, tol in (
-            ("ball", BALL_BRACKET_M, BALL_TOL_M * (8 if quick else 1)),
-            ("impulse", IMPULSE_BRACKET_N_S, IMPULSE_TOL_N_S * (8 if quick else 1)),
-        ):
-            for direction in ("front", "back"):
-                key = (criterion, direction, kind)
-                limits[key] = _limit(direction, kind, bracket, tol, seeds, passes)
+    for criterion, (passes, pairs) in CRITERIA.items():
+        for kind, direction in pairs:
+            bracket, tol = brackets[kind]
+            limits[criterion, direction, kind] = _limit(direction, kind, bracket, tol, seeds,
+                                                        passes)  # fmt: skip
     return limits
 
 
@@ -174,7 +202,6 @@ def _limit(
     passes: Callable[[StandResult], bool],
 ) -> tuple[float, float, int]:
     """One bisection: the largest ``kind`` magnitude from ``direction`` that passes."""
-
     disturbance, field = KIND_FIELDS[kind]
 
     def make(value: float, seed: int) -> StandConfig:
@@ -189,69 +216,138 @@ def _limit(
     return lo, hi, steps
 
 
-ROW_METRICS = (
-    ("com_error_max_x_m", 4), ("com_error_max_y_m", 4), ("com_error_max_z_m", 4),
-    ("roll_error_max_rad", 4), ("pitch_error_max_rad", 4), ("yaw_error_max_rad", 4),
-    ("zmp_inside_fraction", 3), ("zmp_peak_x_m", 3), ("zmp_peak_y_m", 3),
-    ("zmp_command_saturated_fraction", 3), ("delivered_impulse_n_s", 2), ("settling_time_s", 2),
-)  # fmt: skip
-
-
-def write_doc(
-    cases: list[tuple[str, str, StandResult]],
-    limits: dict[tuple[str, str, str], tuple[float, float, int]],
-    seeds: int,
-    fig_dir: Path,
-    doc: Path,
-) -> str:
-    by = {name: r for name, _, r in cases}
+def paper_rows(by: dict[str, StandResult]) -> list[paper.PaperRow]:
+    """The side-by-side rows: quiet standing, then each direction at the stated push."""
     quiet = by["quiet standing"].metrics
-    front, back = by["front impulse"].metrics, by["back impulse"].metrics
-    fball, bball = by["front ball"].metrics, by["back ball"].metrics
-    bare = by["front impulse, no foot force control"].metrics
-    rel = Path("figures") / fig_dir.name
-    survived = [v[0] for k, v in limits.items() if k[0] == "survived" and k[2] == "impulse"]
-    within = [v[0] for k, v in limits.items() if k[0] != "survived" and k[2] == "impulse"]
-    imp_lim = max(min(survived, default=math.nan), 1e-9)
-    bounds_lim = max(min(within, default=math.nan), 1e-9)
-    outside = [name for name, _, r in cases if r.metrics["zmp_inside_fraction"] < 1.0]
-    max_sat = max(r.metrics["zmp_command_saturated_fraction"] for _, _, r in cases)
-    duration = by["quiet standing"].config.duration_s
-    ball_v = by["front ball"].config.impact_speed_m_s
-    lines = [
+    rows = [*paper.bound_rows("quiet standing (Fig. 5)", quiet),
+            paper.zmp_row("quiet standing (Fig. 5)", quiet)]  # fmt: skip
+    for direction in ("front", "back", "side"):
+        r = by[f"{direction} push"]
+        run = f"{direction} push ({PAPER_FIGURE[direction]})"
+        rows += [*paper.bound_rows(run, r.metrics), paper.zmp_row(run, r.metrics)]
+        if direction != "side":  # Fig. 8b is a snapshot: no trace to recover in
+            rows.append(paper.recovery_row(run, r.metrics, r.config.duration_s - r.config.onset_s))
+    return rows
+
+
+def _limit_of(limits: Limits, criterion: str, kind: str, directions=("front", "back")):
+    """(passed, failed) of the weakest of ``directions`` for one criterion and kind."""
+    found = [limits[criterion, d, kind] for d in directions if (criterion, d, kind) in limits]
+    if not found:
+        return math.nan, math.nan
+    return min(v[0] for v in found), min(v[1] for v in found)
+
+
+def header_lines(by: dict[str, StandResult]) -> list[str]:
+    ball = by["front ball"].config
+    push = by["front push"].config
+    onsets = ", ".join(f"{d} {by[f'{d} push'].config.onset_s:g} s" for d in PAPER_TIMES_S)
+    return [
         "# Paper 004 reproduced: biped posture control with optimal force distribution",
         "",
         "Fujimoto and Kawamura, AMC 1998 (`shared/seeds/004_*.txt`). Robot "
         "`scenes/biped_force_distribution/`, controller "
         "`optobal/controllers/biped_force_distribution/controller.py` (notes: "
         "`docs/controllers/biped_force_distribution.md`), scenario "
-        "`optobal/controllers/biped_force_distribution/scenario.py`. Written by "
-        "`python scripts/reproduce_paper004.py` (MuJoCo "
+        "`optobal/controllers/biped_force_distribution/scenario.py`, the paper's statements "
+        "and their tolerances `optobal/controllers/biped_force_distribution/paper.py`. "
+        "Written by `python scripts/reproduce_paper004.py` (MuJoCo "
         f"{mujoco.__version__}, Python {platform.python_version()}); each run also "
-        "`run_experiment.py stand --disturbance push|ball --azimuth DEG ...`.",
+        "`run_experiment stand --disturbance push|ball --azimuth DEG ...`.",
         "",
-        f"All runs: {duration:g} s from the `home` keyframe with seeded joint noise "
-        "(seed 0, 2 mrad std on the leg joints), 1 kHz control. Impulses: "
-        "2.5 N s (25 N for 0.1 s); the ball: the humanoid's 6 kg for 31.2 kg scaled to "
-        f"body mass ({BALL_MASS_KG:.3f} kg), 0.1 m radius, 1.0 m rod, the humanoid's "
-        f'"low" level (dh = 0.05 m, {ball_v:.2f} m/s). Both strike the trunk at the CoM '
-        "height. Front and back onsets as in the paper's Fig. 7 (5.0 s and 4.0 s).",
+        f"All runs: {push.duration_s:g} s from the `home` keyframe with seeded joint noise "
+        f"(seed {push.seed}, {push.joint_noise_rad * 1000:g} mrad std on the leg joints), "
+        f"1 kHz control. Pushes: {push.push_impulse_n_s:g} N s "
+        f"({push.push_force_profile_n:g} N for {push.push_duration_s:g} s) at the onsets of "
+        f"the paper's Fig. 7 ({onsets}); the ball: the humanoid's 6 kg for 31.2 kg scaled "
+        f"to body mass ({ball.ball_mass_kg:.3f} kg), {ball.ball_radius_m:g} m radius, "
+        f'{ball.rod_length_m:g} m rod, the humanoid\'s "low" level (dh = '
+        f"{ball.drop_height_m:g} m, {ball.impact_speed_m_s:.2f} m/s). Both strike the "
+        "trunk at the CoM height.",
         "",
+    ]
+
+
+def push_lines(by: dict[str, StandResult], limits: Limits) -> list[str]:
+    """The disturbance, sized from the paper, and whether the stated push is the limit."""
+    p = PAPER_PUSH_IMPULSE_N_S
+    lo, hi = _limit_of(limits, "within the bound", "push")
+    ok = paper.at_limit(p, lo, hi, PAPER_PUSH_RESOLUTION_N_S)
+    harder = [by[f"{d} push, 10 % harder"] for d in ("front", "back")]
+    broken = [not paper.bound_rows("", r.metrics)[0].reproduced
+              or not paper.bound_rows("", r.metrics)[1].reproduced for r in harder]  # fmt: skip
+    cells = "; ".join(
+        f"{d}: CoM {_fmt(r.metrics['com_error_max_m'])} m, angles "
+        f"{_fmt(r.metrics['angle_error_max_rad'])} rad, {r.outcome}"
+        for d, r in zip(("front", "back"), harder, strict=True)
+    )
+    return [
+        "## The disturbance, sized from the paper",
+        "",
+        'The paper gives no size for its disturbances (sec. 4: "imposed on the front of the '
+        'robot at t = 5.0 [sec] in Fig. 7 (a) and on the back at t = 4.0 [sec]"; Fig. 8 '
+        "snapshots, also from the side); it states what they did: the CoM stayed within "
+        f"+-{PAPER_COM_BOUND_M:g} m and the body angles within +-{PAPER_ANGLE_BOUND_RAD:g} "
+        "rad. We read the disturbance as the largest push those bounds allow, a "
+        f"{by['front push'].config.push_duration_s:g} s shove at the CoM height from the "
+        "front and from the back, so that the bound is tested at its limit "
+        f"(`PAPER_PUSH_IMPULSE_N_S`, rounded down to {PAPER_PUSH_RESOLUTION_N_S:g} N s).",
+        "",
+        f"- Stated push: **{p:g} N s** ({p / facts.TOTAL_MASS_KG:.3f} m/s of CoM speed). "
+        f"Bisected here, the largest push within the bound from the front and the back is "
+        f"{lo:.3f} N s (the first one beyond it {hi:.3f} N s): the stated push "
+        + (
+            "**is that limit**."
+            if ok
+            else "**is no longer that limit**: update `PAPER_PUSH_IMPULSE_N_S`."
+        ),
+        f"- {ABOVE_FACTOR:g} x the stated push ({ABOVE_FACTOR * p:.2f} N s) "
+        + (
+            "breaks the bound from both directions"
+            if all(broken)
+            else "does not break the bound from every direction"
+        )
+        + f" ({cells}).",
+        "",
+    ]
+
+
+def table_lines(rows: list[paper.PaperRow]) -> list[str]:
+    lines = [
         "## Ours against the paper",
         "",
-        "The paper states one result for its experiments (sec. 4): the CoM stays within "
-        f"+-{PAPER_COM_BOUND_M} m and the body angles within +-{PAPER_ANGLE_BOUND_RAD} rad "
-        "of their references, and the measured ZMP stays inside the support domain "
-        "(x +-0.09 m, y +-0.155 m in double support). Peak |error| over the whole run:",
+        "Each of the paper's statements (sec. 4) on each run; the verdict is computed "
+        "against the stated tolerance. Peak |error| over the whole run.",
+        "",
+        "| run | quantity | paper | ours | tolerance | reproduced |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        verdict = "yes" if row.reproduced else "**no**"
+        lines.append(f"| {row.run} | {row.quantity} | {row.paper} | {_fmt(row.ours)} {row.unit} "
+                     f"| {row.tolerance} | {verdict} |")  # fmt: skip
+    done = sum(r.reproduced for r in rows)
+    lines += ["", f"{done} of {len(rows)} statements reproduced.", ""]
+    return lines
+
+
+ROW_METRICS = (
+    ("com_error_max_x_m", 4), ("com_error_max_y_m", 4), ("com_error_max_z_m", 4),
+    ("roll_error_max_rad", 4), ("pitch_error_max_rad", 4), ("yaw_error_max_rad", 4),
+    ("zmp_inside_fraction", 3), ("zmp_peak_x_m", 3), ("zmp_peak_y_m", 3),
+    ("zmp_command_saturated_fraction", 3), ("peak_foot_tilt_rad", 4),
+    ("delivered_impulse_n_s", 2), ("settling_time_s", 2),
+)  # fmt: skip
+
+
+def runs_lines(cases: list[tuple[str, str, StandResult]], fig_dir: Path) -> list[str]:
+    lines = [
+        "## Every run",
         "",
         "| run | outcome | CoM x [m] | CoM y [m] | CoM z [m] | roll [rad] | pitch [rad] | "
         "yaw [rad] | ZMP inside | ZMP peak x [m] | ZMP peak y [m] | ZMP cmd at limit | "
-        "impulse [N s] | settling [s] |",
+        "sole tilt [rad] | impulse [N s] | settling [s] |",
         "|---|---|" + "---|" * len(ROW_METRICS),
-        f"| paper (all runs) | stands | <= {PAPER_COM_BOUND_M} | <= {PAPER_COM_BOUND_M} | "
-        f"<= {PAPER_COM_BOUND_M} | <= {PAPER_ANGLE_BOUND_RAD} | <= {PAPER_ANGLE_BOUND_RAD} | "
-        f"<= {PAPER_ANGLE_BOUND_RAD} | always | < 0.09 | < 0.155 | n/a | not given | "
-        "not given |",
     ]
     for name, _, r in cases:
         cells = [_fmt(r.metrics.get(k, math.nan), d) for k, d in ROW_METRICS]
@@ -260,7 +356,8 @@ def write_doc(
         "",
         f"Settling: the horizontal CoM error back within {SETTLE_BAND_M * 1000:g} mm (a tenth "
         "of the paper's bound) for good; n/a: not within the run. ZMP cmd at limit: the "
-        "fraction of time eq. 44-45 clipped the commanded ZMP.",
+        "fraction of time eq. 44-45 clipped the commanded ZMP. Sole tilt: the larger sole's "
+        "peak tilt from horizontal.",
         "",
         "## Figures (like the paper's Fig. 5-7)",
         "",
@@ -270,94 +367,166 @@ def write_doc(
         "the disturbance's onset.",
         "",
     ]
+    rel = Path("figures") / fig_dir.name
     for name, fig, _ in cases:
         if fig:
             lines += [f"**{name}**", "", f"![{name}]({rel / fig})", ""]
-    lines += [
-        "## Largest survivable disturbance (cross-robot comparison)",
+    return lines
+
+
+def limit_lines(limits: Limits, seeds: int) -> list[str]:
+    lines = [
+        "## Largest disturbances (bisected)",
         "",
         f"Bisection on the magnitude, each step decided by the majority of {seeds} seeds "
         f"(joint noise), onset {TRIAL_ONSET_S:g} s, watched {TRIAL_S - TRIAL_ONSET_S:g} s "
-        "after it; fall thresholds of `optobal.runs.outcome` (trunk drop 0.15 m, "
-        "trunk tilt 0.5 rad, sole tilt 0.25 rad).",
+        "after it; fall thresholds of `optobal.runs.outcome` (trunk drop "
+        f"{outcome.FALL_PELVIS_DROP_M:g} m, trunk tilt {outcome.FALL_TORSO_TILT_RAD:g} rad, "
+        f'sole tilt {outcome.FALL_FOOT_TILT_RAD:g} rad). "ZMP inside": also the measured '
+        "ZMP inside the support domain at every sample (the paper's Fig. 6-7).",
         "",
         "| criterion | from | kind | passed | failed | bisection steps | as speed / impulse |",
         "|---|---|---|---|---|---|---|",
     ]
+    ball_kg = StandConfig().ball_mass_kg
     for (criterion, direction, kind), (lo, hi, steps) in limits.items():
         if kind == "ball":
             speed = math.sqrt(2 * GRAVITY_M_S2 * lo)
-            extra = f"{speed:.2f} m/s, ball momentum {BALL_MASS_KG * speed:.2f} N s"
+            extra = f"{speed:.2f} m/s, ball momentum {ball_kg * speed:.2f} N s"
             unit = "m drop"
         else:
             extra = f"{lo / facts.TOTAL_MASS_KG:.3f} m/s CoM speed change"
             unit = "N s"
         hi_txt = "none up to the bracket" if math.isinf(hi) else f"{hi:.3f} {unit}"
-        lines.append(
-            f"| {criterion} | {direction} | {kind} | {lo:.3f} {unit} | {hi_txt} | {steps} "
-            f"| {extra} |"
-        )
-    lines += [
-        "",
+        lines.append(f"| {criterion} | {direction} | {kind} | {lo:.3f} {unit} | {hi_txt} "
+                     f"| {steps} | {extra} |")  # fmt: skip
+    return [*lines, ""]
+
+
+def _than(a: float, b: float, more: str, less: str) -> str:
+    return more if a > b else less
+
+
+def difference_lines(by: dict[str, StandResult], limits: Limits) -> list[str]:
+    quiet = by["quiet standing"].metrics
+    front, back, side = (by[f"{d} push"].metrics for d in ("front", "back", "side"))
+    fball, bball, bare = (by[n].metrics for n in ("front ball", "back ball",
+                                                  "front push, no foot force control"))  # fmt: skip
+    bound_lo, _ = _limit_of(limits, "within the bound", "push")
+    zmp_lo, _ = _limit_of(limits, "within the bound, ZMP inside", "push")
+    side_lo, _ = _limit_of(limits, "within the bound", "push", ("side",))
+    half_length = 0.5 * facts.SOLE_LENGTH_M
+    worst = max((front, back), key=lambda m: m["angle_error_max_rad"] / PAPER_ANGLE_BOUND_RAD)
+    angle_binds = (worst["angle_error_max_rad"] / PAPER_ANGLE_BOUND_RAD
+                   > worst["com_error_max_m"] / PAPER_COM_BOUND_M)  # fmt: skip
+    outside = [name for name, r in by.items() if r.metrics["zmp_inside_fraction"] < 1.0]
+    sat = max(r.metrics["zmp_command_saturated_fraction"] for r in by.values())
+    p = ForceDistributionParams()
+    recoveries = [(d, by[f"{d} push"]) for d in ("front", "back")]
+    settle = "; ".join(
+        f"{d}: {_fmt(r.metrics['settling_time_s'], 2)} s of the "
+        f"{r.config.duration_s - r.config.onset_s:g} s left"
+        for d, r in recoveries
+    )
+    return [
         "## Differences from the paper, explained",
         "",
-        f"- **Quiet standing is far quieter than the paper's** (CoM "
+        f"- **Quiet standing is far quieter than the paper's bound** (CoM "
         f"{_fmt(quiet['com_error_max_m'])} m, angles {_fmt(quiet['angle_error_max_rad'])} rad "
-        "peak, from the seeded start error alone; the paper states only the +-0.03 m / "
-        "+-0.04 rad bound for its Fig. 5, whose axes span +-0.05 m and +-0.1 rad). Simulation "
-        "has no sensor noise, gyro drift, gear backlash or floor unevenness, and the F/T "
-        "sensors read the exact contact wrench: nothing excites the loops.",
-        f"- **The front and back impulses stay within the paper's bounds** (CoM "
-        f"{_fmt(front['com_error_max_x_m'])} / {_fmt(back['com_error_max_x_m'])} m, pitch "
-        f"{_fmt(front['pitch_error_max_rad'])} / {_fmt(back['pitch_error_max_rad'])} rad). "
-        "The paper does not say how large its disturbances were (Fig. 8 suggests a hand "
-        f"push), so the magnitude is ours: 2.5 N s, {100 * 2.5 / imp_lim:.0f} % of the "
-        f"largest survivable impulse found below ({imp_lim:.2f} N s) and "
-        f"{100 * 2.5 / bounds_lim:.0f} % of the largest one that stays within the paper's "
-        f"bounds ({bounds_lim:.2f} N s). The CoM comes back slowly (Table 1's K11 = 1 1/s^2, "
-        "K12 = 2 1/s make a critically damped 1 rad/s loop), as in the paper's Fig. 7 where "
-        "the CoM returns over seconds.",
-        f"- **The body angles move more than the CoM** (pitch / CoM x = "
-        f"{_fmt(front['pitch_error_max_rad'] / max(front['com_error_max_x_m'], 1e-9), 1)} "
-        "rad/m for the front impulse; the paper's bounds have 0.04 / 0.03 = 1.3): the push "
-        "lands at the CoM height, low on the trunk, and the trunk turns about the hips "
-        "against the joint servo before the attitude terms (eq. 41-42) act through the small "
-        "df forces. Our trunk inertia and servo are reconstructions, so this ratio is ours.",
-        f"- **The scaled ball is harder than the impulse**: at the humanoid's lowest level it "
-        f"hands over {_fmt(fball['delivered_impulse_n_s'], 2)} N s (front) / "
-        f"{_fmt(bball['delivered_impulse_n_s'], 2)} N s (back) within milliseconds, nearly "
-        f"all of its momentum ({BALL_MASS_KG * ball_v:.2f} N s: the stiff contact is almost "
-        f"inelastic); the CoM error reaches {_fmt(fball['com_error_max_x_m'])} / "
-        f"{_fmt(bball['com_error_max_x_m'])} m and the measured ZMP "
-        f"{_fmt(fball['zmp_peak_x_m'], 3)} / {_fmt(bball['zmp_peak_x_m'], 3)} m of the 0.09 m "
-        "half-length. The paper has no pendulum; these rows are for the cross-robot "
-        "comparison.",
-        "- **The measured ZMP leaves the support domain for a moment** in "
-        + (", ".join(outside) if outside else "none of the runs")
-        + ": the ankle F/T reading is turned into the sole wrench quasi-statically (the "
-        "foot's own acceleration is neglected), so in the first milliseconds of a hit the "
-        "estimate overshoots the sole edge, which the true centre of pressure cannot. The "
-        "paper's Fig. 6-7 (filtered real sensors, gentler pushes) stay inside.",
-        f"- **The foot force layer trades CoM excursion for ZMP margin**: without it the "
-        f"front impulse gives CoM {_fmt(bare['com_error_max_x_m'])} m and ZMP peak "
-        f"{_fmt(bare['zmp_peak_x_m'], 3)} m, with it {_fmt(front['com_error_max_x_m'])} m "
-        f"and {_fmt(front['zmp_peak_x_m'], 3)} m: the admittance lets the feet follow the "
-        "distributed wrench, which keeps the measured ZMP near the commanded one (the "
-        "paper's point) while the stiff bare servo resists the push harder. The paper's "
-        "case for robust force control is unknown terrain, which these runs do not include.",
-        f"- **The commanded ZMP {'reaches' if max_sat > 0 else 'never reaches'} the eq. 44-45 "
-        f"limits** ({max_sat * 100:.1f} % of the time at most in these runs; limits 0.071 m "
-        "and 0.148 m): Table 1's soft CoM gains ask "
-        "for small ZMP shifts; the measured ZMP goes further than the command because in the "
-        "first instants of a hit the joint servo, not the force distribution, decides the "
-        "foot wrench.",
+        f"peak, {100 * quiet['com_error_max_m'] / PAPER_COM_BOUND_M:.0f} % and "
+        f"{100 * quiet['angle_error_max_rad'] / PAPER_ANGLE_BOUND_RAD:.0f} % of it, from the "
+        "seeded start error alone). Simulation has no sensor noise, gyro drift, gear backlash "
+        "or floor unevenness, and the F/T sensors read the exact contact wrench.",
+        f"- **What ends the bound is the "
+        f"{'body angle' if angle_binds else 'CoM'}**: at the stated push the pitch error is "
+        f"{100 * worst['angle_error_max_rad'] / PAPER_ANGLE_BOUND_RAD:.0f} % of its bound, "
+        f"the CoM error {100 * worst['com_error_max_m'] / PAPER_COM_BOUND_M:.0f} % of its "
+        f"(pitch / CoM x = {_fmt(front['pitch_error_max_rad'] / front['com_error_max_x_m'], 2)}"
+        f" rad/m from the front; the bounds' ratio is "
+        f"{PAPER_ANGLE_BOUND_RAD / PAPER_COM_BOUND_M:.2f}). The measured ZMP then reaches "
+        f"{_fmt(front['zmp_peak_x_m'], 3)} / {_fmt(back['zmp_peak_x_m'], 3)} m (front / "
+        f"back) of the sole's {half_length:g} m half-length, and the ZMP stays inside the "
+        f"support domain only up to {zmp_lo:.3f} N s, "
+        f"{100 * zmp_lo / bound_lo:.0f} % of the bound's limit: "
+        + (
+            "in this model the paper's two statements (bound, ZMP inside) do not both hold at "
+            "the largest push within the bound."
+            if zmp_lo < bound_lo
+            else "both statements hold up to the bound's limit."
+        ),
+        f"- **From the side the bound {'holds' if side['within_paper_bounds'] else 'breaks'} "
+        f"at the stated push** (CoM {_fmt(side['com_error_max_m'])} m, angles "
+        f"{_fmt(side['angle_error_max_rad'])} rad; the side's own limit is {side_lo:.3f} N s). "
+        f"The soles tilt up to {_fmt(side['peak_foot_tilt_rad'])} rad (front push "
+        f"{_fmt(front['peak_foot_tilt_rad'])} rad) although the lateral ZMP peaks at "
+        f"{_fmt(side['zmp_peak_y_m'], 3)} m of the domain's "
+        f"{by['side push'].support_domain_m[1, 1]:.3f} m half-width: the soles roll long before "
+        "the two feet's ZMP nears the domain's edge. Each sole is "
+        f"{facts.SOLE_WIDTH_M:g} m wide; we have not measured each foot's own CoP, which the "
+        "closed-form eq. 51 does not bound (the QP of the paper's ref. [1] does). The paper "
+        "shows the side push in a snapshot only (Fig. 8b).",
+        f"- **The CoM recovers slowly** ({settle} to come back within "
+        f"{SETTLE_BAND_M * 1000:g} mm): Table 1's K11 = {p.k11:g} 1/s^2, K12 = {p.k12:g} 1/s "
+        "make a critically damped loop of its square root; the table above judges the "
+        "recovery against that designed loop over the time the paper's window leaves.",
+        "- **The scaled ball is "
+        f"{_than(fball['com_error_max_m'], front['com_error_max_m'], 'harder', 'gentler')} "
+        "than the stated push**: at the humanoid's lowest level it hands over "
+        f"{_fmt(fball['delivered_impulse_n_s'], 2)} N s (front) / "
+        f"{_fmt(bball['delivered_impulse_n_s'], 2)} N s (back) within milliseconds; the CoM "
+        f"error reaches {_fmt(fball['com_error_max_m'])} / {_fmt(bball['com_error_max_m'])} "
+        f"m against {_fmt(front['com_error_max_m'])} / {_fmt(back['com_error_max_m'])} m. "
+        "The paper has no pendulum; these rows are for the cross-robot comparison.",
+        "- **Runs with the measured ZMP outside the support domain at some sample**: "
+        + (", ".join(outside) if outside else "none")
+        + ". The ankle F/T reading is turned into the sole wrench quasi-statically (the "
+        "foot's own acceleration is neglected), so while a sole starts to roll about its edge "
+        "the estimate passes that edge, which the true centre of pressure cannot.",
+        f"- **The foot force layer**: without it the front push gives CoM "
+        f"{_fmt(bare['com_error_max_m'])} m, angles {_fmt(bare['angle_error_max_rad'])} rad, "
+        f"the ZMP inside {_fmt(bare['zmp_inside_fraction'], 3)} of the time and the soles "
+        f"tilted up to {_fmt(bare['peak_foot_tilt_rad'])} rad; with it "
+        f"{_fmt(front['com_error_max_m'])} m, {_fmt(front['angle_error_max_rad'])} rad, "
+        f"{_fmt(front['zmp_inside_fraction'], 3)} and {_fmt(front['peak_foot_tilt_rad'])} rad: "
+        f"a {_than(front['com_error_max_m'], bare['com_error_max_m'], 'larger', 'smaller')} "
+        "CoM excursion, "
+        f"{_than(front['angle_error_max_rad'], bare['angle_error_max_rad'], 'larger', 'smaller')}"
+        " body angles, and the bound "
+        + (
+            "kept by both"
+            if bare["within_paper_bounds"] and front["within_paper_bounds"]
+            else "kept with it only"
+            if front["within_paper_bounds"]
+            else "kept without it only"
+            if bare["within_paper_bounds"]
+            else "kept by neither"
+        )
+        + ". The paper's case for robust force control is unknown terrain, which these runs "
+        "do not include.",
+        f"- **The commanded ZMP {'reaches' if sat > 0 else 'never reaches'} the eq. 44-45 "
+        f"limits** ({sat * 100:.1f} % of the time at most in these runs; limits "
+        f"{p.zmp_x_limits_m[1]:g} m and {p.zmp_y_limits_m[1]:g} m).",
         "- **The robot is a reconstruction** (README of the scene): only the total mass "
         "(Table 1), the height, the foot length and the support bounds are from the paper; "
         "segment masses, inertias, torque limits and the servo stand in for the paper's "
         "H-infinity joint servo and Newton-method workspace controller.",
         "",
     ]
-    text = "\n".join(lines)
+
+
+def write_doc(
+    cases: list[tuple[str, str, StandResult]],
+    limits: Limits,
+    seeds: int,
+    fig_dir: Path,
+    doc: Path,
+) -> str:
+    by = {name: r for name, _, r in cases}
+    text = "\n".join([
+        *header_lines(by), *push_lines(by, limits), *table_lines(paper_rows(by)),
+        *runs_lines(cases, fig_dir), *limit_lines(limits, seeds),
+        *difference_lines(by, limits),
+    ])  # fmt: skip
     doc.write_text(text)
     return text
 
@@ -377,12 +546,13 @@ def main(argv: list[str] | None = None) -> int:
     fig_dir = doc.parent / "figures" / "paper004"
     fig_dir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    cases = run_cases(2.0 if args.quick else RUN_S)
+    cases = run_cases(2.0 if args.quick else paper.PAPER_WINDOW_S)
     for _, fig, result in cases:
         if fig:
             plot_stand(result, fig_dir / fig)
-    limits = run_limits(1 if args.quick else args.seeds, args.quick)
-    write_doc(cases, limits, args.seeds, fig_dir, doc)
+    seeds = 1 if args.quick else args.seeds
+    limits = run_limits(seeds, args.quick)
+    write_doc(cases, limits, seeds, fig_dir, doc)
     _progress(f"wrote {doc} and {fig_dir} in {time.perf_counter() - t0:.0f} s")
     return 0
 

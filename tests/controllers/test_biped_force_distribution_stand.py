@@ -10,11 +10,18 @@ import numpy as np
 import pytest
 
 from optobal.cli import build_parser, main
-from optobal.controllers.biped_force_distribution import command, metrics, params, stand, world
+from optobal.controllers.biped_force_distribution import (
+    command,
+    metrics,
+    paper,
+    params,
+    stand,
+    world,
+)
 from optobal.controllers.biped_force_distribution.controller import CONTROLLERS
 from optobal.controllers.biped_force_distribution.scenario import (
     DEFAULT_DROP_HEIGHT_M,
-    DEFAULT_IMPULSE_N_S,
+    PAPER_PUSH_IMPULSE_N_S,
     StandConfig,
 )
 from optobal.controllers.biped_force_distribution.stand import StandResult, run_job, run_stand
@@ -29,10 +36,25 @@ SUMMARY_KEYS = {
 }  # fmt: skip
 
 
+#: A push at 0.5 s, watched 1.5 s: the peak errors come ~0.3 s after the push.
+PUSH_ONSET_S, PUSH_RUN_S = 0.5, 2.0
+
+
+def _push(azimuth_deg: float, impulse_n_s: float) -> StandResult:
+    return run_stand(StandConfig(disturbance="push", azimuth_deg=azimuth_deg,
+                                 push_impulse_n_s=impulse_n_s, onset_s=PUSH_ONSET_S,
+                                 duration_s=PUSH_RUN_S))  # fmt: skip
+
+
 @pytest.fixture(scope="module")
 def front_push() -> StandResult:
-    """The default push (2.5 N s) from the front at 0.5 s, watched for 2 s."""
-    return run_stand(StandConfig(disturbance="push", onset_s=0.5, duration_s=2.0))
+    """The paper's push as we read it (the default) from the front."""
+    return run_stand(StandConfig(disturbance="push", onset_s=PUSH_ONSET_S, duration_s=PUSH_RUN_S))
+
+
+@pytest.fixture(scope="module")
+def back_push() -> StandResult:
+    return _push(180.0, PAPER_PUSH_IMPULSE_N_S)
 
 
 def _short(seed: int) -> StandResult:
@@ -102,12 +124,13 @@ def test_non_positive_distribution_weights_are_rejected_by_name():
 def test_defaults_resolve_per_kind_and_the_hash_is_the_jobs_hash():
     push = StandConfig(disturbance="push")
     ball = StandConfig(disturbance="ball")
-    assert push.push_impulse_n_s == DEFAULT_IMPULSE_N_S and push.push_force_n is None
+    assert push.push_impulse_n_s == PAPER_PUSH_IMPULSE_N_S and push.push_force_n is None
     assert ball.drop_height_m == DEFAULT_DROP_HEIGHT_M and ball.push_impulse_n_s is None
     assert StandConfig().disturbance == "none"
     assert push.hash() == scenario_hash(push.to_dict())
     assert push.hash() != ball.hash()
-    assert StandConfig(disturbance="push", push_impulse_n_s=2.5).hash() == push.hash()
+    same = StandConfig(disturbance="push", push_impulse_n_s=PAPER_PUSH_IMPULSE_N_S)
+    assert same.hash() == push.hash()
     assert StandConfig(duration_s=2).to_dict()["duration_s"] == 2.0  # a float, same hash
 
 
@@ -184,26 +207,79 @@ def test_same_seed_gives_an_identical_run_and_another_seed_a_different_start():
     assert not np.array_equal(a.trace["com_error_m"], c.trace["com_error_m"])
 
 
-def test_a_front_push_of_the_default_size_is_survived_within_the_papers_bounds(front_push):
-    m = front_push.metrics
-    assert front_push.outcome == "survived"
-    assert m["delivered_impulse_n_s"] == pytest.approx(DEFAULT_IMPULSE_N_S)
-    assert 0.003 < m["com_error_max_x_m"] < metrics.PAPER_COM_BOUND_M  # felt, and bounded
-    assert m["angle_error_max_rad"] < metrics.PAPER_ANGLE_BOUND_RAD
-    assert m["zmp_inside_fraction"] == 1.0
-    # pushed from the front, the CoM goes back (-x) before it comes back
-    assert front_push.trace["com_error_m"][:, 0].min() < -0.003
+def _within_bound(result: StandResult) -> bool:
+    m = result.metrics
+    return (m["com_error_max_m"] <= metrics.PAPER_COM_BOUND_M
+            and m["angle_error_max_rad"] <= metrics.PAPER_ANGLE_BOUND_RAD)  # fmt: skip
+
+
+def test_the_bound_holds_at_the_papers_push_from_the_front_and_the_back(front_push, back_push):
+    """Paper sec. 4: CoM within +-0.03 m, body angles within +-0.04 rad, under the front
+    (Fig. 7a) and back (Fig. 7b) disturbances; the push is the default, delivered whole."""
+    for result in (front_push, back_push):
+        assert result.outcome == "survived"
+        assert result.metrics["delivered_impulse_n_s"] == pytest.approx(PAPER_PUSH_IMPULSE_N_S)
+        assert _within_bound(result)
+    # pushed from the front the CoM goes back (-x) first, from the back forward (+x)
+    peak_x = front_push.metrics["com_error_max_x_m"]
+    assert front_push.trace["com_error_m"][:, 0].min() == pytest.approx(-peak_x)
+    assert back_push.trace["com_error_m"][:, 0].max() == back_push.metrics["com_error_max_x_m"]
+
+
+@pytest.mark.parametrize("azimuth_deg", [0.0, 180.0])
+def test_ten_percent_above_the_papers_push_the_bound_is_exceeded(azimuth_deg):
+    """The stated push is the bound's limit, not a fraction of it: the peak errors grow
+    with the push, so 10 % more breaks the bound (the robot still stands)."""
+    result = _push(azimuth_deg, 1.1 * PAPER_PUSH_IMPULSE_N_S)
+    assert result.outcome == "survived"
+    assert not _within_bound(result)
+
+
+def test_below_the_sole_edge_the_peak_errors_grow_in_proportion_to_the_push(back_push):
+    """A linear closed loop while the ZMP stays on the soles: half the push, half the peak
+    CoM and body-angle errors; at the paper's push, no less than twice the half push's."""
+    quarter, half = (_push(180.0, f * PAPER_PUSH_IMPULSE_N_S) for f in (0.25, 0.5))
+    for result in (quarter, half):
+        assert result.metrics["zmp_inside_fraction"] == 1.0
+    for key in ("com_error_max_x_m", "pitch_error_max_rad"):
+        assert half.metrics[key] == pytest.approx(2.0 * quarter.metrics[key], rel=0.05)
+        assert back_push.metrics[key] >= 2.0 * half.metrics[key] * 0.98  # no less than linear
+
+
+def test_the_com_recovers_at_least_as_fast_as_the_papers_designed_loop():
+    """Fig. 7: "The COMs recovered". The reduced model (eq. 28) under eq. 38 with Table 1's
+    K11 = 1, K12 = 2 keeps T e^(1-T) of its peak after T; the back push of Fig. 7b at 4 s
+    leaves 4 s of the paper's 8 s window."""
+    config = StandConfig(disturbance="push", azimuth_deg=180.0, onset_s=1.0, duration_s=5.0)
+    row = paper.recovery_row("back", run_stand(config).metrics, 4.0)
+    assert row.reproduced and 0.0 < row.ours
+
+
+def test_the_designed_loop_keeps_t_e_to_the_one_minus_t_of_its_peak():
+    for t in (1.0, 3.0, 4.0):
+        assert paper.designed_recovery_fraction(1.0, 2.0, t) == pytest.approx(
+            t * math.exp(1.0 - t), rel=1e-6
+        )
+    # an underdamped loop of the same stiffness swings back sooner, an overdamped one later
+    assert paper.designed_recovery_fraction(1.0, 1.0, 3.0) < paper.designed_recovery_fraction(
+        1.0, 2.0, 3.0) < paper.designed_recovery_fraction(1.0, 4.0, 3.0)  # fmt: skip
+
+
+def test_the_stated_push_is_the_limit_only_within_one_rounding_step():
+    assert paper.at_limit(6.9, 6.914, 6.953, 0.1)
+    assert not paper.at_limit(6.9, 7.2, 7.3, 0.1)  # the limit moved up: no longer the limit
+    assert not paper.at_limit(6.9, 6.5, 6.6, 0.1)  # the bound breaks below the stated push
 
 
 def test_the_summary_has_the_runners_shape(front_push):
     s = front_push.summary()
     assert set(s) == SUMMARY_KEYS
     assert s["robot"] == facts.ROBOT and s["controller"] in CONTROLLERS
-    assert s["outcome"] in ("survived", "fell", "diverged") and isinstance(s["reason"], str)
+    assert s["outcome"] == front_push.outcome and s["reason"] == front_push.reason
     assert all(isinstance(v, (str, int, float, bool, type(None))) for v in s["scenario"].values())
     assert s["scenario_hash"] == scenario_hash(s["scenario"])
     assert s["metrics"] and all(type(v) is float for v in s["metrics"].values())
-    assert s["sim_time_s"] == pytest.approx(2.0) and s["wall_time_s"] > 0.0
+    assert s["sim_time_s"] == pytest.approx(PUSH_RUN_S) and s["wall_time_s"] > 0.0
 
 
 def test_a_hard_push_fells_it_and_the_run_goes_on_a_while_after_the_fall():

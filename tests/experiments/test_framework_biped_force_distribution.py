@@ -10,6 +10,7 @@ import pytest
 from optobal.cli import main
 from optobal.experiments.report import load_rows
 from optobal.runs.row import is_volatile
+from optobal.runs.units import GRAVITY_M_S2
 
 ROBOT = "biped_force_distribution"
 A, B = "force-distribution", "force-distribution-no-admittance"
@@ -41,11 +42,13 @@ def store(tmp_path_factory):
 def test_the_sweep_finishes_every_run_without_an_error(store):
     rows = load_rows(store)
     assert len(rows) == 2 * len(HEIGHTS) * 5
-    assert {r["outcome"] for r in rows} <= {"survived", "fell", "diverged"}
+    assert not [r for r in rows if r["outcome"] == "error"]
     assert {r["controller"] for r in rows} == {A, B}
     assert {r["scenario.drop_height_m"] for r in rows} == set(HEIGHTS)
     assert {r["scenario.disturbance"] for r in rows} == {"ball"}
-    assert all(r["metric.impact_speed_m_s"] > 0.9 for r in rows)
+    for r in rows:  # the pendulum's speed at the bottom of its swing, sqrt(2 g dh)
+        speed = math.sqrt(2.0 * GRAVITY_M_S2 * r["scenario.drop_height_m"])
+        assert r["metric.impact_speed_m_s"] == pytest.approx(speed)
 
 
 def test_compare_pairs_every_run_of_the_two_controllers(store, capsys):

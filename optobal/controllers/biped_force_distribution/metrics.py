@@ -92,6 +92,7 @@ def stand_metrics(
     at_limit = (np.abs(cmd - limits[:, 0]) < 1e-9) | (np.abs(cmd - limits[:, 1]) < 1e-9)
     out["zmp_command_saturated_fraction"] = float(at_limit.any(axis=1).mean())
     horizontal = np.linalg.norm(com_err[:, :2], axis=1)
+    out["com_error_max_horizontal_m"] = float(horizontal.max())
     out["final_com_error_m"] = float(horizontal[-1])
     onset = config.onset_s if config.disturbed else 0.0
     out["settling_time_s"] = (

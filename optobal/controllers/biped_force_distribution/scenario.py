@@ -8,8 +8,9 @@ from (0 = the front, +x; 180 = the back; 90 = the robot's left, +y, the paper's 
 
 - ``push``: a constant force for ``push_duration_s`` on the body that a ray at the CoM
   height along the approach direction hits first (the trunk), pushing away from
-  ``azimuth_deg``: ``push_impulse_n_s / push_duration_s`` [N] (default 2.5 N s = 25 N for
-  0.1 s when neither an impulse nor a force is given), or ``push_force_n``. No ramps.
+  ``azimuth_deg``: ``push_impulse_n_s / push_duration_s`` [N] (default
+  `PAPER_PUSH_IMPULSE_N_S` when neither an impulse nor a force is given), or
+  ``push_force_n``. No ramps.
 - ``ball``: the humanoid's pendulum ball scaled to body mass. At ``onset_s`` the ball is
   put at the bottom of its swing, centre at the CoM height, just touching the robot,
   moving toward it at sqrt(2 g dh) for the drop height dh (the state a pendulum released
@@ -36,10 +37,17 @@ ROBOTS = (facts.ROBOT,)
 #: The disturbance kinds this robot supports (of `optobal.runs.disturbance`).
 DISTURBANCES = ("none", "push", "ball")
 
-#: Default impulse [N s]: 25 N for 0.1 s, the push the controller's own stand test takes
-#: within the paper's bounds; about 1/6 of the CoM momentum m sqrt(g h) of a 21.4 kg
-#: robot with its CoM 0.55 m high.
-DEFAULT_IMPULSE_N_S = 2.5
+#: The paper's push [N s], as we read it, and the default impulse. Sec. 4 gives no size for
+#: the disturbances of Fig. 7 ("imposed on the front ... on the back"); it states only
+#: what they did: the CoM stayed within +-0.03 m and the body angles within +-0.04 rad.
+#: We read the disturbance as the largest push those bounds allow, so the bound is tested
+#: at its limit: the largest 0.1 s push from the front and from the back that keeps both
+#: bounds (bisected by ``scripts/reproduce_paper004.py``, which checks and reports that
+#: this value still is that limit), rounded down to `PAPER_PUSH_RESOLUTION_N_S`.
+#: (69 N for 0.1 s: 0.32 m/s of CoM speed for this 21.4 kg robot, a firm shove by hand.)
+PAPER_PUSH_IMPULSE_N_S = 6.9
+#: The rounding of `PAPER_PUSH_IMPULSE_N_S` below the bisected limit [N s].
+PAPER_PUSH_RESOLUTION_N_S = 0.1
 #: Duration of a push's constant force [s] (a shove by hand), and its upper bound.
 DEFAULT_PUSH_DURATION_S = 0.1
 MAX_PUSH_DURATION_S = 1.0
@@ -73,7 +81,7 @@ class StandConfig(Disturbance, ScenarioIdentity):
     joint_noise_rad: standard deviation of that noise on the 12 leg joints, [0, 0.05] rad.
     The disturbance fields (module docstring) default to quiet standing, the humanoid's
     "low" ball level (0.05 m), its ball scaled to this robot (`facts.DEFAULT_BALL_MASS_KG`)
-    on its 1.0 m rod, and a 0.1 s push at 4 s.
+    on its 1.0 m rod, and the paper's push (`PAPER_PUSH_IMPULSE_N_S` over 0.1 s) at 4 s.
     """
 
     DISTURBANCES: ClassVar[tuple[str, ...]] = DISTURBANCES
@@ -94,7 +102,7 @@ class StandConfig(Disturbance, ScenarioIdentity):
     def __post_init__(self) -> None:
         given = (self.push_impulse_n_s, self.push_force_n)
         if self.disturbance == "push" and given == (None, None):
-            object.__setattr__(self, "push_impulse_n_s", DEFAULT_IMPULSE_N_S)
+            object.__setattr__(self, "push_impulse_n_s", PAPER_PUSH_IMPULSE_N_S)
         self.validate_disturbance()
         self._check_robot_fields()
         for name in _FLOAT_FIELDS:
