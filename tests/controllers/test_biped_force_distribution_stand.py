@@ -265,6 +265,16 @@ def test_the_designed_loop_keeps_t_e_to_the_one_minus_t_of_its_peak():
         1.0, 2.0, 3.0) < paper.designed_recovery_fraction(1.0, 4.0, 3.0)  # fmt: skip
 
 
+def test_a_row_is_reproduced_exactly_up_to_the_papers_bound():
+    at = {"com_error_max_m": metrics.PAPER_COM_BOUND_M,
+          "angle_error_max_rad": metrics.PAPER_ANGLE_BOUND_RAD}  # fmt: skip
+    assert all(row.reproduced for row in paper.bound_rows("run", at))
+    over = {**at, "angle_error_max_rad": 1.01 * metrics.PAPER_ANGLE_BOUND_RAD}
+    assert [row.reproduced for row in paper.bound_rows("run", over)] == [True, False]
+    assert paper.zmp_row("run", {"zmp_inside_fraction": 1.0}).reproduced
+    assert not paper.zmp_row("run", {"zmp_inside_fraction": 0.999}).reproduced
+
+
 def test_the_stated_push_is_the_limit_only_within_one_rounding_step():
     assert paper.at_limit(6.9, 6.914, 6.953, 0.1)
     assert not paper.at_limit(6.9, 7.2, 7.3, 0.1)  # the limit moved up: no longer the limit
