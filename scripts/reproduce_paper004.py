@@ -82,8 +82,13 @@ def _fmt(value: float | None, digits: int = 4) -> str:
     return "n/a" if value is None or not math.isfinite(value) else f"{value:.{digits}f}"
 
 
+def _onset(direction: str, duration_s: float) -> float:
+    """The paper's onset of ``direction``; half the run when the run is shorter (--quick)."""
+    return PAPER_TIMES_S[direction] if PAPER_TIMES_S[direction] < duration_s else duration_s / 2
+
+
 def _push(direction: str, duration_s: float, impulse_n_s: float, **more) -> StandConfig:
-    onset = min(PAPER_TIMES_S[direction], duration_s / 2)
+    onset = _onset(direction, duration_s)
     return StandConfig(disturbance="push", azimuth_deg=AZIMUTH_DEG[direction], onset_s=onset,
                        duration_s=duration_s, push_impulse_n_s=impulse_n_s, **more)  # fmt: skip
 
@@ -91,7 +96,7 @@ def _push(direction: str, duration_s: float, impulse_n_s: float, **more) -> Stan
 def run_cases(duration_s: float) -> list[tuple[str, str, StandResult]]:
     """(name, figure file, result) of each headline run, on the paper's timing."""
     p, harder = PAPER_PUSH_IMPULSE_N_S, ABOVE_FACTOR * PAPER_PUSH_IMPULSE_N_S
-    front = min(PAPER_TIMES_S["front"], duration_s / 2)
+    front, back = _onset("front", duration_s), _onset("back", duration_s)
     ball = {"disturbance": "ball", "duration_s": duration_s}
     cases = [
         ("quiet standing", "quiet.png", StandConfig(duration_s=duration_s)),
@@ -102,7 +107,7 @@ def run_cases(duration_s: float) -> list[tuple[str, str, StandResult]]:
         ("back push, 10 % harder", "", _push("back", duration_s, harder)),
         ("front ball", "front_ball.png", StandConfig(**ball, azimuth_deg=0.0, onset_s=front)),
         ("back ball", "back_ball.png",
-         StandConfig(**ball, azimuth_deg=180.0, onset_s=min(4.0, duration_s / 2))),
+         StandConfig(**ball, azimuth_deg=180.0, onset_s=back)),
         ("front push, no foot force control", "",
          _push("front", duration_s, p, controller="force-distribution-no-admittance")),
     ]  # fmt: skip
@@ -424,10 +429,13 @@ def difference_lines(by: dict[str, StandResult], limits: Limits) -> list[str]:
     p = ForceDistributionParams()
     recoveries = [(d, by[f"{d} push"]) for d in ("front", "back")]
     settle = "; ".join(
-        f"{d}: {_fmt(r.metrics['settling_time_s'], 2)} s of the "
-        f"{r.config.duration_s - r.config.onset_s:g} s left"
+        f"{d}: {1000 * r.metrics['final_com_error_m']:.1f} mm "
+        f"{r.config.duration_s - r.config.onset_s:g} s after the push, "
+        + (f"back within {SETTLE_BAND_M * 1000:g} mm after "
+           f"{r.metrics['settling_time_s']:.2f} s" if math.isfinite(r.metrics["settling_time_s"])
+           else f"not yet back within {SETTLE_BAND_M * 1000:g} mm")
         for d, r in recoveries
-    )
+    )  # fmt: skip
     return [
         "## Differences from the paper, explained",
         "",
@@ -465,8 +473,8 @@ def difference_lines(by: dict[str, StandResult], limits: Limits) -> list[str]:
         f"{facts.SOLE_WIDTH_M:g} m wide; we have not measured each foot's own CoP, which the "
         "closed-form eq. 51 does not bound (the QP of the paper's ref. [1] does). The paper "
         "shows the side push in a snapshot only (Fig. 8b).",
-        f"- **The CoM recovers slowly** ({settle} to come back within "
-        f"{SETTLE_BAND_M * 1000:g} mm): Table 1's K11 = {p.k11:g} 1/s^2, K12 = {p.k12:g} 1/s "
+        f"- **The CoM recovers slowly** ({settle}): Table 1's K11 = {p.k11:g} 1/s^2, "
+        f"K12 = {p.k12:g} 1/s "
         "make a critically damped loop of its square root; the table above judges the "
         "recovery against that designed loop over the time the paper's window leaves.",
         "- **The scaled ball is "
@@ -478,7 +486,7 @@ def difference_lines(by: dict[str, StandResult], limits: Limits) -> list[str]:
         f"m against {_fmt(front['com_error_max_m'])} / {_fmt(back['com_error_max_m'])} m. "
         "The paper has no pendulum; these rows are for the cross-robot comparison.",
         "- **Runs with the measured ZMP outside the support domain at some sample**: "
-        + (", ".join(outside) if outside else "none")
+        + ("; ".join(outside) if outside else "none")
         + ". The ankle F/T reading is turned into the sole wrench quasi-statically (the "
         "foot's own acceleration is neglected), so while a sole starts to roll about its edge "
         "the estimate passes that edge, which the true centre of pressure cannot.",
