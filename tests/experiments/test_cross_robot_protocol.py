@@ -95,3 +95,26 @@ def test_quarter_swing_tends_to_the_small_angle_period_and_grows_with_amplitude(
 def test_a_severity_out_of_range_is_refused_by_name(s):
     with pytest.raises(ConfigError, match="severity"):
         ball_for(RobotSize(30.0, 0.5), s)
+
+
+def test_every_robot_takes_part_with_the_protocol_ball_swinging_in():
+    """All five jobs declare their part; each protocol run is the robot's own valid
+    scenario with the protocol's ball, released from its drop height with jitter."""
+    from optobal.experiments.cross_robot.runs import (
+        ROLES,
+        cross_robots,
+        protocol_scenario,
+        size_of,
+    )
+    from optobal.experiments.jobs import jobs
+
+    assert set(cross_robots()) == set(jobs())
+    s = level_severities()["moderate"]
+    for robot, cross in cross_robots().items():
+        ball = ball_for(size_of(robot), s)
+        for role in ROLES:
+            scenario = protocol_scenario(robot, role, s, seed=3)
+            assert scenario["controller"] == cross.controllers()[role]
+            assert scenario["ball_release"] == "swing" and scenario["release_jitter"] is True
+            for name, value in ball.fields().items():
+                assert scenario[name] == pytest.approx(value, rel=1e-12), (robot, name)
