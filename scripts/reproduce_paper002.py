@@ -1,93 +1,117 @@
 #!/usr/bin/env python
 """Reproduce paper 002 (3D-ZMP stable trot of a quadruped over uneven terrain).
 
-Plans and simulates (MuJoCo, feed-forward position servos) the trot over the flat,
-rough, step and eq. 35 profile terrains; compares the 3D ZMP with the zero-height ZMP
-method on the step (eq. 37 tumbling moments, point mass and multibody, and in the
-simulation); the three tumbling-moment reductions of Table 2; the point-mass ZMP
-tracking error; and the cross-robot disturbances (lateral impulse, pendulum ball).
-Writes docs/results_paper002.md and small figures like Fig. 8-13 in
-docs/figures/paper002/.
+The paper's own evaluation on eq. 35 (Fig. 6a): the foothold search plans the whole
+climb, eq. 37 is evaluated on the 18-DoF model along the plan (Fig. 8a, 9, 12, Table 2
+for the four variants, with and without the static leg-gravity moment), and a
+side-by-side table marks each of the paper's results reproduced or not by the
+tolerances below. Beyond the paper (labelled so in the document): the MuJoCo contact
+trot on eq. 35 scaled to a 10 degree mean slope (``profile-scaled``) and on the full
+profile, rough, step and flat terrains; the 3D ZMP against the zero-height ZMP on the
+step; and the disturbances of the cross-robot comparison.
+
+Writes docs/results_paper002.md and its figures in docs/figures/paper002/; every number
+in the document comes from this run (``measure`` -> ``summarise`` -> ``render``; the
+literal text holds none, tests/experiments/test_paper002_document.py checks it).
 
     python scripts/reproduce_paper002.py [--quick] [--out FILE]
 
-``--quick`` (8-step trots, fewer disturbance levels) is a smoke test; it writes to a
-temporary folder unless ``--out`` is given.
+``--quick`` (short trots and plans, fewer disturbance levels) is a smoke test; it writes
+to a temporary folder unless ``--out`` is given.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
 import math
+import os
 import platform
 import sys
 import tempfile
 import time
 from pathlib import Path
 
-import matplotlib
+import mujoco
+import numpy as np
+from PIL import Image
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import mujoco  # noqa: E402
-import numpy as np  # noqa: E402
-
-from optobal.controllers.quadruped_zmp3d.experiment import (  # noqa: E402
-    TrotResult,
-    run_experiment,
-)
-from optobal.controllers.quadruped_zmp3d.moments import (  # noqa: E402
+from optobal.controllers.quadruped_zmp3d.climb import WORKSPACE_MARGIN_M
+from optobal.controllers.quadruped_zmp3d.command import plot_run
+from optobal.controllers.quadruped_zmp3d.experiment import TrotResult, run_experiment
+from optobal.controllers.quadruped_zmp3d.moments import (
+    leg_gravity_moments,
     multibody_moments,
     point_mass_moments,
 )
-from optobal.controllers.quadruped_zmp3d.params import RobotGeometry  # noqa: E402
-from optobal.controllers.quadruped_zmp3d.scenario import (  # noqa: E402
-    FOOTHOLD_RULES,
-    TrotConfig,
-    make_plan,
-    scenario_footholds,
+from optobal.controllers.quadruped_zmp3d.paper_eval import (
+    PAPER_TABLE2,
+    TABLE2_KEYS,
+    table2,
+    write_figures,
 )
-from optobal.controllers.quadruped_zmp3d.terrain import make_terrain  # noqa: E402
-from optobal.robots.quadruped_zmp3d import BALL_MASS_KG  # noqa: E402
+from optobal.controllers.quadruped_zmp3d.scenario import TrotConfig, make_plan
+from optobal.controllers.quadruped_zmp3d.terrain import eq35_height
+from optobal.robots.quadruped_zmp3d import BALL_MASS_KG, PROFILE_SCALE
+from optobal.viz.style import multi_panel_size, plt, save
 
 REPO = Path(__file__).resolve().parents[1]
 DOC = REPO / "docs" / "results_paper002.md"
 FIG_SUBDIR = Path("figures") / "paper002"
-#: Steps of the terrain and comparison trots (16 x 0.4 s + two 1 s dwells = 8.4 s).
+#: Steps of the step / rough / flat trots (16 x 0.4 s + two 1 s dwells = 8.4 s); the
+#: profiles take `TrotConfig`'s default (the whole climb). --quick: QUICK_STEPS for all.
 N_STEPS = 16
-#: Body-position feedback gain of the beyond-the-paper runs (the step needs it).
+QUICK_STEPS = 8
+#: Body-height feedback gain of the beyond-the-paper runs (the step needs it).
 FEEDBACK_GAIN = 0.5
 #: Mid-trot disturbance time [s]: step 6 of 16 starts at 1 + 5 x 0.4 = 3.0 s; 3.2 s is
 #: mid-swing of that step (a diagonal stance).
 DISTURBANCE_TIME_S = 3.2
 IMPULSES_N_S = (0.25, 0.5, 1.0, 3.0)
 DROP_HEIGHTS_M = (0.002, 0.01, 0.05, 0.13)
-#: The document's disturbance names -> the scenario's (`TrotConfig`): a push from the
-#: right (toward +y; its size the impulse), the ball from the left or from ahead (its
-#: size the drop height).
+#: The document's disturbance names -> the scenario's: a push toward +y (its size the
+#: impulse), the ball from the left or head-on (its size the drop height).
 DISTURBANCES = {
     "lateral": {"disturbance": "push", "azimuth_deg": -90.0},
     "ball_lateral": {"disturbance": "ball", "azimuth_deg": 90.0},
     "ball_frontal": {"disturbance": "ball", "azimuth_deg": 0.0},
 }
-#: Paper Table 2 (terrain 6-a, planned multibody moments) [N m].
-PAPER_TABLE2 = {
-    "none": (0.2897, 0.2801, 0.0809, 0.0197, 3.1206, 1.6440),
-    "double_step_time": (0.1097, 0.0925, 0.0647, 0.0065, 0.9361, 0.5978),
-    "constant_velocity_swing": (0.3461, 0.3500, 0.0693, 0.0094, 3.4657, 2.5948),
-    "roll_adjustment": (0.2809, 0.3005, 0.0044, 0.0254, 1.8399, 2.2211),
+#: The contact runs beyond the paper: name -> scenario fields.
+CONTACT_RUNS = {
+    "profile-scaled": {"terrain": "profile-scaled"},
+    "profile": {"terrain": "profile"},
+    "rough": {"terrain": "rough"},
+    "step": {"terrain": "step"},
+    "step+fb": {"terrain": "step", "body_feedback_gain": FEEDBACK_GAIN},
+    "flat": {"terrain": "flat"},
 }
+#: Colours the committed line plots are quantised to (`optobal.viz.style.save`'s palette:
+#: about a quarter of the size).
+FIGURE_PALETTE = 64
+#: Sample time of the plan's kinematic checks [s] (the moments' replay step).
+PLAN_SAMPLE_S = 0.005
+#: The paper's numbers the side-by-side table compares with. Fig. 8a, 9 and 12 run 0 to
+#: 18 s; Fig. 8a's CoG climbs about 2.2 m (eq. 35 rises 2.17 m); Fig. 12's axes (the
+#: moments stay inside them): M13 in [-4, 2], M24 in [-2, 2] N m.
+PAPER_DURATION_S = 18.0
+PAPER_CLIMB_M = 2.2
+PAPER_FIG12_NM = {"m13": (-4.0, 2.0), "m24": (-2.0, 2.0)}
+#: Tolerances of the verdicts. Duration and climb: a second and 0.2 m, what Fig. 8a's
+#: axes can be read to. ZMP tracking ("very small", Fig. 8a): RMS within 1 cm, a tenth of
+#: the foot-to-diagonal distances the trot works with. Table 2's std and peaks: within a
+#: factor of 2 of the paper's (our robot is Table 1's, our footholds and body attitude
+#: our own); its means within 0.1 N m of the paper's (the paper's largest is 0.08).
+TOL_DURATION_S = 1.0
+TOL_CLIMB_M = 0.2
+TOL_ZMP_RMS_MM = 10.0
+TOL_RATIO = 2.0
+TOL_MEAN_NM = 0.1
 REDUCTION_NAMES = {
     "none": "main method",
     "double_step_time": "doubled step time",
     "constant_velocity_swing": "constant-velocity swing",
     "roll_adjustment": "roll adjustment",
 }
-#: Knee limit of robot.xml (-2.3 rad) -> nearest foot-to-hip distance [m]; the planner's
-#: farthest (REACH_FRACTION 0.95 of the 1 m leg) [m]; the swing clearance (2 cm) [m].
-KNEE_LIMIT_RAD = 2.3
-REACH_M = 0.95
-CLEARANCE_M = 0.02
 
 
 def _progress(msg: str) -> None:
@@ -102,495 +126,667 @@ def _run(label: str, **kw) -> TrotResult:
 
 
 # ---------------------------------------------------------------------------------------
+# Measurements (plain numbers: the summary the document is rendered from)
+
+
+def _range(m: np.ndarray) -> dict[str, float]:
+    v = m[np.isfinite(m)]
+    return {"min": float(v.min()), "max": float(v.max()), "mean": float(v.mean())}
+
+
+def measure_plan(plan) -> dict:
+    """The eq. 35 plan: size, climb, workspace, IK branch, ZMP tracking, Fig. 12's range."""
+    geo, cog = plan.geometry, plan.cog
+    t = np.arange(0.0, plan.timeline.duration_s, PLAN_SAMPLE_S)
+    dist = np.array([np.linalg.norm(plan.feet_in_hips_m(float(ti)), axis=1) for ti in t])
+    margin = np.array([plan.workspace_margin_m(float(ti)) for ti in t])
+    q = np.array([plan.joint_targets(float(ti)) for ti in t]).reshape(t.size, 4, 3)
+    err = np.abs(cog.zmp_m - cog.zmp_reference_m)
+    total, legs = multibody_moments(plan), leg_gravity_moments(plan)
+    last = plan.footsteps.footholds[-1]
+    return {
+        "n_steps": int(plan.footsteps.n_steps),
+        "step_time_s": float(plan.gait.step_time_s),
+        "duration_s": float(plan.timeline.duration_s),
+        "cog_x_m": [float(cog.position_m[0, 0]), float(cog.position_m[-1, 0])],
+        "cog_z_m": [float(cog.position_m[0, 2]), float(cog.position_m[-1, 2])],
+        "cog_climb_m": float(cog.position_m[-1, 2] - cog.position_m[0, 2]),
+        "front_feet_end_z_m": float(last[[0, 3], 2].min()),
+        "hind_feet_end_z_m": float(last[[1, 2], 2].max()),
+        "hip_foot_m": [float(dist.min()), float(dist.max())],
+        "reach_m": [float(geo.reach_min_m), float(geo.reach_max_m)],
+        "margin_min_mm": 1e3 * float(margin.min()),
+        "margin_required_mm": 1e3 * WORKSPACE_MARGIN_M,
+        "knee_rad": [float(q[..., 2].min()), float(q[..., 2].max())],
+        "roll_max_abs_rad": float(np.abs(q[..., 1]).max()),
+        "joint_jump_max_rad": float(np.abs(np.diff(q, axis=0)).max()),
+        "sample_ms": 1e3 * PLAN_SAMPLE_S,
+        "zmp_error_rms_mm": 1e3 * float(np.sqrt(np.mean(np.sum(err**2, axis=1)))),
+        "zmp_error_max_mm": [1e3 * float(v) for v in err.max(axis=0)],
+        "moments": {
+            "total": {d: _range(getattr(total, f"{d}_nm")) for d in ("m13", "m24")},
+            "no_leg_gravity": {
+                d: _range(getattr(total, f"{d}_nm") - getattr(legs, f"{d}_nm"))
+                for d in ("m13", "m24")
+            },
+            "leg_gravity": {d: _range(getattr(legs, f"{d}_nm")) for d in ("m13", "m24")},
+        },
+    }
+
+
+def _trot_metrics(r: TrotResult) -> dict:
+    m = r.metrics
+    keys = ("travelled_x_m", "planned_x_m", "climbed_z_m", "body_height_over_terrain_min_m",
+            "body_height_over_terrain_max_m", "max_tilt_rad", "touchdown_error_rms_m",
+            "zmp_tracking_error_rms_m", "zmp_tracking_error_max_m", "pm_m13_max_abs_nm",
+            "pm_m24_max_abs_nm", "pm_m13_rms_nm", "pm_m24_rms_nm", "mb_m13_max_abs_nm",
+            "mb_m24_max_abs_nm", "mb_m13_rms_nm", "mb_m24_rms_nm", "sim_m13_max_abs_nm",
+            "sim_m24_max_abs_nm", "lateral_offset_max_m", "ball_impulse_n_s",
+            "ball_peak_force_n")  # fmt: skip
+    out = {k: float(m[k]) for k in keys if k in m and np.isfinite(m[k])}
+    cog = r.plan.cog.position_m
+    out["planned_climb_m"] = float(cog[-1, 2] - cog[0, 2])
+    landed = r.run.touchdown_error_m  # (n_landings, 3): landed minus planned foot centre
+    if landed.size:
+        out["touchdown_error_mean_x_m"] = float(landed[:, 0].mean())
+        out["touchdown_error_mean_z_m"] = float(landed[:, 2].mean())
+    out["sim_time_s"] = r.sim_time_s
+    return {"terrain": r.config.terrain, "n_steps": int(r.config.n_steps),
+            "feedback": float(r.config.body_feedback_gain), "outcome": r.outcome,
+            "reason": r.reason, "metrics": out}  # fmt: skip
+
+
+def _eq35_mean_slope_deg(scale: float) -> float:
+    """Mean slope of eq. 35 (2.17 m over x = 0.4 ... 3 m) with its heights x scale."""
+    rise = float(eq35_height(3.0) - eq35_height(0.4))
+    return math.degrees(math.atan(scale * rise / (3.0 - 0.4)))
+
+
+# ---------------------------------------------------------------------------------------
 # Runs
 
 
-def run_terrains(n: int) -> dict[str, TrotResult]:
-    out = {}
-    for terrain in ("flat", "rough", "step"):
-        out[terrain] = _run(terrain, terrain=terrain, n_steps=n)
-    out["flat+fb"] = _run("flat+fb", terrain="flat", n_steps=n, body_feedback_gain=FEEDBACK_GAIN)
-    out["step+fb"] = _run("step+fb", terrain="step", n_steps=n, body_feedback_gain=FEEDBACK_GAIN)
+def run_paper(quick: bool, fig_dir: Path) -> dict:
+    config = TrotConfig(terrain="profile", n_steps=QUICK_STEPS if quick else None)
+    t0 = time.perf_counter()
+    plan = make_plan(config)
+    _progress(f"eq. 35 plan ({time.perf_counter() - t0:.1f} s)")
+    out = {"plan": measure_plan(plan)}
+    _progress(f"  measured ({time.perf_counter() - t0:.1f} s)")
+    out["table2"] = table2(config, plan)
+    _progress(f"  Table 2 ({time.perf_counter() - t0:.1f} s)")
+    out["figures"] = write_figures(plan, fig_dir)
     return out
 
 
-def profile_status(n: int) -> dict:
-    """The eq. 35 profile: the foothold rule's plan and where it becomes infeasible."""
-    config = TrotConfig(terrain="profile", n_steps=n)
-    footholds = scenario_footholds(config, config.gait())
-    try:
-        make_plan(config)
-        error = ""
-    except ValueError as exc:
-        error = str(exc)
-    return {"config": config, "footholds": footholds, "error": error}
+def run_contact(quick: bool, fig_dir: Path) -> dict:
+    out, results = {}, {}
+    for key, fields in CONTACT_RUNS.items():
+        n = QUICK_STEPS if quick else (None if fields["terrain"].startswith("profile")
+                                       else N_STEPS)  # fmt: skip
+        results[key] = _run(key, n_steps=n, **fields)
+        out[key] = _trot_metrics(results[key])
+    plot_run(results["profile-scaled"], fig_dir / "contact_profile_scaled.png")
+    plot_run(results["profile"], fig_dir / "contact_profile.png")
+    fig_body(results, fig_dir / "contact_body.png")
+    fig_moments(results["rough"], fig_dir / "fig12_moments_rough.png", "rough")
+    fig_moments(results["step+fb"], fig_dir / "fig12_moments_step.png", "step+fb")
+    fig_zmp(results["rough"], fig_dir / "fig8b_rough.png")
+    return out
 
 
-def run_methods(n: int) -> dict[str, TrotResult]:
-    out = {}
+def run_methods(quick: bool, fig_dir: Path) -> dict:
+    out, results = {}, {}
     for method in ("zmp3d", "zmp-ground"):
         for gain in (0.0, FEEDBACK_GAIN):
-            key = f"{method}{'+fb' if gain else ''}"
-            out[key] = _run(
-                key, terrain="step", n_steps=n, controller=method, body_feedback_gain=gain
-            )
+            key = method + ("+fb" if gain else "")
+            results[key] = _run(key, terrain="step", n_steps=QUICK_STEPS if quick else N_STEPS,
+                                controller=method, body_feedback_gain=gain)  # fmt: skip
+            out[key] = _trot_metrics(results[key])
+    fig_methods(results, fig_dir / "fig10_methods.png")
     return out
 
 
-def plan_reductions(n: int) -> dict[str, dict]:
-    """Table 2 on the planned multibody motion (no simulation needed)."""
-    out = {}
-    for red in PAPER_TABLE2:
-        t0 = time.perf_counter()
-        plan = make_plan(TrotConfig(terrain="step", n_steps=n, reduction=red))
-        mb = multibody_moments(plan)
-        out[red] = {"plan": plan, "mb": mb, "stats": mb.stats()}
-        _progress(f"  reduction {red} ({time.perf_counter() - t0:.1f} s)")
-    return out
-
-
-def run_disturbances(quick: bool) -> list[tuple[str, float, float, TrotResult]]:
-    rows = []
+def run_disturbances(quick: bool, fig_dir: Path) -> list[dict]:
     impulses = IMPULSES_N_S[1:3] if quick else IMPULSES_N_S
     drops = DROP_HEIGHTS_M[1:3] if quick else DROP_HEIGHTS_M
     cases = [("lateral", m) for m in impulses]
     cases += [(k, h) for k in ("ball_lateral", "ball_frontal") for h in drops]
+    rows, shown = [], []
     for kind, mag in cases:
         size = {"push_impulse_n_s": mag} if kind == "lateral" else {"drop_height_m": mag}
         for gain in (0.0, FEEDBACK_GAIN):
-            r = _run(
-                f"{kind} {mag:g} fb {gain:g}",
-                terrain="flat",
-                n_steps=N_STEPS,
-                **DISTURBANCES[kind],
-                **size,
-                onset_s=DISTURBANCE_TIME_S,
-                body_feedback_gain=gain,
-            )
-            rows.append((kind, mag, gain, r))
+            r = _run(f"{kind} {mag:g} fb {gain:g}", terrain="flat",
+                     n_steps=QUICK_STEPS if quick else N_STEPS, **DISTURBANCES[kind], **size,
+                     onset_s=DISTURBANCE_TIME_S, body_feedback_gain=gain)  # fmt: skip
+            rows.append({"kind": kind, "size": mag, **_trot_metrics(r)})
+            if mag in (impulses[0], drops[0]):
+                shown.append((f"{kind} {mag:g}, feedback {gain:g}", r))
+    fig_disturbance(shown, fig_dir / "fig_disturbance.png")
     return rows
 
 
+def measure(quick: bool, fig_dir: Path) -> dict:
+    _progress("the paper's evaluation on eq. 35")
+    paper = run_paper(quick, fig_dir)
+    _progress("contact runs (beyond the paper)")
+    contact = run_contact(quick, fig_dir)
+    _progress("methods on the step")
+    methods = run_methods(quick, fig_dir)
+    _progress("disturbances")
+    disturbances = run_disturbances(quick, fig_dir)
+    quantise_figures(fig_dir)
+    return {**paper, "contact": contact, "methods": methods, "disturbances": disturbances,
+            "profile_scale": {"scale": PROFILE_SCALE, "slope_deg": _eq35_mean_slope_deg(
+                PROFILE_SCALE), "paper_slope_deg": _eq35_mean_slope_deg(1.0)},
+            "feedback_gain": FEEDBACK_GAIN, "disturbance_time_s": DISTURBANCE_TIME_S,
+            "ball_mass_kg": BALL_MASS_KG}  # fmt: skip
+
+
 # ---------------------------------------------------------------------------------------
-# Figures
+# Figures (beyond the paper's Fig. 8a, 9, 12, which paper_eval.write_figures draws)
 
 
-def _save(fig, path: Path) -> None:
-    fig.tight_layout()
-    fig.savefig(path, dpi=72)
-    plt.close(fig)
+def quantise_figures(folder: Path) -> None:
+    """Every PNG in folder quantised to FIGURE_PALETTE colours (as `save`'s palette)."""
+    for path in sorted(folder.glob("*.png")):
+        with Image.open(path) as img:
+            if img.mode == "P":
+                continue
+            small = img.convert("RGB").convert("P", palette=Image.Palette.ADAPTIVE,
+                                               colors=FIGURE_PALETTE)  # fmt: skip
+        small.save(path, optimize=True)
 
 
 def fig_zmp(result: TrotResult, path: Path) -> None:
-    """Fig. 8: CoG, reference and resultant (point-mass) ZMP along x, y, z."""
+    """Fig. 8b's kind: CoG, reference and resultant (point-mass) ZMP along x, y, z."""
     cog = result.plan.cog
-    fig, ax = plt.subplots(1, 3, figsize=(10, 3))
+    fig, ax = plt.subplots(1, 3, figsize=multi_panel_size(12.0, 3.5), layout="constrained")
     for i, name in enumerate("XYZ"):
         ax[i].plot(cog.t_s, cog.position_m[:, i], "b-", label="CoG")
         ax[i].plot(cog.t_s, cog.zmp_reference_m[:, i], "r-", label="reference ZMP")
         ax[i].plot(cog.t_s, cog.zmp_m[:, i], "k--", label="resultant ZMP")
         ax[i].set(xlabel="time [s]", ylabel=f"{name} [m]")
-    ax[0].legend(fontsize=7)
-    fig.suptitle(f"{result.config.terrain}: point-mass ZMP tracking (cf. Fig. 8)", fontsize=9)
-    _save(fig, path)
-
-
-def fig_swing(result: TrotResult, path: Path) -> None:
-    """Fig. 9: the legs' planned x-z paths over the terrain."""
-    plan = result.plan
-    ts = np.arange(0.0, plan.timeline.duration_s, 0.005)
-    feet = np.array([plan.foot_contacts_m(float(t))[0] for t in ts])
-    fig, ax = plt.subplots(2, 2, figsize=(8, 5), sharex=True)
-    for leg in range(4):
-        a = ax.flat[leg]
-        y = float(feet[0, leg, 1])
-        xs = np.linspace(feet[:, leg, 0].min() - 0.2, feet[:, leg, 0].max() + 0.2, 300)
-        a.plot(xs, plan.terrain.height(xs, np.full_like(xs, y)), "k-", lw=1, label="terrain")
-        a.plot(feet[:, leg, 0], feet[:, leg, 2], "r-", lw=1, label=f"leg {leg + 1}")
-        a.set(xlabel="x [m]", ylabel="z [m]")
-        a.legend(fontsize=7)
-    fig.suptitle(f"{result.config.terrain}: planned foot paths (cf. Fig. 9)", fontsize=9)
-    _save(fig, path)
+    ax[0].legend(fontsize="small")
+    save(fig, path)
 
 
 def fig_body(results: dict[str, TrotResult], path: Path) -> None:
-    """Body height over the terrain and tilt, simulated (Fig. 11's body motion)."""
-    fig, ax = plt.subplots(1, 2, figsize=(9, 3))
+    """Base height over the terrain and tilt from the plan, simulated."""
+    fig, ax = plt.subplots(1, 2, figsize=multi_panel_size(11.0, 3.5), layout="constrained")
     for key, r in results.items():
         run = r.run
         ax[0].plot(run.t_s, run.base_pos_m[:, 2] - run.terrain_under_base_m, label=key)
         ax[1].plot(run.t_s, run.tilt_rad, label=key)
     ax[0].set(xlabel="time [s]", ylabel="base height over terrain [m]")
     ax[1].set(xlabel="time [s]", ylabel="tilt from plan [rad]")
-    ax[0].legend(fontsize=7)
-    _save(fig, path)
-
-
-def fig_profile(status: dict, path: Path) -> None:
-    """Eq. 35 with its gentle patches, the rule's footholds and where the plan fails."""
-    terrain = make_terrain("eq35")
-    xs = np.linspace(-0.2, 3.4, 2000)
-    z = terrain.height(xs, 0 * xs)
-    slope = np.degrees(np.arctan(np.abs(terrain.gradient(xs, 0 * xs)[:, 0])))
-    fig, ax = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
-    ax[0].plot(xs, z, "k-", lw=1, label="eq. 35")
-    for lim, c in ((25, "g"), (50, "orange")):
-        zz = np.where(slope <= lim, z, np.nan)
-        ax[0].plot(xs, zz, "-", color=c, lw=3, alpha=0.6, label=f"slope <= {lim} deg")
-    f = status["footholds"].footholds
-    ax[0].plot(f[..., 0].ravel(), f[..., 2].ravel(), "bo", ms=3, label="rule's footholds")
-    ax[0].set(ylabel="z [m]", title="profile (eq. 35): gentle patches and the foothold rule")
-    ax[0].legend(fontsize=7)
-    ax[1].plot(xs, slope, "k-", lw=1)
-    ax[1].axhline(math.degrees(math.atan(1.2)), color="r", ls="--", label="friction cone (1.2)")
-    ax[1].set(xlabel="x [m]", ylabel="|slope| [deg]")
-    ax[1].legend(fontsize=7)
-    _save(fig, path)
+    ax[0].legend(fontsize="small")
+    save(fig, path)
 
 
 def fig_methods(methods: dict[str, TrotResult], path: Path) -> None:
-    """Fig. 10: CoG z of both methods on the step and their point-mass moments."""
-    fig, ax = plt.subplots(1, 2, figsize=(9, 3))
+    """Fig. 10's kind: CoG z of both methods on the step and their point-mass moments."""
+    fig, ax = plt.subplots(1, 2, figsize=multi_panel_size(11.0, 3.5), layout="constrained")
     for key in ("zmp3d", "zmp-ground"):
         r = methods[key]
-        cog = r.plan.cog
-        ax[0].plot(cog.t_s, cog.position_m[:, 2], label=key)
+        ax[0].plot(r.plan.cog.t_s, r.plan.cog.position_m[:, 2], label=key)
         pm = point_mass_moments(r.plan)
         ax[1].plot(pm.t_s, np.nan_to_num(pm.m13_nm) + np.nan_to_num(pm.m24_nm), label=key)
     ax[0].set(xlabel="time [s]", ylabel="CoG z [m]", title="step: CoG height (cf. Fig. 10c)")
     ax[1].set(xlabel="time [s]", ylabel="M [N m]", title="point-mass moment (cf. Fig. 10d)")
-    ax[0].legend(fontsize=7)
-    _save(fig, path)
+    ax[0].legend(fontsize="small")
+    save(fig, path)
 
 
 def fig_moments(result: TrotResult, path: Path, title: str) -> None:
-    """Fig. 12: planned multibody M13, M24 and the simulated (MuJoCo) moments."""
+    """Planned multibody M13, M24 (eq. 37) beside the simulated (MuJoCo) ones."""
     mb = multibody_moments(result.plan)
     run = result.run
-    fig, ax = plt.subplots(1, 2, figsize=(9, 3))
-    for a, key, d in ((ax[0], "m13_nm", 13), (ax[1], "m24_nm", 24)):
-        sim = np.where(run.moment_diagonal == d, run.moment_nm, np.nan)
-        a.plot(run.t_s, sim, color="0.7", lw=0.8, label="simulated (MuJoCo)")
-        a.plot(mb.t_s, getattr(mb, key), "b-", label="multibody, planned")
-        a.set(xlabel="time [s]", ylabel=f"M{d} [N m]", ylim=(-8, 8))
-    ax[0].legend(fontsize=7)
-    fig.suptitle(title, fontsize=9)
-    _save(fig, path)
+    fig, ax = plt.subplots(1, 2, figsize=multi_panel_size(11.0, 3.5), layout="constrained")
+    for a, key in ((ax[0], "m13"), (ax[1], "m24")):
+        sim = np.where(run.moment_diagonal == int(key[1:]), run.moment_nm, np.nan)
+        a.plot(run.t_s, sim, color="darkgrey", lw=0.8, label="simulated (MuJoCo)")
+        a.plot(mb.t_s, getattr(mb, f"{key}_nm"), "b-", label="multibody, planned")
+        a.set(xlabel="time [s]", ylabel=f"{key.upper()} [N m]", title=title)
+    ax[0].legend(fontsize="small")
+    save(fig, path)
 
 
-def fig_reductions(reductions: dict[str, dict], path: Path) -> None:
-    """Fig. 13: planned multibody M13 + M24 for the reductions."""
-    fig, ax = plt.subplots(1, 1, figsize=(8, 3))
-    for red, d in reductions.items():
-        mb = d["mb"]
-        ax.plot(mb.t_s, np.nan_to_num(mb.m13_nm) + np.nan_to_num(mb.m24_nm),
-                lw=0.8, label=REDUCTION_NAMES[red])  # fmt: skip
-    ax.set(xlabel="time [s]", ylabel="M about the support [N m]",
-           title="step: planned multibody moment per reduction (cf. Fig. 13)")  # fmt: skip
-    ax.legend(fontsize=7)
-    _save(fig, path)
-
-
-def fig_disturbance(rows, path: Path) -> None:
-    fig, ax = plt.subplots(1, 2, figsize=(9, 3))
-    for kind, mag, gain, r in rows:
-        if mag not in (0.5, 0.01):
-            continue
+def fig_disturbance(shown: list[tuple[str, TrotResult]], path: Path) -> None:
+    fig, ax = plt.subplots(1, 2, figsize=multi_panel_size(11.0, 3.5), layout="constrained")
+    for label, r in shown:
         run = r.run
-        lab = f"{kind} {mag:g} fb {gain:g}"
-        ax[0].plot(run.t_s, run.base_pos_m[:, 1] - run.planned_base_pos_m[:, 1], label=lab)
-        ax[1].plot(run.t_s, run.tilt_rad, label=lab)
+        ax[0].plot(run.t_s, run.base_pos_m[:, 1] - run.planned_base_pos_m[:, 1], label=label)
+        ax[1].plot(run.t_s, run.tilt_rad, label=label)
     for a in ax:
         a.axvline(DISTURBANCE_TIME_S, color="k", ls=":", lw=0.8)
     ax[0].set(xlabel="time [s]", ylabel="base y - plan [m]")
     ax[1].set(xlabel="time [s]", ylabel="tilt from plan [rad]")
-    ax[0].legend(fontsize=6)
-    _save(fig, path)
+    ax[0].legend(fontsize="x-small")
+    save(fig, path)
+
+
+# ---------------------------------------------------------------------------------------
+# The side-by-side verdicts (the tolerances above)
+
+
+def _t2(rows: dict, part: str | None) -> dict[str, tuple[float, ...]]:
+    """Table 2 as reduction -> the paper's six columns: the paper's (part None) or ours."""
+    if part is None:
+        return {r: tuple(v) for r, v in PAPER_TABLE2.items()}
+    return {r: tuple(rows[r][f"{part}.{k}"] for k in TABLE2_KEYS) for r in rows}
+
+
+def _doubling_best(t: dict) -> bool:
+    """Doubling the step time gives the lowest std and peak of the four, both diagonals."""
+    return all(t["double_step_time"][i] == min(v[i] for v in t.values()) for i in (0, 1, 4, 5))
+
+
+def _cv_swing_raises_std(t: dict) -> bool:
+    return all(t["constant_velocity_swing"][i] > t["none"][i] for i in (0, 1))
+
+
+def _roll_lowers_peak(t: dict) -> bool:
+    return max(t["roll_adjustment"][4:]) < max(t["none"][4:])
+
+
+def _worst_ratio(ours: dict, paper: dict, cols: tuple[int, ...]) -> float:
+    """The largest factor between ours and the paper's over the columns and variants."""
+    return max(max(ours[r][i] / paper[r][i], paper[r][i] / ours[r][i]) for r in paper
+               for i in cols)  # fmt: skip
+
+
+def _worst_difference(ours: dict, paper: dict, cols: tuple[int, ...]) -> float:
+    return max(abs(ours[r][i] - paper[r][i]) for r in paper for i in cols)
+
+
+def _yes(flag: bool) -> str:
+    return "yes" if flag else "no"
+
+
+def side_by_side(m: dict) -> list[dict]:
+    """The rows of the paper-against-ours table, each with its verdict."""
+    p = m["plan"]
+    rows = [_plan_row(p)]
+    rows.append(
+        {
+            "what": "duration of the climb (Fig. 8a, 9, 12)",
+            "paper": f"{PAPER_DURATION_S:g} s",
+            "ours": f"{p['duration_s']:g} s",
+            "tolerance": f"within {TOL_DURATION_S:g} s",
+            "reproduced": abs(p["duration_s"] - PAPER_DURATION_S) <= TOL_DURATION_S,
+        }
+    )
+    rows.append(
+        {
+            "what": "CoG climb (Fig. 8a, z)",
+            "paper": f"about {PAPER_CLIMB_M:g} m",
+            "ours": f"{p['cog_climb_m']:.2f} m",
+            "tolerance": f"within {TOL_CLIMB_M:g} m",
+            "reproduced": abs(p["cog_climb_m"] - PAPER_CLIMB_M) <= TOL_CLIMB_M,
+        }
+    )
+    rows.append(
+        {
+            "what": "resultant ZMP on the reference (Fig. 8a)",
+            "paper": "very small",
+            "ours": f"RMS {p['zmp_error_rms_mm']:.2f} mm",
+            "tolerance": f"RMS within {TOL_ZMP_RMS_MM:g} mm",
+            "reproduced": p["zmp_error_rms_mm"] <= TOL_ZMP_RMS_MM,
+        }
+    )
+    for part, label in (
+        ("total", "eq. 37 in full"),
+        ("no_leg_gravity", "eq. 37 less the static leg-gravity moment"),
+    ):
+        rows.append(_fig12_row(p["moments"][part], label))
+    rows += _table2_rows(m["table2"])
+    return rows
+
+
+def _plan_row(p: dict) -> dict:
+    (lo, hi), (rmin, rmax) = p["hip_foot_m"], p["reach_m"]
+    return {
+        "what": "eq. 35 trotted end to end (Fig. 9): every hip-foot distance inside the "
+        "leg's workspace",
+        "paper": "traversed",
+        "ours": f"{p['n_steps']} steps, hip-foot {lo:.3f}-{hi:.3f} m",
+        "tolerance": f"inside {rmin:.3f}-{rmax:.3f} m",
+        "reproduced": rmin <= lo and hi <= rmax,
+    }
+
+
+def _fig12_row(mom: dict, label: str) -> dict:
+    inside = all(PAPER_FIG12_NM[d][0] <= mom[d]["min"] and mom[d]["max"] <= PAPER_FIG12_NM[d][1]
+                 for d in ("m13", "m24"))  # fmt: skip
+    paper = ", ".join(f"{d.upper()} in [{a:g}, {b:g}] N m" for d, (a, b) in PAPER_FIG12_NM.items())
+    ours = ", ".join(f"{d.upper()} {mom[d]['min']:.2f} to {mom[d]['max']:.2f} N m"
+                     for d in ("m13", "m24"))  # fmt: skip
+    return {
+        "what": f"Fig. 12 range, {label}",
+        "paper": paper,
+        "ours": ours,
+        "tolerance": "inside Fig. 12's axes",
+        "reproduced": inside,
+    }
+
+
+def _table2_rows(rows: dict) -> list[dict]:
+    paper, total, rest = _t2(rows, None), _t2(rows, "total"), _t2(rows, "no_leg_gravity")
+    out = []
+    for what, test in (("Table 2: doubling the step time gives the lowest std and peaks",
+                        _doubling_best),
+                       ("Table 2: the constant-velocity swing raises the std",
+                        _cv_swing_raises_std),
+                       ("Table 2: the roll adjustment lowers the larger peak",
+                        _roll_lowers_peak)):  # fmt: skip
+        out.append(
+            {
+                "what": what,
+                "paper": _yes(test(paper)),
+                "ours": _yes(test(total)),
+                "tolerance": "the same answer",
+                "reproduced": test(paper) == test(total),
+            }
+        )
+    for what, cols in (
+        ("Table 2: std of every variant", (0, 1)),
+        ("Table 2: peak of every variant", (4, 5)),
+    ):
+        worst = _worst_ratio(total, paper, cols)
+        out.append(
+            {
+                "what": what,
+                "paper": "Table 2",
+                "ours": f"worst factor {worst:.2f}",
+                "tolerance": f"within a factor {TOL_RATIO:g}",
+                "reproduced": worst <= TOL_RATIO,
+            }
+        )
+    for what, ours in (("Table 2: mean of every variant, eq. 37 in full", total),
+                       ("Table 2: mean of every variant, less the static leg-gravity moment",
+                        rest)):  # fmt: skip
+        worst = _worst_difference(ours, paper, (2, 3))
+        out.append(
+            {
+                "what": what,
+                "paper": "Table 2",
+                "ours": f"worst difference {worst:.3f} N m",
+                "tolerance": f"within {TOL_MEAN_NM:g} N m",
+                "reproduced": worst <= TOL_MEAN_NM,
+            }
+        )
+    return out
+
+
+def summarise(measurements: dict, meta: dict) -> dict:
+    """The measurements, the run's facts and the side-by-side verdicts."""
+    rows = side_by_side(measurements)
+    return {**measurements, "meta": meta, "side_by_side": rows,
+            "verdicts": {"reproduced": sum(r["reproduced"] for r in rows), "rows": len(rows)},
+            "paper_table2": {r: list(v) for r, v in PAPER_TABLE2.items()},
+            "paper_values": {"duration_s": PAPER_DURATION_S, "climb_m": PAPER_CLIMB_M,
+                             "fig12_nm": {d: list(v) for d, v in PAPER_FIG12_NM.items()}},
+            "tolerances": {"duration_s": TOL_DURATION_S, "climb_m": TOL_CLIMB_M,
+                           "zmp_rms_mm": TOL_ZMP_RMS_MM, "ratio": TOL_RATIO,
+                           "mean_nm": TOL_MEAN_NM}}  # fmt: skip
 
 
 # ---------------------------------------------------------------------------------------
 # The document
 
 
-def _f(x: float, nd: int = 3) -> str:
+def _f(x, nd: int = 3) -> str:
     return "-" if x is None or not np.isfinite(x) else f"{x:.{nd}f}"
 
 
-def _outcome(r: TrotResult) -> str:
-    return r.outcome if r.outcome == "survived" else f"{r.outcome} ({r.reason})"
+def _outcome(row: dict) -> str:
+    return row["outcome"] if row["outcome"] == "survived" else f"{row['outcome']} ({row['reason']})"
 
 
-def staircase() -> list[tuple[float, float, float, float]]:
-    """The profile's friction-admissible patches (|slope| <= atan 1.2 = 50 deg): start,
-    end [m], mean height [m], riser up to the next patch [m]."""
-    terrain = make_terrain("eq35")
-    xs = np.arange(0.0, 3.4, 0.005)
-    z = terrain.height(xs, 0 * xs)
-    ok = np.degrees(np.arctan(np.abs(terrain.gradient(xs, 0 * xs)[:, 0]))) <= math.degrees(
-        math.atan(1.2)
-    )
-    patches, start = [], None
-    for i, o in enumerate(ok):
-        if o and start is None:
-            start = i
-        if (not o or i == len(ok) - 1) and start is not None:
-            end = i if not o else i + 1
-            if xs[end - 1] - xs[start] >= 0.02:  # wide enough for the 2 cm foot
-                patches.append((xs[start], xs[end - 1], float(z[start:end].mean())))
-            start = None
-    out = []
-    for k, (a, b, h) in enumerate(patches):
-        riser = patches[k + 1][2] - h if k + 1 < len(patches) else 0.0
-        out.append((float(a), float(b), h, riser))
+def render(s: dict) -> str:
+    """The results document of summary `s` (numbers only from `s`)."""
+    parts = (_head, _verdict_table, _plan_section, _table2_section, _contact_section,
+             _methods_section, _disturbance_section)  # fmt: skip
+    return "\n".join(line for part in parts for line in part(s)) + "\n"
+
+
+def _head(s: dict) -> list[str]:
+    meta = s["meta"]
+    return ["# Paper 002 reproduced: 3D-ZMP trot over uneven terrain", "",
+            "Khorram & Moosavian 2015 (`../shared/seeds/002_*.txt`); controller notes in "
+            "[controllers/quadruped_zmp3d.md](controllers/quadruped_zmp3d.md). Generated by",
+            f"`{meta['command']}` on {meta['date']} in {meta['minutes']:.1f} min "
+            f"({meta['machine']}, {meta['cores']} cores shared; Python {meta['python']}, "
+            f"MuJoCo {meta['mujoco']}). Every number below comes from that run; the runs "
+            "are deterministic (the plan is feed-forward and draws nothing at random).", "",
+            "The paper evaluates its eq. 35 trot on its own multibody model following the "
+            "plan: the footholds were \"specified by an expert user\", friction is assumed "
+            "sufficient, and Fig. 12 and Table 2 are eq. 37 along the plan. The first "
+            "sections do the same (the foothold search of `climb.py` in the expert's "
+            "place, eq. 37 on the 18-DoF MuJoCo model replayed kinematically). What the "
+            "MuJoCo contact simulation adds is in the sections marked **beyond the paper**.",
+            ""]  # fmt: skip
+
+
+def _verdict_table(s: dict) -> list[str]:
+    t = s["tolerances"]
+    out = [
+        "## Paper against ours",
+        "",
+        "Each row's verdict is computed by the script from the tolerance it states "
+        f"(`TOL_*` in `scripts/reproduce_paper002.py`; Table 2's std and peaks within a "
+        f"factor {t['ratio']:g}, its means within {t['mean_nm']:g} N m).",
+        "",
+        "| result | paper | ours | tolerance | verdict |",
+        "|---|---|---|---|---|",
+    ]
+    for r in s["side_by_side"]:
+        verdict = "reproduced" if r["reproduced"] else "**not reproduced**"
+        out.append(f"| {r['what']} | {r['paper']} | {r['ours']} | {r['tolerance']} | {verdict} |")
+    v = s["verdicts"]
+    out += ["", f"{v['reproduced']} of {v['rows']} rows reproduced.", ""]
     return out
 
 
-def write_doc(
-    terrains, profile, methods, reductions, disturbances, quick, wall_s, fig_dir, doc
-) -> None:
-    rel = fig_dir.relative_to(doc.parent)
-    geo = RobotGeometry()
-    l1, l2 = geo.thigh_length_m, geo.shank_length_m
-    d_min = math.sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * math.cos(KNEE_LIMIT_RAD))
-    lines: list[str] = []
-    w = lines.append
-    w("# Paper 002 reproduced: 3D-ZMP trot over uneven terrain")
-    w("")
-    w("Khorram & Moosavian 2015 (`../shared/seeds/002_*.txt`); controller notes in")
-    w("[controllers/quadruped_zmp3d.md](controllers/quadruped_zmp3d.md). Generated by")
-    w(f"`python scripts/reproduce_paper002.py{' --quick' if quick else ''}` in {wall_s:.0f} s")
-    w(f"(Python {platform.python_version()}, MuJoCo {mujoco.__version__}, {platform.machine()}).")
-    w("All runs are deterministic (no noise: the plan is feed-forward).")
-    w("")
-    w("The paper simulates its own 18-DoF dynamic model following the plan; we follow it")
-    w("in MuJoCo with position servos (kp 3000 N m/rad), point feet (2 cm spheres),")
-    w("friction 1.2 and a height field, so the simulated robot can slip, sag, touch down")
-    w('early and tip over a diagonal: "planned" numbers below are the paper\'s kind,')
-    w('"simulated" ones are beyond it.')
-    w("")
-    w("## Trotting over the terrains (feed-forward, 16 steps, 0.4 s)")
-    w("")
-    w("| terrain | outcome | travelled / planned x [m] | climbed [m] | base over terrain "
-      "min-max [m] | max tilt [rad] | touch-down error RMS [m] | ZMP tracking RMS / max "
-      "[mm] |")  # fmt: skip
-    w("|---|---|---|---|---|---|---|---|")
-    for key, r in terrains.items():
-        m = r.metrics
-        w(
-            f"| {key} | {_outcome(r)} | {_f(m.get('travelled_x_m'))} / "
-            f"{_f(m.get('planned_x_m'))} | {_f(m.get('climbed_z_m'))} | "
-            f"{_f(m.get('body_height_over_terrain_min_m'))}-"
-            f"{_f(m.get('body_height_over_terrain_max_m'))} | {_f(m.get('max_tilt_rad'))} | "
-            f"{_f(m.get('touchdown_error_rms_m'))} | "
-            f"{1e3 * m['zmp_tracking_error_rms_m']:.2f} / "
-            f"{1e3 * m['zmp_tracking_error_max_m']:.1f} |"
+def _straddle(p: dict) -> str:
+    """Where the plan ends: on the top with all four feet, or straddling the crest."""
+    if p["hind_feet_end_z_m"] < p["front_feet_end_z_m"]:
+        return ("the body ends straddling the crest, its hind feet still on the slope, so "
+                "the CoG (held above the supporting diagonal, eq. 19-24) has not climbed "
+                "the whole rise of the profile.")  # fmt: skip
+    return "all four feet end on the top."
+
+
+def _plan_section(s: dict) -> list[str]:
+    p, rel = s["plan"], s["meta"]["figures"]
+    (x0, x1), (z0, z1) = p["cog_x_m"], p["cog_z_m"]
+    return ["## The eq. 35 plan (Fig. 8a, 9)", "",
+            f"{p['n_steps']} steps of {p['step_time_s']:g} s between two four-support dwells: "
+            f"{p['duration_s']:g} s. The CoG goes from x = {x0:.2f} m to {x1:.2f} m and from "
+            f"z = {z0:.2f} m to {z1:.2f} m, a climb of {p['cog_climb_m']:.3f} m; at the end both "
+            f"front feet stand at z = {p['front_feet_end_z_m']:.3f} m or higher and both hind "
+            f"feet at z = {p['hind_feet_end_z_m']:.3f} m or lower: {_straddle(p)}", "",
+            f"Workspace (sampled every {p['sample_ms']:g} ms): the hip-foot distance "
+            f"stays within {p['hip_foot_m'][0]:.3f}-{p['hip_foot_m'][1]:.3f} m of the leg's "
+            f"{p['reach_m'][0]:.3f}-{p['reach_m'][1]:.3f} m (the knee's full fold to the "
+            f"longest reach); the smallest margin is {p['margin_min_mm']:.1f} mm (the "
+            f"search asks {p['margin_required_mm']:g} mm). IK branch: knee "
+            f"{p['knee_rad'][0]:.2f} to {p['knee_rad'][1]:.2f} rad (knees back throughout), "
+            f"hip roll within {p['roll_max_abs_rad']:.3f} rad, no joint moves more than "
+            f"{p['joint_jump_max_rad']:.3f} rad between samples.", "",
+            f"Point-mass ZMP: resultant against reference RMS {p['zmp_error_rms_mm']:.2f} mm; "
+            f"largest in x, y, z {', '.join(f'{v:.1f}' for v in p['zmp_error_max_mm'])} "
+            "mm (the z one at a skew switching point, eq. 19, where the reference jumps).", "",
+            f"![Fig. 8a]({rel}/{s['figures']['fig8a']})",
+            f"![Fig. 9]({rel}/{s['figures']['fig9']})", ""]  # fmt: skip
+
+
+def _table2_section(s: dict) -> list[str]:
+    p, rel = s["plan"], s["meta"]["figures"]
+    lg = p["moments"]["leg_gravity"]
+    out = ["## Eq. 37 along the plan: Fig. 12 and Table 2", "",
+           "Eq. 37 on the 18-DoF model moving exactly as planned (clean central differences "
+           "of the plan), about each supporting diagonal while it supports. The static "
+           "leg-gravity moment (`leg_gravity_moments`: the weight at the whole-body CoM less "
+           "the same weight at the planner's point-mass CoG) is the legs' mass lying behind "
+           f"the hips (knees back): along the plan its mean is {lg['m13']['mean']:.3f} N m on "
+           f"M13 and {lg['m24']['mean']:.3f} N m on M24 (range {lg['m13']['min']:.3f} to "
+           f"{lg['m13']['max']:.3f} and {lg['m24']['min']:.3f} to {lg['m24']['max']:.3f} N m). "
+           "The paper's robot does not state its leg posture; Table 2 below gives every "
+           "variant with and without it. The variants keep the main plan's footholds.", "",
+           f"![Fig. 12]({rel}/{s['figures']['fig12']})", "",
+           "| method | | std M13 | std M24 | mean M13 | mean M24 | max abs M13 | max abs M24 |",
+           "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for red, row in s["table2"].items():
+        name = REDUCTION_NAMES[red]
+        out.append(
+            f"| {name} | paper | " + " | ".join(f"{v:.3f}" for v in s["paper_table2"][red]) + " |"
         )
-    w("")
-    w(f"`+fb`: with the body-height feedback (gain {FEEDBACK_GAIN}, beyond the paper's")
-    w("feed-forward scheme; height only, see the disturbances below). Point-mass ZMP")
-    w("tracking error: |resultant - reference| of the cart-table model along the plan")
-    w('(the paper\'s Fig. 8 "very small"); its max is the')
-    w("z jump at a skew switching point (eq. 19), which a continuous CoG cannot follow.")
-    w("")
-    w(f"![rough ZMP]({rel}/fig08_zmp_rough.png)")
-    w(f"![step ZMP]({rel}/fig08_zmp_step.png)")
-    w(f"![rough feet]({rel}/fig09_feet_rough.png)")
-    w(f"![body]({rel}/fig11_body.png)")
-    w("")
-    w("## The eq. 35 profile (paper Fig. 6a, 8a, 9, 12): not traversed")
-    w("")
-    rule = FOOTHOLD_RULES["profile"]
-    w("Foothold rule (ours; the paper's footholds were chosen by hand): the regular trot")
-    w(f"pattern, each landing moved along x (up to {rule[2]} m, never backwards) to the")
-    w(f"nearest point whose ground within {rule[0]} m is planar (the step's edge rule) and")
-    w(f"no steeper than {rule[1]:g} degrees; the front feet start at x = {0.4 + rule[3]:g} m,")
-    w("off the sqrt cusp at 0.4 m. Result of planning 16 steps with it:")
-    w("")
-    w(f"> {profile['error'] or 'feasible'}")
-    w("")
-    w("Why (physics first): eq. 35 as printed is a staircase, not a slope. Its cosine")
-    w("ripple (amplitude 0.15 sqrt(s), slope term 1.5 sin(20 sqrt(s))) beats the rising")
-    w("trend, so the ground is gentle only on short patches and 40-86 degrees steep")
-    w("between them. Where the friction cone of mu 1.2 (50 degrees) admits a loaded")
-    w("point foot:")
-    w("")
-    w("| patch x [m] | height [m] | riser to the next patch [m] |")
-    w("|---|---|---|")
-    for a, b, h, riser in staircase():
-        w(f"| {a:.3f}-{b:.3f} | {h:.2f} | {riser:.2f} |")
-    w("")
-    w(f"A foot stepping up a riser r must pass above its top (clearance {CLEARANCE_M} m) while")
-    w(f"its hip stays at least {d_min:.3f} m away (the knee's -2.3 rad limit) and, at")
-    w(f"lift-off, at most {REACH_M} m from the foot on the lower patch: r <= "
-      f"{REACH_M - d_min - CLEARANCE_M:.2f} m + the hip's rise during that swing.")  # fmt: skip
-    w("The 3D-ZMP plan holds the CoG omega g = 0.7 m above the supporting diagonal, so the")
-    w("hip rises only as the feet do; the plan fails already at the first riser (the")
-    w("message above: a front foot climbing onto the 0.26 m patch comes within 0.44 m of")
-    w("its hip), and the 0.50 and 0.66 m risers exceed the bound outright. Putting feet on")
-    w("the risers instead would need mu > 1.2: between the patches the ground is steeper")
-    w("than 50 degrees throughout (64-86 at the steepest). The paper's Fig. 9 shows a")
-    w("traverse, but its simulation is its own dynamic model following the plan (no")
-    w("contact or friction limit is mentioned) and its footholds are not given. No")
-    w("feedback can help: the limit is the plan's kinematics, before any simulation. So")
-    w("Fig. 8a, 9, 12 and Table 2 are reproduced on the rough and step terrains instead.")
-    w("")
-    w(f"![profile]({rel}/fig06_profile.png)")
-    w("")
-    w("## Step: 3D ZMP against the zero-height ZMP (Kalakrishnan et al.)")
-    w("")
-    w("Step 0.1 m high at x = 0.5 m (the paper does not give its size). Eq. 37 moments")
-    w("about the supporting diagonal [N m]: point mass and multibody on the plan (the")
-    w("paper's kind), and in the MuJoCo run (contact impacts included).")
-    w("")
-    w("| method | outcome | point mass peak M13 / M24 | point mass RMS | multibody peak "
-      "M13 / M24 | multibody RMS | simulated peak M13 / M24 |")  # fmt: skip
-    w("|---|---|---|---|---|---|---|")
-    for key, r in methods.items():
-        m = r.metrics
-        w(
-            f"| {key} | {_outcome(r)} | {_f(m['pm_m13_max_abs_nm'])} / "
-            f"{_f(m['pm_m24_max_abs_nm'])} | {_f(m['pm_m13_rms_nm'])} / {_f(m['pm_m24_rms_nm'])}"
-            f" | {_f(m['mb_m13_max_abs_nm'], 2)} / {_f(m['mb_m24_max_abs_nm'], 2)} | "
-            f"{_f(m['mb_m13_rms_nm'], 2)} / {_f(m['mb_m24_rms_nm'], 2)} | "
-            f"{_f(m['sim_m13_max_abs_nm'], 1)} / {_f(m['sim_m24_max_abs_nm'], 1)} |"
-        )
-    w("")
-    w("Paper Fig. 10(d): the ground method's point-mass moment reaches about 0.5 N m when")
-    w("the ZMP must leave the ground (its step is higher than ours and unstated); ours is")
-    w("smaller because our step is 0.1 m. The 3D ZMP keeps it at the solver's residual.")
-    w("Multibody moments are the legs' (Table 1: 0.2 kg per leg): the same for both methods")
-    w("to within 10 %; the simulated ones are dominated by touch-down impacts.")
-    w("")
-    w(f"![methods]({rel}/fig10_methods.png)")
-    w(f"![moments step]({rel}/fig12_moments_step.png)")
-    w(f"![moments rough]({rel}/fig12_moments_rough.png)")
-    w("")
-    w("## Table 2: tumbling-moment reductions (planned multibody, step, 16 steps)")
-    w("")
-    w("Ours on the step scenario; the paper's (in brackets) on terrain 6-a, which we cannot")
-    w("plan (see the profile above).")
-    w("")
-    w("| method | std M13 / M24 | mean M13 / M24 | max abs M13 / M24 |")
-    w("|---|---|---|---|")
-    for red, d in reductions.items():
-        s = d["stats"]
-        p = PAPER_TABLE2[red]
-        w(
-            f"| {REDUCTION_NAMES[red]} | {s['m13_std_nm']:.3f} / {s['m24_std_nm']:.3f} "
-            f"({p[0]:.2f} / {p[1]:.2f}) | {s['m13_mean_nm']:.3f} / {s['m24_mean_nm']:.3f} "
-            f"({p[2]:.2f} / {p[3]:.2f}) | {s['m13_max_abs_nm']:.2f} / "
-            f"{s['m24_max_abs_nm']:.2f} ({p[4]:.2f} / {p[5]:.2f}) |"
-        )
-    w("")
-    w("Agreement: the ordering (doubling the step time best, about -60 % in std, the")
-    w("constant-velocity swing worse, the roll adjustment a small peak reduction) and the")
-    w("std magnitudes (0.1-0.35 N m). Disagreement: our means are about 0.49 N m against")
-    w("the paper's 0.01-0.08 N m: the static offset of our legs' CoMs (knees bent backwards,")
-    w("so every shank's CoM lies behind its hip) from the planned point mass; the paper's")
-    w("leg posture is not given. Our peaks are lower because our step is a smaller")
-    w("obstacle than terrain 6-a.")
-    w("")
-    w(f"![reductions]({rel}/fig13_reductions.png)")
-    w("")
-    w("## Disturbances mid-trot (flat, 16 steps, at 3.2 s = mid-swing of step 6)")
-    w("")
-    w("Lateral impulse: a constant force toward +y on the base for 0.1 s. Ball: the")
-    w(f"humanoid's pendulum scaled to this robot ({BALL_MASS_KG:.2f} kg on the 1 m rod),")
-    w("hanging at the bottom of its swing 2 mm from the base's side (lateral, from +y) or")
-    w("front (frontal, head-on), moving at sqrt(2 g dh); withdrawn after 0.5 s.")
-    w("")
-    w("| disturbance | magnitude | feedback | outcome | lateral offset max [m] | max tilt "
-      "[rad] | ball impulse on the robot [N s] | ball peak force [N] |")  # fmt: skip
-    w("|---|---|---|---|---|---|---|---|")
-    for kind, mag, gain, r in disturbances:
-        m = r.metrics
-        unit = "N s" if kind == "lateral" else "m drop"
-        w(
-            f"| {kind} | {mag:g} {unit} | {gain:g} | {_outcome(r)} | "
-            f"{_f(m.get('lateral_offset_max_m'))} | {_f(m.get('max_tilt_rad'))} | "
-            f"{_f(m.get('ball_impulse_n_s', float('nan')), 2)} | "
-            f"{_f(m.get('ball_peak_force_n', float('nan')), 0)} |"
-        )
-    w("")
-    w("The paper has no disturbance experiment; these runs are for the cross-robot")
-    w("comparison. A feed-forward trot on point feet has no balance feedback: a diagonal")
-    w("stance is an inverted pendulum about its support line, so lateral momentum that")
-    w("the next touch-down does not cancel grows into a roll. Feed-forward, the trot keeps")
-    w("going after a 0.5 N s lateral impulse (0.05 m/s) and falls after 1 N s; every")
-    w("lateral ball tested falls it, the smallest (2 mm drop, 0.2 m/s) delivering about")
-    w("0.7 N s (it bounces off the stiff base: up to twice its 0.41 N s momentum). Head-on")
-    w("balls up to 1 cm drop are survived although they deliver more (1.4-1.9 N s: the")
-    w("robot walks into the ball), because a push along the walking direction does not")
-    w("roll the diagonal.")
-    w("")
-    w("Body feedback (ours, beyond the paper). It first shifted the whole base target by")
-    w("gain x (planned - measured base position), x, y and z. With gain 0.5 that fell the")
-    w("flat trot with no push at all (base tilted 0.506 rad at 5.72 s; 0.25 N s fell at")
-    w("5.58 s, i.e. the push was incidental): from about 3 s the base's deviation normal")
-    w("to the supporting diagonal alternated sign and grew step by step (10, 10, 33, 35,")
-    w("81, 213 mm). Per axis, gain 0.5 on flat: x only, y only, z only survived, x+z fell")
-    w("(6.28 s), x+y survived with 0.24 rad tilt; gain 0.25 survived, 1.0 fell (4.64 s).")
-    w("Physics: in a diagonal stance the point feet's forces act on the support line, so")
-    w("(eq. 37) only gravity has a moment about it; moving the body sideways or along x")
-    w("(the diagonal is oblique, an x shift is 0.35 of it normal to the line) relative to")
-    w("the stance feet cannot move the CoM relative to the line, it rolls the body")
-    w("instead, and the measured horizontal deviation is mostly that roll: a loop from roll")
-    w("to more roll, fed alternately by the two diagonals. On the step the z part alone")
-    w("does the work (x only fell at 3.74 s, y only at 4.60 s, z only survived with tilt")
-    w("0.020 rad against 0.089 with x, y, z): the servos' sag under load. So the feedback")
-    w("now acts on the body height only; the rows above are with it. With it the lateral")
-    w("impulse limit is close to the feed-forward one (survives 0.4 N s, falls at 0.5,")
-    w("against 0.5 / 0.6 N s feed-forward; not in the table).")
-    w("")
-    w(f"![disturbance]({rel}/fig_disturbance.png)")
-    w("")
-    doc.write_text("\n".join(lines) + "\n")
+        for part, label in (
+            ("total", "ours, eq. 37"),
+            ("no_leg_gravity", "ours, less leg gravity"),
+        ):
+            out.append(
+                f"| {name} | {label} | "
+                + " | ".join(f"{row[f'{part}.{k}']:.3f}" for k in TABLE2_KEYS)
+                + " |"
+            )
+    return out + [""]
+
+
+def _contact_section(s: dict) -> list[str]:
+    ps, rel = s["profile_scale"], s["meta"]["figures"]
+    out = ["## Beyond the paper: the MuJoCo contact trot", "",
+           "The paper never trotted eq. 35 under contact; its only hardware trot was on a "
+           "slope. These runs play the same kind of plan feed-forward through position "
+           "servos in MuJoCo (point feet, a height field, friction as the scene sets it), "
+           "where the robot can slip, sag, touch down early and tip over a diagonal; "
+           "outcomes as they come.", "",
+           f"`profile-scaled` is eq. 35 with its heights times {ps['scale']:.3f} "
+           f"(`PROFILE_SCALE`): its mean slope of {ps['paper_slope_deg']:.1f} degrees "
+           f"becomes {ps['slope_deg']:.1f} degrees, the slope of the paper's hardware trot, "
+           "the one slope the paper shows the feed-forward servo scheme climbing. "
+           "`profile` is eq. 35 itself under contact.", "",
+           "| terrain | steps | body feedback | outcome | travelled / planned x [m] | "
+           "climbed / planned climb [m] | base over terrain min-max [m] | max tilt [rad] | "
+           "lateral offset max [m] | touch-down error RMS; mean x, z [m] | "
+           "simulated peak M13 / M24 [N m] |",
+           "|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for key, row in s["contact"].items():
+        m = row["metrics"]
+        out.append(f"| {key} | {row['n_steps']} | {row['feedback']:g} | {_outcome(row)} | "
+                   f"{_f(m.get('travelled_x_m'))} / {_f(m.get('planned_x_m'))} | "
+                   f"{_f(m.get('climbed_z_m'))} / {_f(m.get('planned_climb_m'))} | "
+                   f"{_f(m.get('body_height_over_terrain_min_m'))}-"
+                   f"{_f(m.get('body_height_over_terrain_max_m'))} | {_f(m.get('max_tilt_rad'))} | "
+                   f"{_f(m.get('lateral_offset_max_m'))} | {_f(m.get('touchdown_error_rms_m'))}; "
+                   f"{_f(m.get('touchdown_error_mean_x_m'))}, "
+                   f"{_f(m.get('touchdown_error_mean_z_m'))} | "
+                   f"{_f(m.get('sim_m13_max_abs_nm'), 1)} / "
+                   f"{_f(m.get('sim_m24_max_abs_nm'), 1)} |")  # fmt: skip
+    out += ["", f"Body feedback (ours): the base target raised by gain x (planned - measured "
+            f"base height), gain {s['feedback_gain']:g}; feed-forward otherwise, the paper's "
+            "scheme. Lateral offset: the base's largest distance from its planned y. "
+            "Touch-down error: landed minus planned foot centre at each planned touch-down "
+            "(a negative mean x: the feet land short of their footholds; a positive mean z: "
+            "they meet the ground above them, early). Simulated moments: eq. 37 from the "
+            "robot's momentum in MuJoCo, contact impacts included.", "",
+            "How a feed-forward trot on point feet falls: a diagonal stance is an inverted "
+            "pendulum about its support line with no feedback against roll, so a lateral "
+            "offset that the next touch-down does not cancel grows into a roll (the "
+            "disturbances below show the same). Whether the slopes' early and short "
+            "touch-downs feed it on the profiles can be read from the columns above.", "",
+            f"![contact, profile-scaled]({rel}/contact_profile_scaled.png)",
+            f"![contact, profile]({rel}/contact_profile.png)",
+            f"![contact, base]({rel}/contact_body.png)",
+            f"![rough, Fig. 8b's kind]({rel}/fig8b_rough.png)",
+            f"![moments rough]({rel}/fig12_moments_rough.png)",
+            f"![moments step]({rel}/fig12_moments_step.png)", ""]  # fmt: skip
+    return out
+
+
+def _methods_section(s: dict) -> list[str]:
+    rel, ms = s["meta"]["figures"], s["methods"]
+    out = ["## The step: 3D ZMP against the zero-height ZMP (Fig. 10)", "",
+           "Eq. 37 about the supporting diagonal [N m]: point mass and multibody on the plan "
+           "(the paper's kind), and in the MuJoCo run (beyond the paper). The step's height "
+           "and edge are ours (`terrain.py`); the paper does not give them.", "",
+           "| method | outcome | point mass peak M13 / M24 | point mass RMS M13 / M24 | "
+           "multibody peak M13 / M24 | simulated peak M13 / M24 |",
+           "|---|---|---|---|---|---|"]  # fmt: skip
+    for key, row in ms.items():
+        m = row["metrics"]
+        out.append(f"| {key} | {_outcome(row)} | {_f(m['pm_m13_max_abs_nm'])} / "
+                   f"{_f(m['pm_m24_max_abs_nm'])} | {_f(m['pm_m13_rms_nm'])} / "
+                   f"{_f(m['pm_m24_rms_nm'])} | {_f(m['mb_m13_max_abs_nm'], 2)} / "
+                   f"{_f(m['mb_m24_max_abs_nm'], 2)} | {_f(m.get('sim_m13_max_abs_nm'), 1)} / "
+                   f"{_f(m.get('sim_m24_max_abs_nm'), 1)} |")  # fmt: skip
+    peak = {k: max(ms[k]["metrics"]["pm_m13_max_abs_nm"], ms[k]["metrics"]["pm_m24_max_abs_nm"])
+            for k in ("zmp3d", "zmp-ground")}  # fmt: skip
+    lower = "lower" if peak["zmp3d"] < peak["zmp-ground"] else "not lower"
+    out += ["", f"The 3D ZMP's planned point-mass peak ({peak['zmp3d']:.3f} N m) is {lower} "
+            f"than the zero-height ZMP's ({peak['zmp-ground']:.3f} N m), as in Fig. 10(d).", "",
+            f"![methods]({rel}/fig10_methods.png)", ""]  # fmt: skip
+    return out
+
+
+def _disturbance_section(s: dict) -> list[str]:
+    rows, rel = s["disturbances"], s["meta"]["figures"]
+    out = [
+        f"## Beyond the paper: disturbances mid-trot (flat, at {s['disturbance_time_s']:g} s, "
+        "mid-swing)",
+        "",
+        "The paper has no disturbance experiment; these runs feed the cross-robot "
+        "comparison. Lateral: a constant force toward +y on the base for the push's "
+        f"duration. Ball: the humanoid's pendulum scaled to this robot ({s['ball_mass_kg']:.2f} "
+        "kg), at the bottom of its swing beside the base's side (lateral) or front "
+        "(head-on), moving at the speed of its drop height.",
+        "",
+        "| disturbance | size | feedback | outcome | lateral offset max [m] | max tilt [rad] "
+        "| ball impulse [N s] | ball peak force [N] |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        m = row["metrics"]
+        unit = "N s" if row["kind"] == "lateral" else "m drop"
+        out.append(f"| {row['kind']} | {row['size']:g} {unit} | {row['feedback']:g} | "
+                   f"{_outcome(row)} | {_f(m.get('lateral_offset_max_m'))} | "
+                   f"{_f(m.get('max_tilt_rad'))} | {_f(m.get('ball_impulse_n_s'), 2)} | "
+                   f"{_f(m.get('ball_peak_force_n'), 0)} |")  # fmt: skip
+    out.append("")
+    for kind, unit in (("lateral", "N s"), ("ball_lateral", "m drop"), ("ball_frontal", "m drop")):
+        for gain in sorted({r["feedback"] for r in rows}):
+            sizes = [r["size"] for r in rows if r["kind"] == kind and r["feedback"] == gain]
+            ok = [r["size"] for r in rows if r["kind"] == kind and r["feedback"] == gain
+                  and r["outcome"] == "survived"]  # fmt: skip
+            said = f"up to {max(ok):g} {unit}" if ok else "none of them"
+            out.append(
+                f"- {kind}, feedback {gain:g}: of {', '.join(f'{v:g}' for v in sizes)} "
+                f"{unit}, survived {said}."
+            )
+    return out + ["", f"![disturbance]({rel}/fig_disturbance.png)", ""]
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="8-step trots, fewer levels")
+    parser.add_argument("--quick", action="store_true", help="short trots, fewer levels")
     parser.add_argument("--out", type=Path, default=None, help="markdown file to write")
     args = parser.parse_args(argv)
     if args.out is None:
-        doc = Path(tempfile.mkdtemp()) / "results_paper002.md" if args.quick else DOC
+        doc = Path(tempfile.mkdtemp()) / DOC.name if args.quick else DOC
     else:
         doc = args.out
     fig_dir = doc.parent / FIG_SUBDIR
     fig_dir.mkdir(parents=True, exist_ok=True)
-    n = 8 if args.quick else N_STEPS
     t0 = time.perf_counter()
-    _progress("terrains")
-    terrains = run_terrains(n)
-    profile = profile_status(n)
-    _progress("methods")
-    methods = run_methods(n)
-    _progress("reductions")
-    reductions = plan_reductions(n)
-    _progress("disturbances")
-    disturbances = run_disturbances(args.quick)
-    _progress("figures")
-    fig_zmp(terrains["rough"], fig_dir / "fig08_zmp_rough.png")
-    fig_zmp(terrains["step"], fig_dir / "fig08_zmp_step.png")
-    fig_swing(terrains["rough"], fig_dir / "fig09_feet_rough.png")
-    fig_body(terrains, fig_dir / "fig11_body.png")
-    fig_profile(profile, fig_dir / "fig06_profile.png")
-    fig_methods(methods, fig_dir / "fig10_methods.png")
-    fig_moments(terrains["step+fb"], fig_dir / "fig12_moments_step.png", "step (feedback 0.5)")
-    fig_moments(terrains["rough"], fig_dir / "fig12_moments_rough.png", "rough (feed-forward)")
-    fig_reductions(reductions, fig_dir / "fig13_reductions.png")
-    fig_disturbance(disturbances, fig_dir / "fig_disturbance.png")
-    write_doc(
-        terrains,
-        profile,
-        methods,
-        reductions,
-        disturbances,
-        args.quick,
-        time.perf_counter() - t0,
-        fig_dir,
-        doc,
-    )
+    measurements = measure(args.quick, fig_dir)
+    meta = {"command": "python scripts/reproduce_paper002.py" + (" --quick" if args.quick else ""),
+            "date": datetime.date.today().isoformat(), "machine": platform.machine(),
+            "cores": os.cpu_count(), "python": platform.python_version(),
+            "mujoco": mujoco.__version__, "minutes": (time.perf_counter() - t0) / 60.0,
+            "figures": str(fig_dir.relative_to(doc.parent))}  # fmt: skip
+    doc.write_text(render(summarise(measurements, meta)))
     _progress(f"wrote {doc} and {fig_dir} in {time.perf_counter() - t0:.0f} s")
     return 0
 
