@@ -15,7 +15,7 @@ def plot_survival(s: dict, path: Path) -> Path:
     from the bisection (dotted vertical line)."""
     robots = list(s["robots"])
     fig, axes = plt.subplots(
-        1, len(robots), figsize=multi_panel_size(3.2 * len(robots), 3.8),
+        1, len(robots), figsize=multi_panel_size(3.2 * len(robots), 4.6),
         sharey=True, layout="constrained", squeeze=False,
     )  # fmt: skip
     levels = list(s["levels"].values())
@@ -33,7 +33,7 @@ def plot_survival(s: dict, path: Path) -> Path:
         ax.set_xlabel("severity s = m_b v / (M sqrt(g l))", fontsize=8)
         ax.set_ylim(-0.05, 1.05)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=6, loc="lower left")
+        ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.2))  # below the data
     axes[0][0].set_ylabel("share of seeds that survived")
     fig.suptitle("Survival against severity (dotted: the largest severity survived, bisection)")
     return save(fig, path)

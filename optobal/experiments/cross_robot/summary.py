@@ -126,4 +126,6 @@ def summarise(rows: Sequence[Row], robots: Sequence[str], seeds: int, steps: int
         "robots": {robot: robot_summary(robot, by_hash, seeds, steps) for robot in robots},
         "runs": len(rows),
         "errors": sum(r["outcome"] == "error" for r in rows),
+        # every run's own wall time, summed (a resumed store was filled by several calls)
+        "run_minutes": sum(float(r.get("wall_time_s") or 0.0) for r in rows) / 60.0,
     }
