@@ -1,10 +1,11 @@
 """The paper-002 results document states only numbers that come from its run, and its
 "reproduced" verdicts follow the numbers by the script's stated tolerances.
 
-The script (scripts/reproduce_paper002.py) measures, summarises and renders; these tests
-render synthetic measurements (the real run takes half an hour): the script's literal
-text holds no number except references (to the paper, its equations, figures and
-diagonals, and the figure files), every number in a rendered document is a value of the
+The script (scripts/reproduce_paper002.py) measures, summarises and renders with
+`optobal.experiments.paper002`; these tests render synthetic measurements (the real run
+takes half an hour): the literal text of the script and of the package holds no number
+except references (to the paper, its equations, figures and diagonals, and the figure
+files), every number in a rendered document is a value of the
 summary, the checker fails on a hand-typed number, and the verdicts flip when the
 numbers cross their tolerances. The committed document links only figures that exist.
 """
@@ -12,7 +13,6 @@ numbers cross their tolerances. The committed document links only figures that e
 from __future__ import annotations
 
 import copy
-import importlib.util
 import re
 from pathlib import Path
 
@@ -21,8 +21,16 @@ import numpy as np
 import pytest
 from document_checks import literal_text
 
+from optobal.controllers.quadruped_zmp3d.paper_eval import PAPER_TABLE2, TABLE2_KEYS
+from optobal.experiments import paper002
+from optobal.experiments.paper002.document import render
+from optobal.experiments.paper002.runs import CONTACT_RUNS
+from optobal.experiments.paper002.summary import TOL_MEAN_NM, summarise
+
 ROOT = Path(__file__).resolve().parents[2]
-SCRIPT = ROOT / "scripts" / "reproduce_paper002.py"
+#: The script and its package's modules (runs, summary, document, figure).
+TEMPLATES = [ROOT / "scripts" / "reproduce_paper002.py",
+             *sorted(Path(paper002.__file__).parent.glob("*.py"))]  # fmt: skip
 #: The only digits literal text may hold: the paper, its sections' references, the
 #: diagonals' names, the controller's name and the figure files.
 REFERENCE = re.compile(
@@ -31,15 +39,6 @@ REFERENCE = re.compile(
     r"[Ee]q\. \d+(?:-\d+)?|[Tt]able ?2|\bfig\w*(?:\.png)?|18-DoF"
 )
 
-
-def _load():
-    spec = importlib.util.spec_from_file_location("reproduce_paper002", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-script = _load()
 
 
 def _moments(rng) -> dict:
@@ -64,10 +63,10 @@ def _plan(rng) -> dict:
 def _table2(rng) -> dict:
     """Ours = the paper's times a factor near 1 (rest: the means near the paper's)."""
     out = {}
-    for red, paper in script.PAPER_TABLE2.items():
+    for red, paper in PAPER_TABLE2.items():
         row = {}
         for part, shift in (("total", 0.45), ("no_leg_gravity", 0.0)):
-            for i, key in enumerate(script.TABLE2_KEYS):
+            for i, key in enumerate(TABLE2_KEYS):
                 v = paper[i] * float(rng.uniform(0.97, 1.03))
                 row[f"{part}.{key}"] = v + shift if "mean" in key else v
         out[red] = row
@@ -95,7 +94,7 @@ def _trot(rng, terrain: str, outcome: str) -> dict:
 def synthetic_measurements(seed: int = 0) -> dict:
     rng = np.random.default_rng(seed)
     contact = {k: _trot(rng, f["terrain"], "survived" if rng.random() < 0.5 else "fell")
-               for k, f in script.CONTACT_RUNS.items()}  # fmt: skip
+               for k, f in CONTACT_RUNS.items()}  # fmt: skip
     methods = {k: _trot(rng, "step", "fell") for k in ("zmp3d", "zmp3d+fb", "zmp-ground",
                                                        "zmp-ground+fb")}  # fmt: skip
     dist = [{"kind": kind, "size": size, **_trot(rng, "flat", out)}
@@ -118,30 +117,31 @@ def _verdicts(summary: dict) -> dict[str, bool]:
     return {r["what"]: r["reproduced"] for r in summary["side_by_side"]}
 
 
-def test_the_script_types_in_no_number_of_its_own():
-    for text in literal_text(SCRIPT):
+@pytest.mark.parametrize("template", TEMPLATES, ids=lambda p: p.name)
+def test_the_script_types_in_no_number_of_its_own(template):
+    for text in literal_text(template):
         assert not re.search(r"\d", REFERENCE.sub("", text)), text
 
 
 def test_every_number_in_the_document_is_a_value_of_the_results():
-    summary = script.summarise(synthetic_measurements(), META)
-    doc = script.render(summary)
+    summary = summarise(synthetic_measurements(), META)
+    doc = render(summary)
     assert document_checks.stray_numbers(doc, summary, REFERENCE) == []
     assert "2031-07-19" in doc and "27.2 min" in doc
 
 
 def test_the_check_fails_on_a_number_typed_into_the_document():
-    summary = script.summarise(synthetic_measurements(), META)
-    doc = script.render(summary) + "\nThe mean moment is about 0.487 N m.\n"
+    summary = summarise(synthetic_measurements(), META)
+    doc = render(summary) + "\nThe mean moment is about 0.487 N m.\n"
     assert document_checks.stray_numbers(doc, summary, REFERENCE) == ["0.487"]
 
 
 def test_a_paper_like_run_is_reproduced_except_the_mean_with_leg_gravity():
-    summary = script.summarise(synthetic_measurements(), META)
+    summary = summarise(synthetic_measurements(), META)
     verdicts = _verdicts(summary)
     failed = [w for w, ok in verdicts.items() if not ok]
     assert failed == ["Table 2: mean of every variant, eq. 37 in full"]
-    doc = script.render(summary)
+    doc = render(summary)
     assert doc.count("**not reproduced**") == 1
     assert f"{len(verdicts) - 1} of {len(verdicts)} rows reproduced" in doc
 
@@ -155,15 +155,15 @@ def test_a_paper_like_run_is_reproduced_except_the_mean_with_leg_gravity():
 ])  # fmt: skip
 def test_a_plan_number_outside_its_tolerance_is_not_reproduced(field, value, row):
     m = synthetic_measurements()
-    assert _verdicts(script.summarise(m, META))[row] is True
+    assert _verdicts(summarise(m, META))[row] is True
     m["plan"][field] = value
-    assert _verdicts(script.summarise(m, META))[row] is False
+    assert _verdicts(summarise(m, META))[row] is False
 
 
 def test_a_moment_outside_fig12s_axes_is_not_reproduced():
     m = synthetic_measurements()
     m["plan"]["moments"]["no_leg_gravity"]["m24"]["max"] = 2.05  # Fig. 12's M24 axis: 2
-    v = _verdicts(script.summarise(m, META))
+    v = _verdicts(summarise(m, META))
     assert v["Fig. 12 range, eq. 37 less the static leg-gravity moment"] is False
     assert v["Fig. 12 range, eq. 37 in full"] is True
 
@@ -173,7 +173,7 @@ def test_the_table2_ordering_verdicts_follow_the_variants():
     rows = m["table2"]
     rows["double_step_time"]["total.m13_std_nm"] = 2 * rows["none"]["total.m13_std_nm"]
     rows["constant_velocity_swing"]["total.m24_std_nm"] = 0.5 * rows["none"]["total.m24_std_nm"]
-    v = _verdicts(script.summarise(m, META))
+    v = _verdicts(summarise(m, META))
     assert v["Table 2: doubling the step time gives the lowest std and peaks"] is False
     assert v["Table 2: the constant-velocity swing raises the std"] is False
     assert v["Table 2: the roll adjustment lowers the larger peak"] is True
@@ -182,11 +182,11 @@ def test_the_table2_ordering_verdicts_follow_the_variants():
 
 def test_a_mean_off_the_papers_by_more_than_the_tolerance_is_not_reproduced():
     m = synthetic_measurements()
-    v = _verdicts(script.summarise(m, META))
+    v = _verdicts(summarise(m, META))
     assert v["Table 2: mean of every variant, less the static leg-gravity moment"] is True
     m2 = copy.deepcopy(m)
-    m2["table2"]["roll_adjustment"]["no_leg_gravity.m24_mean_nm"] += script.TOL_MEAN_NM + 0.01
-    v = _verdicts(script.summarise(m2, META))
+    m2["table2"]["roll_adjustment"]["no_leg_gravity.m24_mean_nm"] += TOL_MEAN_NM + 0.01
+    v = _verdicts(summarise(m2, META))
     assert v["Table 2: mean of every variant, less the static leg-gravity moment"] is False
 
 
