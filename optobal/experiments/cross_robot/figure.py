@@ -36,4 +36,4 @@ def plot_survival(s: dict, path: Path) -> Path:
         ax.legend(fontsize=6, loc="upper center", bbox_to_anchor=(0.5, -0.2))  # below the data
     axes[0][0].set_ylabel("share of seeds that survived")
     fig.suptitle("Survival against severity (dotted: the largest severity survived, bisection)")
-    return save(fig, path)
+    return save(fig, path, palette=64)  # a line plot committed to the docs
