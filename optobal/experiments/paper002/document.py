@@ -58,7 +58,7 @@ def _verdict_table(s: dict) -> list[str]:
         "## Paper against ours",
         "",
         "Each row's verdict is computed by the script from the tolerance it states "
-        f"(`TOL_*` in `scripts/reproduce_paper002.py`; Table 2's std and peaks within a "
+        f"(`TOL_*` in `optobal/experiments/paper002/summary.py`; Table 2's std and peaks within a "
         f"factor {t['ratio']:g}, its means within {t['mean_nm']:g} N m).",
         "",
         "| result | paper | ours | tolerance | verdict |",

@@ -34,9 +34,15 @@ from optobal.experiments.paper004.summary import (
     stated_push,
 )
 from optobal.robots import biped_force_distribution as facts
+from optobal.robots import coman
 from optobal.runs import outcome
 from optobal.runs.units import GRAVITY_M_S2
+from optobal.sim.scene import DEFAULT_BALL_MASS_KG
 
+
+def control_hz() -> float:
+    """The control rate [Hz]: one control step per physics step of the robot's scene."""
+    return 1.0 / float(mujoco.MjModel.from_xml_path(str(facts.SCENE_XML)).opt.timestep)
 
 def render(
     cases: list[tuple[str, str, StandResult]], limits: Limits, seeds: int, fig_dir: Path
@@ -69,9 +75,10 @@ def header_lines(by: dict[str, StandResult]) -> list[str]:
         "",
         f"All runs: {push.duration_s:g} s from the `home` keyframe with seeded joint noise "
         f"(seed {push.seed}, {push.joint_noise_rad * 1000:g} mrad std on the leg joints), "
-        f"1 kHz control. Pushes: {push.push_impulse_n_s:g} N s "
+        f"{control_hz() / 1000.0:g} kHz control. Pushes: {push.push_impulse_n_s:g} N s "
         f"({push.push_force_profile_n:g} N for {push.push_duration_s:g} s) at the onsets of "
-        f"the paper's Fig. 7 ({onsets}); the ball: the humanoid's 6 kg for 31.2 kg scaled "
+        f"the paper's Fig. 7 ({onsets}); the ball: the humanoid's "
+        f"{DEFAULT_BALL_MASS_KG:g} kg for {coman.TOTAL_MASS:g} kg scaled "
         f"to body mass ({ball.ball_mass_kg:.3f} kg), {ball.ball_radius_m:g} m radius, "
         f'{ball.rod_length_m:g} m rod, the humanoid\'s "low" level (dh = '
         f"{ball.drop_height_m:g} m, {ball.impact_speed_m_s:.2f} m/s). Both strike the "

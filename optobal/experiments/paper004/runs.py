@@ -17,7 +17,12 @@ from optobal.controllers.biped_force_distribution.scenario import (
     StandConfig,
 )
 from optobal.controllers.biped_force_distribution.stand import StandResult, run_stand
-from optobal.experiments.paper004.summary import ABOVE_FACTOR, PAPER_TIMES_S, Limits
+from optobal.experiments.paper004.summary import (
+    ABOVE_FACTOR,
+    PAPER_TIMES_S,
+    Limits,
+    harder_label,
+)
 
 #: Where the paper's disturbances came from, as azimuths [deg]: front +x, back -x, side +y.
 AZIMUTH_DEG = {"front": 0.0, "back": 180.0, "side": 90.0}
@@ -59,8 +64,8 @@ def run_cases(duration_s: float) -> list[tuple[str, str, StandResult]]:
         ("front push", "front_push.png", _push("front", duration_s, p)),
         ("back push", "back_push.png", _push("back", duration_s, p)),
         ("side push", "side_push.png", _push("side", duration_s, p)),
-        ("front push, 10 % harder", "", _push("front", duration_s, harder)),
-        ("back push, 10 % harder", "", _push("back", duration_s, harder)),
+        (harder_label("front"), "", _push("front", duration_s, harder)),
+        (harder_label("back"), "", _push("back", duration_s, harder)),
         ("front ball", "front_ball.png", StandConfig(**ball, azimuth_deg=0.0, onset_s=front)),
         ("back ball", "back_ball.png",
          StandConfig(**ball, azimuth_deg=180.0, onset_s=back)),

@@ -25,6 +25,11 @@ PAPER_FIGURE = {"front": "Fig. 7a", "back": "Fig. 7b", "side": "Fig. 8b"}
 #: "Above the limit": the stated push this much harder must break the bound (the peak
 #: errors grow at least in proportion to the push; faster once the soles start to roll).
 ABOVE_FACTOR = 1.1
+
+
+def harder_label(direction: str) -> str:
+    """The name of the run `ABOVE_FACTOR` above the stated push from `direction`."""
+    return f"{direction} push, {(ABOVE_FACTOR - 1.0) * 100:.0f} % harder"
 #: (criterion, direction, kind) -> (passed, failed, bisection steps) of every bisection.
 Limits = dict[tuple[str, str, str], tuple[float, float, int]]
 
@@ -55,7 +60,7 @@ def stated_push(by: dict[str, StandResult], limits: Limits) -> dict:
     """Whether the stated push is the bisected limit within the bound, and whether
     `ABOVE_FACTOR` x the stated push breaks the bound from the front and the back."""
     lo, hi = limit_of(limits, "within the bound", "push")
-    harder = [by[f"{d} push, 10 % harder"] for d in ("front", "back")]
+    harder = [by[harder_label(d)] for d in ("front", "back")]
     broken = [not paper.bound_rows("", r.metrics)[0].reproduced
               or not paper.bound_rows("", r.metrics)[1].reproduced for r in harder]  # fmt: skip
     return {"passed": lo, "failed": hi,
