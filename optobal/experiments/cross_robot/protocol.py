@@ -107,18 +107,25 @@ class ProtocolBall:
         }
 
 
+def max_severity() -> float:
+    """The largest severity the protocol can release, for any robot: the drop height
+    equal to the rod (dh = L = (L / l) l in dh = (l / 2) (s / rho)^2)."""
+    p = proportions()
+    return p.mass_ratio * math.sqrt(2.0 * p.rod_per_height)
+
+
 def ball_for(size: RobotSize, s: float) -> ProtocolBall:
     """The ball that hits a robot of `size` at severity `s`: m_b = rho M, L and the radius
     in proportion to l, dh = (l / 2) (s / rho)^2 (s solved for dh)."""
     if not (math.isfinite(s) and s > 0.0):
         raise invalid("severity", s, "a finite number > 0")
+    if s > max_severity():
+        raise invalid(
+            "severity", s, f"at most {max_severity():.3f} "
+            "(a release at most horizontal: drop height <= rod)"
+        )  # fmt: skip
     p = proportions()
     l = size.com_height_m
     rod = p.rod_per_height * l
     drop = 0.5 * l * (s / p.mass_ratio) ** 2
-    if drop > rod:
-        raise invalid(
-            "severity", s, f"at most {p.mass_ratio * math.sqrt(2.0 * rod / l):.3f} "
-            "(a release at most horizontal: drop height <= rod)"
-        )  # fmt: skip
     return ProtocolBall(s, p.mass_ratio * size.mass_kg, rod, p.radius_per_height * l, drop)

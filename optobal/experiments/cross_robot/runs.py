@@ -9,7 +9,6 @@ role, both through `optobal.experiments.sweep.run_sweep`, so the store resumes, 
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -21,7 +20,7 @@ from optobal.runs.identity import scenario_hash
 from optobal.runs.job import CrossRobot, Job
 from optobal.sim.robot_size import RobotSize, measure_size
 
-from .protocol import ball_for, level_severities, proportions, severity
+from .protocol import ball_for, level_severities, max_severity, severity
 
 #: The roles of every robot, in the document's order.
 ROLES = ("blind", "vision", "baseline")
@@ -116,12 +115,6 @@ def level_scenarios(robots: Iterable[str], seeds: int) -> list[dict]:
         for role in ROLES
         for s in levels.values()
     ]
-
-
-def max_severity() -> float:
-    """The largest severity the protocol can release (drop height = rod)."""
-    p = proportions()
-    return p.mass_ratio * math.sqrt(2.0 * p.rod_per_height)
 
 
 @dataclass
