@@ -20,17 +20,28 @@ from optobal.runs.identity import ScenarioIdentity
 AddCommands = Callable[[argparse._SubParsersAction], None]
 
 
+#: The cross-robot protocol's fixed fields, the same for every robot: the ball pendulum,
+#: swinging in from its release height with the hand's jitter, from ahead (where every
+#: head camera looks).
+PROTOCOL_FIELDS: Mapping[str, Any] = {
+    "disturbance": "ball",
+    "ball_release": "swing",
+    "release_jitter": True,
+    "azimuth_deg": 0.0,
+}
+
+
 @dataclass(frozen=True)
 class CrossRobot:
     """A robot's part in the cross-robot comparison (docs/results_cross_robot.md).
 
     blind, vision, baseline: its controller names: the controller without the camera,
     the same with paper 003's perception trigger and the robot's own reaction, and the
-    paper's own baseline. scenario: the fixed scenario fields of its runs (its task,
-    duration, onset); the impact protocol sets the ball. robot_xml, standing_key: the
-    robot alone and its standing keyframe, where the protocol measures its mass and CoM
-    height. floor_xml: the robot on a flat floor without a pendulum (None: the scene
-    holds one already). camera: its head RGB-D camera.
+    paper's own baseline. scenario: the robot's own fixed fields of its runs (its task,
+    duration, onset); `fields` adds the protocol's, and the protocol sets the ball.
+    robot_xml, standing_key: the robot alone and its standing keyframe, where the
+    protocol measures its mass and CoM height. floor_xml: the robot on a flat floor
+    without a pendulum (None: the scene holds one already). camera: its head RGB-D camera.
     """
 
     blind: str
@@ -41,6 +52,10 @@ class CrossRobot:
     floor_xml: str | None
     camera: str
     scenario: Mapping[str, Any] = field(default_factory=dict)
+
+    def fields(self) -> dict[str, Any]:
+        """The fixed fields of its protocol runs: its own, then `PROTOCOL_FIELDS`."""
+        return {**self.scenario, **PROTOCOL_FIELDS}
 
     def controllers(self) -> dict[str, str]:
         """role -> controller name, in the document's order."""

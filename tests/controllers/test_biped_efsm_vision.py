@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from optobal.controllers.biped_efsm import calibration, walk
-from optobal.controllers.biped_efsm.job import CROSS_ROBOT_SCENARIO, JOB
+from optobal.controllers.biped_efsm.job import JOB
 from optobal.controllers.biped_efsm.lean import (
     LEAN_MARGIN_M,
     lean_distance,
@@ -44,7 +44,7 @@ def _ball(level: str) -> dict:
 def _scenario(controller: str, level: str = "moderate", **extra) -> WalkScenario:
     ball = _ball(level)
     arrival = quarter_swing_s(ball["drop_height_m"], ball["rod_length_m"])
-    values = {**CROSS_ROBOT_SCENARIO, **ball, "onset_s": ONSET_S, "seed": 3,
+    values = {**JOB.cross_robot.fields(), **ball, "onset_s": ONSET_S, "seed": 3,
               "duration_s": ONSET_S + RELEASE_PHASE_MAX_S + arrival + 0.05,
               "controller": controller, **extra}  # fmt: skip
     return WalkScenario(**JOB.scenario(values))
@@ -204,6 +204,6 @@ def test_the_cross_robot_scenario_covers_the_high_swing_and_1_5_s_after_the_impa
                                    "baseline": "efsm-oswbc-no-epsilon"}  # fmt: skip
     high = _ball("high")
     worst = quarter_swing_s(high["drop_height_m"] + 0.006, high["rod_length_m"])  # +3 sigma
-    s = WalkScenario(**JOB.scenario({**cross.scenario, **high}))
+    s = WalkScenario(**JOB.scenario({**cross.fields(), **high}))
     assert s.duration_s >= s.onset_s + RELEASE_PHASE_MAX_S + worst + 1.5
     assert s.release_jitter and s.catch_ball and s.ball_release == "swing"

@@ -32,7 +32,7 @@ SHORT_DURATION_S = 1.35
 def _protocol(controller: str, level: str = "moderate", **changes) -> StandConfig:
     size = measure_size(CROSS_ROBOT.robot_xml, CROSS_ROBOT.standing_key)
     ball = ball_for(size, level_severities()[level]).fields()
-    fields = {**CROSS_ROBOT.scenario, **ball, "controller": controller, "seed": 3}
+    fields = {**CROSS_ROBOT.fields(), **ball, "controller": controller, "seed": 3}
     return StandConfig.from_dict({**fields, "duration_s": SHORT_DURATION_S, **changes})
 
 
@@ -53,7 +53,7 @@ def test_the_cross_robot_part_names_this_robots_controllers_and_covers_the_highe
     assert JOB.cross_robot is CROSS_ROBOT
     assert (CROSS_ROBOT.blind, CROSS_ROBOT.vision, CROSS_ROBOT.baseline) == (
         "force-distribution", VISION_CONTROLLER, "force-distribution-no-admittance")  # fmt: skip
-    s = CROSS_ROBOT.scenario
+    s = CROSS_ROBOT.fields()
     size = measure_size(CROSS_ROBOT.robot_xml, CROSS_ROBOT.standing_key)
     high = ball_for(size, level_severities()["high"])
     arrival = s["onset_s"] + RELEASE_PHASE_MAX_S + quarter_swing_s(high.drop_height_m,

@@ -33,7 +33,7 @@ ARRIVAL_TOLERANCE_S = 0.05
 
 
 def _config(controller: str, level: str = "moderate", **over) -> TrotConfig:
-    fields = {**CROSS.scenario, **_ball(level).fields(), "seed": 0, "controller": controller}
+    fields = {**CROSS.fields(), **_ball(level).fields(), "seed": 0, "controller": controller}
     fields.update(duration_s=SHORT_DURATION_S, **over)
     return TrotConfig(**fields)
 

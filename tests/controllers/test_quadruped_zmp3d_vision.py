@@ -29,7 +29,7 @@ AHEAD = np.array([1.0, 0.0, 0.0])  # azimuth 0: the ball comes from +x
 def protocol(level: str, controller: str) -> dict:
     size = measure_size(CROSS_ROBOT.robot_xml, CROSS_ROBOT.standing_key)
     ball = ball_for(size, level_severities()[level])
-    return {**CROSS_ROBOT.scenario, **ball.fields(), "seed": 0, "controller": controller}
+    return {**CROSS_ROBOT.fields(), **ball.fields(), "seed": 0, "controller": controller}
 
 
 @pytest.fixture(scope="module")

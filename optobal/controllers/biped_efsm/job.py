@@ -25,11 +25,7 @@ from optobal.runs.job import CrossRobot, Job
 #:   (0.951 s for the 3.49 m rod and 0.367 m drop, +6 mm of height jitter), then 1.5 s.
 CROSS_ROBOT_SCENARIO = {
     "task": "stand",
-    "disturbance": "ball",
-    "ball_release": "swing",
-    "release_jitter": True,
     "catch_ball": True,
-    "azimuth_deg": 0.0,
     "onset_s": 1.0,
     "duration_s": 3.5,
 }

@@ -27,10 +27,6 @@ CROSS_ROBOT = CrossRobot(
     floor_xml=str(facts.SCENE_XML),
     camera=facts.CAMERA,
     scenario={
-        "disturbance": "ball",
-        "ball_release": "swing",
-        "release_jitter": True,
-        "azimuth_deg": 0.0,
         "onset_s": 0.5,
         "duration_s": 3.0,
     },

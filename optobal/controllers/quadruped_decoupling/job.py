@@ -34,10 +34,6 @@ CROSS_ROBOT = CrossRobot(
     floor_xml=str(facts.SCENE_XML),
     camera=facts.CAMERA,
     scenario={
-        "disturbance": "ball",
-        "ball_release": "swing",
-        "release_jitter": True,
-        "azimuth_deg": 0.0,
         "speed_m_s": 0.5,
         "onset_s": 3.0,
         "duration_s": 5.6,

@@ -33,10 +33,6 @@ CROSS_ROBOT = CrossRobot(
     floor_xml=str(facts.SCENE_FLAT_XML),
     camera=facts.CAMERA,
     scenario={
-        "disturbance": "ball",
-        "ball_release": "swing",
-        "release_jitter": True,
-        "azimuth_deg": 0.0,
         "terrain": "flat",
         "n_steps": 2,
         "dwell_s": 4.0,

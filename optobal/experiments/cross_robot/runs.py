@@ -52,7 +52,7 @@ def protocol_scenario(robot: str, role: str, s: float, seed: int) -> dict:
     job = get_job(robot)
     cross = _cross(robot)
     partial = {
-        **cross.scenario,
+        **cross.fields(),
         **ball_for(size_of(robot), s).fields(),
         "robot": robot,
         "controller": cross.controllers()[role],
